@@ -1,0 +1,3 @@
+add_executable(bench_paper bench_paper.cpp)
+target_link_libraries(bench_paper PRIVATE slosh_api)
+slosh_warnings(bench_paper)

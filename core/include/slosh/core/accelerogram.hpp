@@ -1,0 +1,70 @@
+#pragma once
+// Ground-acceleration records a_g(t): storage, linear interpolation, scaling, windowing and
+// metadata. Parsing of record files lives in slosh::io; this header knows no file formats.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace slosh::core {
+
+/// Gravitational acceleration used for the body force and for records given in g (m/s^2),
+/// the value of the seed paper (section 2).
+inline constexpr double kGravity = 9.81;
+
+/// Summary figures of a record, as reported to users.
+struct RecordInfo {
+  std::size_t npts = 0;   // number of samples
+  double dt = 0.0;        // s, nominal sample spacing (the mean spacing if non-uniform)
+  double duration = 0.0;  // s, time of the last sample minus time of the first
+  double pga = 0.0;       // m/s^2, peak absolute ground acceleration
+  double pga_g = 0.0;     // g, the same in units of kGravity
+  double pga_time = 0.0;  // s, time of the peak
+};
+
+/// A ground-acceleration history, positive toward +x (the tank accelerates toward its right
+/// wall). Samples are at strictly increasing times; between samples the acceleration is linear,
+/// outside the sampled span it is zero.
+class Accelerogram {
+ public:
+  Accelerogram() = default;
+
+  /// Builds a record from samples at t_k = t0 + k*dt. Precondition: dt > 0, accel non-empty and
+  /// finite (validated by the caller).
+  static Accelerogram uniform(double dt, std::vector<double> accel_mps2, double t0 = 0.0,
+                              std::string name = {});
+
+  /// Builds a record from explicit sample times. Precondition: time strictly increasing and
+  /// of the same length as accel.
+  static Accelerogram sampled(std::vector<double> time_s, std::vector<double> accel_mps2,
+                              std::string name = {});
+
+  /// Acceleration at time t (m/s^2) by linear interpolation of the samples, zero outside.
+  double at(double t) const;
+
+  /// Returns a copy with every sample multiplied by factor.
+  Accelerogram scaled(double factor) const;
+
+  /// Returns a copy restricted to [t_start, t_end] (s): samples inside the window plus
+  /// interpolated end points. Precondition: t_start < t_end.
+  Accelerogram window(double t_start, double t_end) const;
+
+  RecordInfo info() const;
+
+  const std::vector<double>& time() const { return time_; }   // s
+  const std::vector<double>& accel() const { return accel_; } // m/s^2
+  const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
+  bool empty() const { return accel_.empty(); }
+  double start_time() const { return time_.empty() ? 0.0 : time_.front(); }
+  double end_time() const { return time_.empty() ? 0.0 : time_.back(); }
+
+ private:
+  std::vector<double> time_;   // s, strictly increasing
+  std::vector<double> accel_;  // m/s^2
+  std::string name_;
+  bool uniform_ = false;       // samples at exact multiples of dt_ from time_[0]
+  double dt_ = 0.0;            // s, spacing when uniform_
+};
+
+}  // namespace slosh::core

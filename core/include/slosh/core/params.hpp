@@ -1,0 +1,79 @@
+#pragma once
+// Specifications of a sloshing job (tank, fluid, numerics) and the parameters derived from them
+// once, before a run. Units are SI throughout; x is measured from the left wall, y from the bottom.
+
+#include <string>
+
+namespace slosh::core {
+
+/// Smoothing kernel of the SPH approximation.
+enum class KernelType {
+  kSpiky,  // W = alpha (h - r)^3, alpha = 10/(pi h^5) in 2-D (seed eq. 4; Desbrun & Gascuel 1996)
+};
+
+/// Time integrator of the SPH equations.
+enum class Integrator {
+  kAdamsBashforth4,  // AB4 for velocity and density, Crank-Nicolson for position (seed eqs. 16-18)
+};
+
+/// The rigid rectangular tank and its still liquid. The 2-D model uses length and heights; the
+/// breadth only scales forces reported per tank instead of per metre.
+struct TankSpec {
+  double length = 0.4;       // m, inside length along the shaking direction x
+  double breadth = 0.3;      // m, inside breadth normal to the shaking plane
+  double height = 0.4;       // m, inside height up to the roof
+  double fill_height = 0.1;  // m, still-liquid depth h_l
+};
+
+/// A Newtonian liquid.
+struct FluidSpec {
+  double density = 1000.0;  // kg/m^3, reference density rho_0
+  double viscosity = 1e-3;  // Pa s, dynamic viscosity mu
+};
+
+/// Numerical choices of the SPH model. The defaults are the seed paper's ("paper" preset).
+struct NumericsSpec {
+  KernelType kernel = KernelType::kSpiky;
+  Integrator integrator = Integrator::kAdamsBashforth4;
+  int particles_x = 60;           // particles across the tank length (dx = L / particles_x)
+  int particles_y = 0;            // particles across the fill depth; 0 = round(fill / dx)
+  double beta = 2.0;              // h = beta * max(dx, dy) (seed section 2.1)
+  double dt = 5e-5;               // s, fixed time step (seed section 3.3)
+  double gamma = 7.0;             // Tait exponent (seed eq. 13)
+  double b_coefficient = 200.0;   // B = b_coefficient * rho0 * g * h_l / gamma (seed eq. 13)
+  double restitution = 0.5;       // e of the bounce-back (seed eq. 15)
+  double bounce_distance = 0.25;  // bounce-back range from a wall, in units of dx
+  bool corner_ghosts = true;      // point-mirrored ghosts in the corners where two walls meet
+  double density_diffusion = 0.0; // delta of the delta-SPH density diffusion (Molteni &
+                                  // Colagrossi 2009); 0 = off, as in the paper
+  double max_density_deviation = 0.25;  // |rho/rho0 - 1| beyond which a run is diverged
+};
+
+/// Everything a run needs, derived once from the specifications by derive_params(). Immutable
+/// during a run; a step function reads it and never modifies it.
+struct SimParams {
+  TankSpec tank;
+  FluidSpec fluid;
+  NumericsSpec numerics;
+  int nx = 0;            // particles along x
+  int ny = 0;            // particles along y
+  int particles = 0;     // nx * ny
+  double dx = 0.0;       // m, initial spacing along x
+  double dy = 0.0;       // m, initial spacing along y
+  double h = 0.0;        // m, smoothing length = kernel support radius
+  double mass = 0.0;     // kg per metre of breadth, particle mass rho0 dx dy
+  double b_tait = 0.0;   // Pa, Tait stiffness B
+  double c0 = 0.0;       // m/s, reference sound speed sqrt(gamma B / rho0)
+  double dt = 0.0;       // s, time step
+  double nu = 0.0;       // m^2/s, kinematic viscosity mu / rho0
+  double bounce_range = 0.0;  // m, distance from a wall within which bounce-back acts
+};
+
+/// Derives the run parameters. Preconditions (checked by the API layer): positive dimensions,
+/// 0 < fill_height < height, particles_x >= 4, dt > 0, beta > 0.
+SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics);
+
+const char* to_string(KernelType kernel);
+const char* to_string(Integrator integrator);
+
+}  // namespace slosh::core

@@ -1,0 +1,92 @@
+#pragma once
+// The outcome of a run, the same for every model (SPH or linear modal): time series at the
+// output interval, peaks, particle snapshots and diagnostics.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace slosh::core {
+
+/// A point or vector in the tank's plane (m, or m/s for velocities).
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// A free-surface gauge: a vertical line at distance x from the left wall.
+struct Probe {
+  std::string name;
+  double x = 0.0;  // m from the left wall
+};
+
+/// What a run records. Times are in the record's time base (s).
+struct OutputSpec {
+  double interval = 0.01;               // s between samples of the time series
+  std::vector<Probe> probes;            // free-surface gauges
+  std::vector<double> snapshot_times;   // s, particle snapshots (SPH only), ascending
+};
+
+enum class RunStatus { kSucceeded, kDiverged, kCancelled };
+const char* to_string(RunStatus status);
+
+/// The largest and smallest elevation at a probe, with their times.
+struct ProbePeak {
+  double max = 0.0;    // m above the still level
+  double t_max = 0.0;  // s
+  double min = 0.0;    // m (negative: below the still level)
+  double t_min = 0.0;  // s
+};
+
+/// Elevation history at one probe.
+struct ProbeSeries {
+  Probe probe;
+  std::vector<double> elevation;  // m above the still level, one per entry of RunResult::time
+  ProbePeak peak;
+};
+
+/// The state of every particle at one instant, and the free-surface outline (seed eq. 19).
+struct Snapshot {
+  double t = 0.0;                 // s
+  std::vector<Vec2> position;     // m
+  std::vector<Vec2> velocity;     // m/s, relative to the tank
+  std::vector<double> density;    // kg/m^3
+  std::vector<double> pressure;   // Pa, gauge (Tait, seed eq. 13)
+  std::vector<Vec2> surface;      // m, free-surface polyline from the left to the right wall
+};
+
+/// Run-wide figures used to judge a run's quality and cost.
+struct Diagnostics {
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  double max_density_deviation = 0.0;   // max over particles and steps of |rho/rho0 - 1|
+  double max_speed = 0.0;               // m/s, max over particles and output times
+  std::int64_t bounce_events = 0;       // bounce-back reflections (seed eq. 15)
+  std::int64_t bounced_particles = 0;   // distinct particles reflected at least once
+  double mass_initial = 0.0;            // kg per m of breadth
+  double mass_final = 0.0;              // kg per m of breadth
+  std::vector<double> kinetic_energy;   // J per m of breadth, one per entry of RunResult::time
+};
+
+/// Everything a run produced. When status is not kSucceeded the series hold what was computed
+/// up to end_time, and reason says what went wrong and when.
+struct RunResult {
+  std::string model;            // "sph" or "linear"
+  RunStatus status = RunStatus::kSucceeded;
+  std::string reason;           // empty on success
+  double end_time = 0.0;        // s, last simulated time
+  std::vector<double> time;     // s, output times
+  std::vector<ProbeSeries> probes;
+  std::vector<double> force;    // N per m of breadth: horizontal force of the walls on the
+                                // liquid (the base shear), positive toward +x, averaged over
+                                // each output interval
+  double force_max_abs = 0.0;   // N per m
+  double force_t_max = 0.0;     // s
+  std::vector<Snapshot> snapshots;
+  Diagnostics diagnostics;
+};
+
+/// Fills the peak fields of a result from its series (probe max/min, max |force|).
+void compute_peaks(RunResult& result);
+
+}  // namespace slosh::core

@@ -1,0 +1,100 @@
+#pragma once
+// The weakly compressible SPH engine of the seed paper (Guray, Yazici & Aksel 2018), in the
+// tank's frame: continuity (seed eq. 9), momentum with Morris viscosity (eqs. 10, 12), Tait
+// equation of state (eq. 13), mirrored ghost particles (eq. 14), bounce-back (eq. 15), and
+// Adams-Bashforth 4 with Crank-Nicolson positions (eqs. 16-18).
+//
+// The split follows an immutable SimParams and a mutable SimState passed to a free step()
+// function: step() keeps no hidden state, so several runs can proceed side by side.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slosh/core/params.hpp"
+
+namespace slosh::core {
+
+/// Which wall a ghost particle is mirrored across (seed eq. 14); corners are point mirrors.
+enum class GhostKind : std::uint8_t {
+  kLeft, kRight, kBottom, kTop, kLeftBottom, kRightBottom, kLeftTop, kRightTop
+};
+
+/// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
+/// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
+/// never grows afterwards, so the time-step loop does not allocate.
+struct SimState {
+  // fluid particles
+  std::vector<double> x, y;   // m, position
+  std::vector<double> u, v;   // m/s, velocity relative to the tank
+  std::vector<double> rho;    // kg/m^3, density (integrated by continuity, seed eq. 9)
+  std::vector<double> p;      // Pa, pressure from the Tait equation (seed eq. 13)
+
+  // Adams-Bashforth history of the rates, a ring of four slots (seed eqs. 16-17)
+  std::array<std::vector<double>, 4> du, dv;  // m/s^2, acceleration F
+  std::array<std::vector<double>, 4> drho;    // kg/m^3/s, density rate G
+  int history = 0;  // valid slots, 0..4
+  int head = 0;     // slot holding the most recent rates
+
+  // ghost particles (seed eq. 14): mirror images of fluid particles within h of a wall
+  int ghosts = 0;
+  std::vector<int> ghost_source;        // fluid index mirrored
+  std::vector<GhostKind> ghost_kind;
+  std::vector<double> gx, gy, gu, gv;   // m, m/s
+
+  // cell-linked list over fluid and ghosts (cell edge = h), rebuilt every step; the sorted
+  // arrays hold the particles in cell order, fluid first-class and ghosts flagged
+  int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
+  std::vector<int> cell_start;          // ncx*ncy + 1 offsets into the sorted order
+  std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
+  std::vector<int> order;               // sorted position -> particle (fluid index or
+                                        // particles + ghost index)
+  std::vector<double> sx, sy, su, sv, srho, sp_rho2;  // gathered in sorted order
+  std::vector<double> sax, say, sdrho;                // rate accumulators, sorted order
+  std::vector<std::uint8_t> s_fluid;                  // 1 for fluid, 0 for ghost
+
+  // run bookkeeping
+  double time = 0.0;                     // s
+  std::int64_t step = 0;
+  double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
+                                         // last rate evaluation (base shear)
+  double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
+  std::int64_t bounce_events = 0;
+  std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
+};
+
+/// Creates the initial state: particles at the centres of a regular nx x ny lattice filling
+/// the still liquid, at rest, with hydrostatic density from the Tait equation inverted for
+/// p = rho0 g (h_l - y). Allocates every buffer the run needs.
+SimState make_initial_state(const SimParams& params);
+
+/// Outcome of one step: ok, or the reason the state is no longer physical.
+struct StepStatus {
+  bool ok = true;
+  std::string reason;  // what failed and where; empty when ok
+};
+
+/// Advances the state by params.dt under the ground acceleration a_g (m/s^2, the record's value
+/// at state.time). Rates are evaluated at the current state and the AB4 history (lower order
+/// for the first three steps) advances velocity and density, Crank-Nicolson the positions;
+/// bounce-back is applied to the new velocities. Checks for non-finite values, particles outside
+/// the tank and density deviations beyond params.numerics.max_density_deviation.
+StepStatus step(const SimParams& params, SimState& state, double a_g);
+
+/// Rebuilds ghosts and the cell list for the current positions, as needed by the measurement
+/// functions (free_surface.hpp). step() does this itself at its start.
+void refresh_neighbours(const SimParams& params, SimState& state);
+
+/// Evaluates the rates of the current state (accelerations, density rates, wall force) into
+/// the newest history slot without advancing time; exposed for tests of the discretisation.
+/// Precondition: refresh_neighbours() was called for the current positions.
+void compute_rates(const SimParams& params, SimState& state, double a_g);
+
+/// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa.
+double tait_pressure(const SimParams& params, double rho);
+
+/// Total kinetic energy of the fluid, J per metre of breadth.
+double kinetic_energy(const SimParams& params, const SimState& state);
+
+}  // namespace slosh::core

@@ -1,0 +1,1 @@
+# slosh_server: routes, job queue, workers, persistence (the service issue).
