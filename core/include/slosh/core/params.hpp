@@ -43,9 +43,13 @@ struct NumericsSpec {
   double b_coefficient = 200.0;   // B = b_coefficient * rho0 * g * h_l / gamma (seed eq. 13)
   double restitution = 0.5;       // e of the bounce-back (seed eq. 15)
   double bounce_distance = 0.25;  // bounce-back range from a wall, in units of dx
-  bool corner_ghosts = true;      // point-mirrored ghosts in the corners where two walls meet
+  bool corner_ghosts = true;
+  bool hydrostatic_ghosts = false; // ghost pressure corrected by the body force across the wall
+                                   // (the paper copies the inner pressure, eq. 14)      // point-mirrored ghosts in the corners where two walls meet
   double density_diffusion = 0.0; // delta of the delta-SPH density diffusion (Molteni &
                                   // Colagrossi 2009); 0 = off, as in the paper
+  double artificial_viscosity = 0.0; // alpha of Monaghan's (1992) artificial viscosity; 0 = off,
+                                     // as in the paper
   double max_density_deviation = 0.25;  // |rho/rho0 - 1| beyond which a run is diverged
 };
 

@@ -1,0 +1,49 @@
+#include "slosh/core/params.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "slosh/core/accelerogram.hpp"
+
+namespace slosh::core {
+
+SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics) {
+  SimParams p;
+  p.tank = tank;
+  p.fluid = fluid;
+  p.numerics = numerics;
+  // lattice: dx = L / N_x, dy = h_l / N_y (seed section 3.3)
+  p.nx = numerics.particles_x;
+  p.dx = tank.length / p.nx;
+  p.ny = numerics.particles_y > 0
+             ? numerics.particles_y
+             : std::max(1, static_cast<int>(std::lround(tank.fill_height / p.dx)));
+  p.dy = tank.fill_height / p.ny;
+  p.particles = p.nx * p.ny;
+  // h = max(h_x, h_y) with h_x = beta L / N_x, h_y = beta h_l / N_y (seed section 2.1)
+  p.h = numerics.beta * std::max(p.dx, p.dy);
+  p.mass = fluid.density * p.dx * p.dy;
+  // Tait stiffness B = 200 rho0 g h_l / gamma (seed eq. 13); c0^2 = gamma B / rho0
+  p.b_tait = numerics.b_coefficient * fluid.density * kGravity * tank.fill_height / numerics.gamma;
+  p.c0 = std::sqrt(numerics.gamma * p.b_tait / fluid.density);
+  p.dt = numerics.dt;
+  p.nu = fluid.viscosity / fluid.density;
+  p.bounce_range = numerics.bounce_distance * p.dx;
+  return p;
+}
+
+const char* to_string(KernelType kernel) {
+  switch (kernel) {
+    case KernelType::kSpiky: return "spiky";
+  }
+  return "?";
+}
+
+const char* to_string(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kAdamsBashforth4: return "ab4";
+  }
+  return "?";
+}
+
+}  // namespace slosh::core

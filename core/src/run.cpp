@@ -1,0 +1,149 @@
+#include "slosh/core/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "slosh/core/free_surface.hpp"
+#include "slosh/core/sph.hpp"
+
+namespace slosh::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Snapshot take_snapshot(const SimParams& p, const SimState& s) {
+  Snapshot snap;
+  snap.t = s.time;
+  const int n = p.particles;
+  snap.position.resize(n);
+  snap.velocity.resize(n);
+  snap.density.assign(s.rho.begin(), s.rho.end());
+  snap.pressure.assign(s.p.begin(), s.p.end());
+  for (int i = 0; i < n; ++i) {
+    snap.position[i] = {s.x[i], s.y[i]};
+    snap.velocity[i] = {s.u[i], s.v[i]};
+  }
+  snap.surface = surface_outline(p, s);
+  return snap;
+}
+
+}  // namespace
+
+RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSpec& output,
+                  const RunControl& control) {
+  const Clock::time_point start = Clock::now();
+  RunResult result;
+  result.model = "sph";
+  const double t0 = record.start_time(), t1 = record.end_time();
+  const std::int64_t n_steps =
+      std::max<std::int64_t>(0, std::llround(std::ceil((t1 - t0) / p.dt - 1e-9)));
+  const std::int64_t out_every = std::max<std::int64_t>(1, std::llround(output.interval / p.dt));
+  const std::size_t n_out = static_cast<std::size_t>(n_steps / out_every + 1);
+
+  // snapshot steps: the steps nearest the requested times
+  std::vector<std::int64_t> snap_steps;
+  for (double ts : output.snapshot_times)
+    snap_steps.push_back(std::clamp<std::int64_t>(std::llround((ts - t0) / p.dt), 0, n_steps));
+  std::sort(snap_steps.begin(), snap_steps.end());
+  std::size_t next_snap = 0;
+
+  result.time.reserve(n_out);
+  result.force.reserve(n_out);
+  result.diagnostics.kinetic_energy.reserve(n_out);
+  for (const Probe& probe : output.probes) {
+    ProbeSeries series;
+    series.probe = probe;
+    series.elevation.reserve(n_out);
+    result.probes.push_back(std::move(series));
+  }
+
+  SimState s = make_initial_state(p);
+  s.time = t0;
+  Diagnostics& diag = result.diagnostics;
+  diag.mass_initial = p.mass * p.particles;
+
+  auto sample = [&](double force) {
+    refresh_neighbours(p, s);
+    result.time.push_back(s.time);
+    for (ProbeSeries& series : result.probes)
+      series.elevation.push_back(probe_elevation(p, s, series.probe.x));
+    result.force.push_back(force);
+    diag.kinetic_energy.push_back(kinetic_energy(p, s));
+    for (int i = 0; i < p.particles; ++i)
+      diag.max_speed = std::max(diag.max_speed, std::hypot(s.u[i], s.v[i]));
+  };
+  auto snapshots_due = [&](std::int64_t k) {
+    while (next_snap < snap_steps.size() && snap_steps[next_snap] == k) {
+      refresh_neighbours(p, s);
+      result.snapshots.push_back(take_snapshot(p, s));
+      ++next_snap;
+    }
+  };
+
+  // the state at t0, with the wall force of the initial rates
+  refresh_neighbours(p, s);
+  compute_rates(p, s, record.at(s.time));
+  sample(s.wall_force);
+  snapshots_due(0);
+
+  double force_sum = 0.0;
+  std::int64_t force_count = 0;
+  Clock::time_point last_report = start;
+  for (std::int64_t k = 1; k <= n_steps; ++k) {
+    const StepStatus status = step(p, s, record.at(s.time));
+    force_sum += s.wall_force;
+    ++force_count;
+    if (!status.ok) {
+      result.status = RunStatus::kDiverged;
+      result.reason = status.reason;
+      break;
+    }
+    if (k % out_every == 0) {
+      sample(force_sum / double(force_count));
+      force_sum = 0.0;
+      force_count = 0;
+    }
+    snapshots_due(k);
+    if ((k & 255) == 0) {
+      if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+        result.status = RunStatus::kCancelled;
+        result.reason = "cancelled";
+        break;
+      }
+      if (control.on_progress && seconds_since(last_report) >= control.progress_interval) {
+        last_report = Clock::now();
+        const double elapsed = seconds_since(start);
+        Progress progress;
+        progress.steps = k;
+        progress.fraction = double(k) / double(n_steps);
+        progress.sim_time = s.time;
+        progress.steps_per_second = elapsed > 0.0 ? double(k) / elapsed : 0.0;
+        progress.eta_seconds = progress.steps_per_second > 0.0
+                                   ? double(n_steps - k) / progress.steps_per_second
+                                   : 0.0;
+        control.on_progress(progress);
+      }
+    }
+  }
+
+  result.end_time = s.time;
+  diag.steps = s.step;
+  diag.max_density_deviation = s.max_density_deviation;
+  diag.bounce_events = s.bounce_events;
+  diag.bounced_particles = std::count(s.bounced.begin(), s.bounced.end(), std::uint8_t{1});
+  int inside = 0;
+  for (int i = 0; i < p.particles; ++i)
+    inside += (s.x[i] >= 0.0 && s.x[i] <= p.tank.length && s.y[i] >= 0.0 &&
+               s.y[i] <= p.tank.height);
+  diag.mass_final = p.mass * inside;
+  compute_peaks(result);
+  diag.wall_seconds = seconds_since(start);
+  return result;
+}
+
+}  // namespace slosh::core
