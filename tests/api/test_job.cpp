@@ -1,0 +1,1 @@
+// Job document tests: written with the job parser.
