@@ -1,1 +1,207 @@
-int main() { return 0; }
+// slosh: the command-line runner. `slosh run JOB.json` executes one job document end to end.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "slosh/api/default_job.hpp"
+#include "slosh/api/job.hpp"
+#include "slosh/api/runner.hpp"
+#include "slosh/io/record_reader.hpp"
+#include "slosh/io/result_writer.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInvalid = 1;   // invalid job document or record
+constexpr int kExitUsage = 2;     // bad command line
+constexpr int kExitDiverged = 3;  // the run diverged
+constexpr int kExitIo = 4;        // results could not be written
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: slosh run JOB.json|--default [-o RESULT.h5] [--json RESULT.json]\n"
+               "                 [--csv RESULT.csv] [--max-particles N] [--max-duration S]\n"
+               "                 [--max-steps N] [--quiet]\n"
+               "       slosh default-job            print the embedded default job document\n"
+               "       slosh validate JOB.json      check a job document, print its parameters\n"
+               "\n"
+               "Runs a sloshing job document (see README.md, 'The job document'). Progress goes\n"
+               "to stderr. Exit status: 0 succeeded, 1 invalid input, 2 usage, 3 diverged,\n"
+               "4 results could not be written.\n");
+}
+
+struct Options {
+  std::string command, job_path, h5, json, csv;
+  bool use_default = false, quiet = false;
+  slosh::api::Limits limits;
+};
+
+bool parse_number(const char* text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end && *end == '\0' && std::isfinite(out);
+}
+
+bool parse_args(int argc, char** argv, Options& o) {
+  if (argc < 2) return false;
+  o.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "slosh: %s needs a value\n", name);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    double num = 0.0;
+    if (a == "-o" || a == "--h5") {
+      const char* v = value("-o"); if (!v) return false; o.h5 = v;
+    } else if (a == "--json") {
+      const char* v = value("--json"); if (!v) return false; o.json = v;
+    } else if (a == "--csv") {
+      const char* v = value("--csv"); if (!v) return false; o.csv = v;
+    } else if (a == "--max-particles" || a == "--max-duration" || a == "--max-steps") {
+      const char* v = value(a.c_str());
+      if (!v) return false;
+      if (!parse_number(v, num) || num <= 0) {
+        std::fprintf(stderr, "slosh: %s must be a positive number, got '%s'\n", a.c_str(), v);
+        return false;
+      }
+      if (a == "--max-particles") o.limits.max_particles = static_cast<std::int64_t>(num);
+      else if (a == "--max-duration") o.limits.max_duration = num;
+      else o.limits.max_steps = static_cast<std::int64_t>(num);
+    } else if (a == "--default") {
+      o.use_default = true;
+    } else if (a == "--quiet" || a == "-q") {
+      o.quiet = true;
+    } else if (a == "-h" || a == "--help") {
+      usage(stdout);
+      std::exit(kExitOk);
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "slosh: unknown option %s\n", a.c_str());
+      return false;
+    } else if (o.job_path.empty()) {
+      o.job_path = a;
+    } else {
+      std::fprintf(stderr, "slosh: unexpected argument %s\n", a.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string format_seconds(double s) {
+  char buf[32];
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else std::snprintf(buf, sizeof buf, "%.0f min", s / 60.0);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parse_args(argc, argv, o)) {
+    usage(stderr);
+    return kExitUsage;
+  }
+  if (o.command == "default-job") {
+    std::cout << slosh::api::default_job().dump(2) << "\n";
+    return kExitOk;
+  }
+  if (o.command != "run" && o.command != "validate") {
+    std::fprintf(stderr, "slosh: unknown command '%s'\n", o.command.c_str());
+    usage(stderr);
+    return kExitUsage;
+  }
+  if (o.job_path.empty() == !o.use_default) {
+    std::fprintf(stderr, "slosh: give one job document, or --default\n");
+    return kExitUsage;
+  }
+
+  // read and validate the job document
+  nlohmann::json doc;
+  slosh::api::ParseContext ctx;
+  ctx.limits = o.limits;
+  if (o.use_default) {
+    doc = slosh::api::default_job();
+  } else {
+    try {
+      doc = nlohmann::json::parse(slosh::io::read_text_file(o.job_path));
+    } catch (const nlohmann::json::parse_error& e) {
+      std::fprintf(stderr, "slosh: %s is not valid JSON: %s\n", o.job_path.c_str(), e.what());
+      return kExitInvalid;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "slosh: %s\n", e.what());
+      return kExitInvalid;
+    }
+    ctx.base_dir = std::filesystem::path(o.job_path).parent_path().string();
+  }
+  slosh::api::JobSpec job;
+  try {
+    job = slosh::api::parse_job(doc, ctx);
+  } catch (const slosh::api::ValidationError& e) {
+    std::fprintf(stderr, "slosh: invalid job: %s\n", e.what());
+    return kExitInvalid;
+  }
+  const nlohmann::json effective = slosh::api::effective_parameters(job);
+  if (o.command == "validate") {
+    std::cout << effective.dump(2) << "\n";
+    return kExitOk;
+  }
+
+  // run with progress on stderr
+  const bool tty = isatty(STDERR_FILENO);
+  slosh::core::RunControl control;
+  control.progress_interval = tty ? 0.5 : 5.0;
+  if (!o.quiet) {
+    control.on_progress = [tty](const slosh::core::Progress& p) {
+      std::fprintf(stderr, "%s%5.1f%%  t = %7.3f s  %8.0f steps/s  ETA %s%s", tty ? "\r" : "",
+                   100.0 * p.fraction, p.sim_time, p.steps_per_second,
+                   format_seconds(p.eta_seconds).c_str(), tty ? "   " : "\n");
+    };
+    std::fprintf(stderr, "slosh: %s model, %s, %s s to %s s\n",
+                 slosh::api::to_string(job.model), effective.value("particles", 0) > 0
+                     ? (std::to_string(effective["particles"].get<int>()) + " particles").c_str()
+                     : "modal", std::to_string(job.start).c_str(), std::to_string(job.end).c_str());
+  }
+  const slosh::core::RunResult result = slosh::api::run_job(job, control);
+  if (!o.quiet && tty) std::fprintf(stderr, "\n");
+
+  // write what was asked
+  try {
+    if (!o.h5.empty()) slosh::io::write_hdf5(o.h5, result, effective, job.record);
+    if (!o.json.empty())
+      slosh::io::write_file_atomic(o.json, slosh::io::result_to_json(result, effective).dump() + "\n");
+    if (!o.csv.empty()) slosh::io::write_file_atomic(o.csv, slosh::io::result_to_csv(result));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slosh: %s\n", e.what());
+    return kExitIo;
+  }
+
+  const auto& d = result.diagnostics;
+  std::fprintf(stderr, "slosh: %s after %lld steps in %.2f s wall (%.1f us/step), max density deviation %.4f\n",
+               slosh::core::to_string(result.status), static_cast<long long>(d.steps),
+               d.wall_seconds, d.steps ? 1e6 * d.wall_seconds / double(d.steps) : 0.0,
+               d.max_density_deviation);
+  for (const auto& series : result.probes)
+    std::fprintf(stderr, "  probe %-8s x = %.4f m: max %+.4f m at %.3f s, min %+.4f m at %.3f s\n",
+                 series.probe.name.c_str(), series.probe.x, series.peak.max, series.peak.t_max,
+                 series.peak.min, series.peak.t_min);
+  std::fprintf(stderr, "  max |force| %.2f N/m at %.3f s\n", result.force_max_abs, result.force_t_max);
+  if (result.status != slosh::core::RunStatus::kSucceeded) {
+    std::fprintf(stderr, "slosh: %s: %s\n", slosh::core::to_string(result.status), result.reason.c_str());
+    return kExitDiverged;
+  }
+  return kExitOk;
+}

@@ -1,1 +1,504 @@
-// under construction
+#include "slosh/api/job.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "slosh/io/record_reader.hpp"
+
+namespace slosh::api {
+
+using nlohmann::json;
+
+ValidationError::ValidationError(std::string field, const std::string& reason)
+    : std::runtime_error(field + ": " + reason), field_(std::move(field)), reason_(reason) {}
+
+const char* to_string(Model model) {
+  switch (model) {
+    case Model::kSph: return "sph";
+    case Model::kLinear: return "linear";
+  }
+  return "?";
+}
+
+std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
+  if (name == "paper") return core::NumericsSpec{};  // the defaults are the seed paper's
+  return std::nullopt;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string type_name(const json& j) {
+  return j.is_null() ? "null" : std::string(j.type_name());
+}
+
+// A JSON object at a path, read field by field; finish() rejects the keys nobody asked for.
+class Fields {
+ public:
+  Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j.is_object())
+      throw ValidationError(path_.empty() ? "(document)" : path_,
+                            "must be an object, got " + type_name(j));
+  }
+
+  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool has(const std::string& key) {
+    used_.insert(key);
+    return j_.contains(key) && !j_[key].is_null();
+  }
+  const json& raw(const std::string& key) {
+    used_.insert(key);
+    return j_.at(key);
+  }
+
+  double number(const std::string& key) {
+    if (!has(key)) throw ValidationError(at(key), "is required");
+    const json& v = j_[key];
+    if (!v.is_number()) throw ValidationError(at(key), "must be a number, got " + type_name(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw ValidationError(at(key), "must be finite");
+    return d;
+  }
+  double number(const std::string& key, double fallback) {
+    return has(key) ? number(key) : fallback;
+  }
+  // A number with lo < v (or lo <= v when closed) and v <= hi.
+  double bounded(const std::string& key, double fallback, double lo, double hi, bool lo_open) {
+    const double v = number(key, fallback);
+    if ((lo_open ? v <= lo : v < lo) || v > hi)
+      throw ValidationError(at(key), std::string("must be in ") + (lo_open ? "(" : "[") + fmt(lo) +
+                                         ", " + fmt(hi) + "], got " + fmt(v));
+    return v;
+  }
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
+                       std::int64_t hi) {
+    if (!has(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_number_integer() && !(v.is_number_float() && std::floor(v.get<double>()) == v.get<double>()))
+      throw ValidationError(at(key), "must be an integer, got " + v.dump());
+    const double d = v.get<double>();
+    if (d < double(lo) || d > double(hi))
+      throw ValidationError(at(key), "must be in [" + std::to_string(lo) + ", " +
+                                         std::to_string(hi) + "], got " + v.dump());
+    return static_cast<std::int64_t>(d);
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_boolean()) throw ValidationError(at(key), "must be true or false, got " + v.dump());
+    return v.get<bool>();
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    if (!has(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_string()) throw ValidationError(at(key), "must be a string, got " + type_name(v));
+    return v.get<std::string>();
+  }
+  std::string required_string(const std::string& key) {
+    if (!has(key)) throw ValidationError(at(key), "is required");
+    return string(key, "");
+  }
+
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!used_.count(it.key())) throw ValidationError(at(it.key()), "unknown field");
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+double units_factor(Fields& f, const std::string& fallback) {
+  const std::string units = f.string("units", fallback);
+  if (units == "g") return core::kGravity;
+  if (units == "m/s2" || units == "m/s^2") return 1.0;
+  throw ValidationError(f.at("units"), "must be \"g\" or \"m/s2\", got \"" + units + "\"");
+}
+
+std::string basename(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
+core::Accelerogram parse_text_record(const std::string& text, const std::string& format_field,
+                                     const std::optional<io::RecordFormat>& format,
+                                     std::optional<double> dt, double to_mps2,
+                                     const std::string& name, const std::string& where) {
+  const io::RecordFormat fmt_used = format ? *format : io::detect_record_format(text);
+  try {
+    if (fmt_used == io::RecordFormat::kAt2) return io::parse_at2(text, name);
+    return io::parse_csv(text, dt, to_mps2, name);
+  } catch (const io::RecordParseError& e) {
+    (void)format_field;
+    throw ValidationError(where, std::string(io::to_string(fmt_used)) + " record, " + e.what());
+  }
+}
+
+// excitation.record in any of its forms: a path, inline text, an array, or a stored id
+core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::string& name) {
+  Fields f(j, "excitation.record");
+  std::optional<io::RecordFormat> format;
+  if (f.has("format")) {
+    const std::string s = f.string("format", "");
+    format = io::parse_record_format(s);
+    if (!format) throw ValidationError(f.at("format"), "must be \"at2\" or \"csv\", got \"" + s + "\"");
+  }
+  const int forms = int(f.has("path")) + int(f.has("data")) + int(f.has("accel")) +
+                    int(f.has("id")) + int(f.has("synthetic"));
+  if (forms != 1)
+    throw ValidationError("excitation.record", "needs exactly one of \"path\", \"data\", "
+                                               "\"accel\", \"id\" or \"synthetic\"");
+  std::optional<double> dt;
+  if (f.has("dt")) dt = f.bounded("dt", 0.0, 0.0, 10.0, true);
+
+  core::Accelerogram rec;
+  if (f.has("synthetic")) {
+    Fields sf(f.raw("synthetic"), f.at("synthetic"));
+    const double duration = sf.bounded("duration", 20.0, 0.0, ctx.limits.max_duration, true);
+    const double sdt = sf.bounded("dt", 0.01, 0.0, 1.0, true);
+    const double pga_g = sf.bounded("pga_g", 0.2, 0.0, 10.0, true);
+    const auto seed = static_cast<unsigned>(sf.integer("seed", 1, 0, 1000000));
+    sf.finish();
+    if (duration / sdt > double(ctx.limits.max_record_points))
+      throw ValidationError(sf.at("dt"), "gives more samples than the limit max_record_points = " +
+                                             std::to_string(ctx.limits.max_record_points));
+    rec = core::synthetic_accelerogram(duration, sdt, pga_g * core::kGravity, seed);
+    name = "synthetic(seed=" + std::to_string(seed) + ")";
+    rec.set_name(name);
+  } else if (f.has("id")) {
+    const std::string id = f.required_string("id");
+    if (!ctx.resolver) throw ValidationError(f.at("id"), "stored records are not available here");
+    auto found = ctx.resolver(id);
+    if (!found) throw ValidationError(f.at("id"), "no record with id \"" + id + "\"");
+    rec = std::move(*found);
+    name = rec.name().empty() ? id : rec.name();
+  } else if (f.has("path")) {
+    const std::string path = f.required_string("path");
+    if (!ctx.allow_paths)
+      throw ValidationError(f.at("path"), "file paths are not accepted here; upload the record");
+    const std::filesystem::path full =
+        ctx.base_dir.empty() || std::filesystem::path(path).is_absolute()
+            ? std::filesystem::path(path)
+            : std::filesystem::path(ctx.base_dir) / path;
+    std::string text;
+    try {
+      text = io::read_text_file(full.string());
+    } catch (const std::exception& e) {
+      throw ValidationError(f.at("path"), e.what());
+    }
+    name = basename(path);
+    rec = parse_text_record(text, f.at("format"), format, dt, units_factor(f, "g"), name,
+                            f.at("path"));
+  } else if (f.has("data")) {
+    const json& data = f.raw("data");
+    if (!data.is_string()) throw ValidationError(f.at("data"), "must be a string of file text");
+    name = f.string("name", "inline");
+    rec = parse_text_record(data.get<std::string>(), f.at("format"), format, dt,
+                            units_factor(f, "g"), name, f.at("data"));
+  } else {
+    const json& accel = f.raw("accel");
+    if (!accel.is_array()) throw ValidationError(f.at("accel"), "must be an array of numbers");
+    if (!dt) throw ValidationError(f.at("dt"), "is required with \"accel\"");
+    if (accel.size() < 2) throw ValidationError(f.at("accel"), "needs at least 2 samples");
+    if (accel.size() > ctx.limits.max_record_points)
+      throw ValidationError(f.at("accel"), "has " + std::to_string(accel.size()) +
+                                               " samples, more than the limit max_record_points = " +
+                                               std::to_string(ctx.limits.max_record_points));
+    const double factor = units_factor(f, "g");
+    std::vector<double> values;
+    values.reserve(accel.size());
+    for (std::size_t k = 0; k < accel.size(); ++k) {
+      if (!accel[k].is_number() || !std::isfinite(accel[k].get<double>()))
+        throw ValidationError(f.at("accel") + "[" + std::to_string(k) + "]",
+                              "must be a finite number, got " + accel[k].dump());
+      values.push_back(accel[k].get<double>() * factor);
+    }
+    name = f.string("name", "inline");
+    rec = core::Accelerogram::uniform(*dt, std::move(values), 0.0, name);
+  }
+  f.string("name", "");
+  f.finish();
+  if (rec.accel().size() > ctx.limits.max_record_points)
+    throw ValidationError("excitation.record", "has " + std::to_string(rec.accel().size()) +
+                                                   " samples, more than the limit max_record_points = " +
+                                                   std::to_string(ctx.limits.max_record_points));
+  return rec;
+}
+
+core::NumericsSpec parse_numerics(const json* j, std::string& preset) {
+  preset = "paper";
+  if (!j) return core::NumericsSpec{};
+  Fields f(*j, "numerics");
+  preset = f.string("preset", "paper");
+  auto base = preset_numerics(preset);
+  if (!base) throw ValidationError(f.at("preset"), "unknown preset \"" + preset + "\" (known: paper)");
+  core::NumericsSpec n = *base;
+  const std::string kernel = f.string("kernel", core::to_string(n.kernel));
+  if (kernel != "spiky") throw ValidationError(f.at("kernel"), "must be \"spiky\", got \"" + kernel + "\"");
+  const std::string integrator = f.string("integrator", core::to_string(n.integrator));
+  if (integrator != "ab4")
+    throw ValidationError(f.at("integrator"), "must be \"ab4\", got \"" + integrator + "\"");
+  n.particles_x = int(f.integer("particles_x", n.particles_x, 4, 100000));
+  n.particles_y = int(f.integer("particles_y", n.particles_y, 0, 100000));
+  n.beta = f.bounded("beta", n.beta, 1.0, 6.0, false);
+  n.dt = f.bounded("dt", n.dt, 0.0, 0.01, true);
+  n.gamma = f.bounded("gamma", n.gamma, 1.0, 10.0, false);
+  n.b_coefficient = f.bounded("b_coefficient", n.b_coefficient, 0.0, 1e6, true);
+  n.restitution = f.bounded("restitution", n.restitution, 0.0, 1.0, false);
+  n.bounce_distance = f.bounded("bounce_distance", n.bounce_distance, 0.0, 1.0, false);
+  n.corner_ghosts = f.boolean("corner_ghosts", n.corner_ghosts);
+  n.hydrostatic_ghosts = f.boolean("hydrostatic_ghosts", n.hydrostatic_ghosts);
+  n.density_diffusion = f.bounded("density_diffusion", n.density_diffusion, 0.0, 1.0, false);
+  n.artificial_viscosity = f.bounded("artificial_viscosity", n.artificial_viscosity, 0.0, 10.0, false);
+  n.max_density_deviation =
+      f.bounded("max_density_deviation", n.max_density_deviation, 0.0, 10.0, true);
+  f.finish();
+  return n;
+}
+
+std::vector<double> parse_snapshots(const json& j, double start, double end, const Limits& limits) {
+  std::vector<double> times;
+  if (j.is_array()) {
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      const std::string at = "output.snapshots[" + std::to_string(k) + "]";
+      if (!j[k].is_number()) throw ValidationError(at, "must be a time in s");
+      const double t = j[k].get<double>();
+      if (!(t >= start - 1e-9 && t <= end + 1e-9))
+        throw ValidationError(at, "must be within the excitation window [" + fmt(start) + ", " +
+                                      fmt(end) + "] s, got " + fmt(t));
+      times.push_back(t);
+    }
+  } else if (j.is_object()) {
+    Fields f(j, "output.snapshots");
+    const double every = f.bounded("every", 0.0, 0.0, 1e6, true);
+    const double t0 = f.bounded("start", start, start, end, false);
+    const double t1 = f.bounded("end", end, t0, end, false);
+    f.finish();
+    const double count = std::floor((t1 - t0) / every + 1e-9) + 1;
+    if (count > double(limits.max_snapshots))
+      throw ValidationError("output.snapshots.every",
+                            "gives " + fmt(count) + " snapshots, more than the limit max_snapshots = " +
+                                std::to_string(limits.max_snapshots));
+    for (int k = 0; k < int(count); ++k) times.push_back(t0 + k * every);
+  } else {
+    throw ValidationError("output.snapshots", "must be a list of times or {\"every\": s}");
+  }
+  if (times.size() > limits.max_snapshots)
+    throw ValidationError("output.snapshots", std::to_string(times.size()) +
+                                                  " snapshots exceed the limit max_snapshots = " +
+                                                  std::to_string(limits.max_snapshots));
+  std::sort(times.begin(), times.end());
+  return times;
+}
+
+}  // namespace
+
+JobSpec parse_job(const json& doc, const ParseContext& ctx) {
+  Fields top(doc, "");
+  JobSpec job;
+
+  const std::string model = top.string("model", "sph");
+  if (model == "sph") job.model = Model::kSph;
+  else if (model == "linear") job.model = Model::kLinear;
+  else throw ValidationError("model", "must be \"sph\" or \"linear\", got \"" + model + "\"");
+
+  // tank
+  if (!top.has("tank")) throw ValidationError("tank", "is required");
+  {
+    Fields f(top.raw("tank"), "tank");
+    job.tank.length = f.bounded("length", 0.0, 0.0, 1000.0, true);
+    job.tank.height = f.bounded("height", 0.0, 0.0, 1000.0, true);
+    job.tank.breadth = f.bounded("breadth", 1.0, 0.0, 1000.0, true);
+    job.tank.fill_height = f.number("fill_height");
+    if (!(job.tank.fill_height > 0.0))
+      throw ValidationError("tank.fill_height", "must be positive, got " + fmt(job.tank.fill_height));
+    if (!(job.tank.fill_height < job.tank.height))
+      throw ValidationError("tank.fill_height", "must be below tank.height (" +
+                                                    fmt(job.tank.height) + " m), got " +
+                                                    fmt(job.tank.fill_height));
+    f.finish();
+  }
+
+  // fluid
+  if (top.has("fluid")) {
+    Fields f(top.raw("fluid"), "fluid");
+    job.fluid.density = f.bounded("density", job.fluid.density, 0.0, 1e5, true);
+    job.fluid.viscosity = f.bounded("viscosity", job.fluid.viscosity, 0.0, 1e3, false);
+    f.finish();
+  }
+
+  // numerics and the linear model's settings
+  job.numerics = parse_numerics(top.has("numerics") ? &top.raw("numerics") : nullptr, job.preset);
+  if (top.has("linear")) {
+    Fields f(top.raw("linear"), "linear");
+    job.linear.damping_ratio = f.bounded("damping_ratio", job.linear.damping_ratio, 0.0, 0.99, false);
+    job.linear.modes = int(f.integer("modes", job.linear.modes, 1, 10000));
+    f.finish();
+  }
+
+  // excitation: record, scaling, window
+  if (!top.has("excitation")) throw ValidationError("excitation", "is required");
+  {
+    Fields f(top.raw("excitation"), "excitation");
+    if (!f.has("record")) throw ValidationError("excitation.record", "is required");
+    core::Accelerogram rec = parse_record(f.raw("record"), ctx, job.record_name);
+    job.record_source = rec.info();
+    if (f.has("scale_to_pga") && f.has("scale"))
+      throw ValidationError("excitation.scale", "give either scale or scale_to_pga, not both");
+    job.scale = 1.0;
+    if (f.has("scale_to_pga")) {
+      const double pga = f.bounded("scale_to_pga", 0.0, 0.0, 100.0, true);
+      if (!(job.record_source.pga > 0.0))
+        throw ValidationError("excitation.scale_to_pga", "the record's PGA is zero, it cannot be scaled");
+      job.scale = pga * core::kGravity / job.record_source.pga;
+    } else if (f.has("scale")) {
+      job.scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
+    }
+    const double rec_start = rec.start_time(), rec_end = rec.end_time();
+    job.start = f.number("start", rec_start);
+    job.end = f.number("end", rec_end);
+    if (job.start < rec_start - 1e-9 || job.start >= rec_end)
+      throw ValidationError("excitation.start", "must be within the record [" + fmt(rec_start) +
+                                                    ", " + fmt(rec_end) + ") s, got " + fmt(job.start));
+    if (job.end <= job.start)
+      throw ValidationError("excitation.end", "must be after excitation.start (" + fmt(job.start) +
+                                                  " s), got " + fmt(job.end));
+    if (job.end - job.start > ctx.limits.max_duration)
+      throw ValidationError("excitation.end", "a window of " + fmt(job.end - job.start) +
+                                                  " s exceeds the limit max_duration = " +
+                                                  fmt(ctx.limits.max_duration) + " s");
+    f.finish();
+    job.record = rec.scaled(job.scale).window(job.start, job.end);
+  }
+
+  // output
+  const core::SimParams derived = core::derive_params(job.tank, job.fluid, job.numerics);
+  job.output.probes = {{"left", 0.025 * job.tank.length},
+                       {"centre", 0.5 * job.tank.length},
+                       {"right", 0.975 * job.tank.length}};
+  if (top.has("output")) {
+    Fields f(top.raw("output"), "output");
+    job.output.interval = f.bounded("interval", job.output.interval, 0.0, job.end - job.start, true);
+    if (f.has("probes")) {
+      const json& probes = f.raw("probes");
+      if (!probes.is_array()) throw ValidationError("output.probes", "must be a list of {name, x}");
+      if (probes.size() > ctx.limits.max_probes)
+        throw ValidationError("output.probes", "more than the limit max_probes = " +
+                                                   std::to_string(ctx.limits.max_probes));
+      job.output.probes.clear();
+      std::set<std::string> names;
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        Fields pf(probes[k], "output.probes[" + std::to_string(k) + "]");
+        core::Probe probe;
+        probe.name = pf.required_string("name");
+        if (probe.name.empty() || probe.name.size() > 64 ||
+            probe.name.find_first_of("/\\,\"\n\r\t") != std::string::npos)
+          throw ValidationError(pf.at("name"), "must be 1-64 characters without / \\ , \" or control characters");
+        if (!names.insert(probe.name).second)
+          throw ValidationError(pf.at("name"), "duplicate probe name \"" + probe.name + "\"");
+        probe.x = pf.number("x");
+        if (!(probe.x >= 0.0 && probe.x <= job.tank.length))
+          throw ValidationError(pf.at("x"), "must be within the tank [0, " + fmt(job.tank.length) +
+                                                "] m, got " + fmt(probe.x));
+        pf.finish();
+        job.output.probes.push_back(probe);
+      }
+    }
+    if (f.has("snapshots"))
+      job.output.snapshot_times = parse_snapshots(f.raw("snapshots"), job.start, job.end, ctx.limits);
+    f.finish();
+  }
+  if (job.model == Model::kSph && job.output.interval < job.numerics.dt)
+    throw ValidationError("output.interval", "must be at least numerics.dt (" +
+                                                 fmt(job.numerics.dt) + " s), got " +
+                                                 fmt(job.output.interval));
+  top.finish();
+
+  // limits on the cost of an SPH run
+  if (job.model == Model::kSph) {
+    if (derived.particles > ctx.limits.max_particles)
+      throw ValidationError("numerics.particles_x",
+                            std::to_string(derived.nx) + " x " + std::to_string(derived.ny) + " = " +
+                                std::to_string(derived.particles) +
+                                " particles exceed the limit max_particles = " +
+                                std::to_string(ctx.limits.max_particles));
+    if (derived.h * 2.0 > job.tank.length || derived.h * 2.0 > job.tank.height)
+      throw ValidationError("numerics.particles_x", "too few particles: the smoothing length " +
+                                                        fmt(derived.h) + " m exceeds half the tank");
+    const double steps = std::ceil((job.end - job.start) / job.numerics.dt);
+    if (steps > double(ctx.limits.max_steps))
+      throw ValidationError("numerics.dt", fmt(steps) + " time steps exceed the limit max_steps = " +
+                                               std::to_string(ctx.limits.max_steps));
+  }
+  return job;
+}
+
+json effective_parameters(const JobSpec& job) {
+  const core::SimParams p = core::derive_params(job.tank, job.fluid, job.numerics);
+  const core::NumericsSpec& n = job.numerics;
+  json probes = json::array();
+  for (const core::Probe& probe : job.output.probes) probes.push_back({{"name", probe.name}, {"x", probe.x}});
+  const core::RecordInfo scaled = job.record.info();
+  json e = {
+      {"model", to_string(job.model)},
+      {"tank", {{"length", job.tank.length}, {"breadth", job.tank.breadth},
+                {"height", job.tank.height}, {"fill_height", job.tank.fill_height}}},
+      {"fluid", {{"density", job.fluid.density}, {"viscosity", job.fluid.viscosity}}},
+      {"excitation", {{"record", job.record_name},
+                      {"npts", job.record_source.npts},
+                      {"record_dt", job.record_source.dt},
+                      {"record_duration", job.record_source.duration},
+                      {"record_pga_g", job.record_source.pga_g},
+                      {"record_pga_time", job.record_source.pga_time},
+                      {"scale", job.scale},
+                      {"pga_g", scaled.pga_g},
+                      {"pga_time", scaled.pga_time},
+                      {"start", job.start},
+                      {"end", job.end}}},
+      {"output", {{"interval", job.output.interval}, {"probes", probes},
+                  {"snapshots", job.output.snapshot_times}}},
+  };
+  if (job.model == Model::kSph) {
+    e["preset"] = job.preset;
+    e["numerics"] = {{"kernel", core::to_string(n.kernel)},
+                     {"integrator", core::to_string(n.integrator)},
+                     {"particles_x", n.particles_x},
+                     {"particles_y", p.ny},
+                     {"beta", n.beta},
+                     {"dt", n.dt},
+                     {"gamma", n.gamma},
+                     {"b_coefficient", n.b_coefficient},
+                     {"restitution", n.restitution},
+                     {"bounce_distance", n.bounce_distance},
+                     {"corner_ghosts", n.corner_ghosts},
+                     {"hydrostatic_ghosts", n.hydrostatic_ghosts},
+                     {"density_diffusion", n.density_diffusion},
+                     {"artificial_viscosity", n.artificial_viscosity},
+                     {"max_density_deviation", n.max_density_deviation}};
+    e["particles"] = p.particles;
+    e["dx"] = p.dx;
+    e["dy"] = p.dy;
+    e["h"] = p.h;
+    e["mass"] = p.mass;
+    e["c0"] = p.c0;
+    e["B"] = p.b_tait;
+    e["dt"] = p.dt;
+    e["steps"] = static_cast<std::int64_t>(std::ceil((job.end - job.start) / p.dt - 1e-9));
+    e["gravity"] = core::kGravity;
+  } else {
+    e["linear"] = {{"damping_ratio", job.linear.damping_ratio}, {"modes", job.linear.modes}};
+    e["f1"] = core::sloshing_omega(job.tank.length, job.tank.fill_height, 1) / (2.0 * M_PI);
+  }
+  return e;
+}
+
+}  // namespace slosh::api

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 
 namespace slosh::core {
 
@@ -61,8 +63,24 @@ Accelerogram Accelerogram::window(double t_start, double t_end) const {
       a.push_back(accel_[k]);
     }
   }
-  t.push_back(t_end);
-  a.push_back(at(t_end));
+  // past the last sample the ground is at rest: the acceleration returns to zero over one
+  // nominal sample spacing (a record's last sample is the end of its motion, not a step)
+  if (t_end > time_.back() && !time_.empty()) {
+    if (time_.back() > t_start) {
+      t.push_back(time_.back());
+      a.push_back(accel_.back());
+    }
+    const double t_zero = time_.back() + (time_.size() > 1 ? info().dt : 0.0);
+    if (t_zero < t_end && t_zero > t.back()) {
+      t.push_back(t_zero);
+      a.push_back(0.0);
+    }
+    t.push_back(t_end);
+    a.push_back(t_end <= t_zero ? accel_.back() * (t_zero - t_end) / (t_zero - time_.back()) : 0.0);
+  } else {
+    t.push_back(t_end);
+    a.push_back(at(t_end));
+  }
   Accelerogram rec = sampled(std::move(t), std::move(a), name_);
   // Keep the fast uniform lookup when the window falls on the sample grid.
   if (uniform_) {
@@ -90,6 +108,40 @@ RecordInfo Accelerogram::info() const {
   }
   info.pga_g = info.pga / kGravity;
   return info;
+}
+
+Accelerogram synthetic_accelerogram(double duration, double dt, double pga, unsigned seed) {
+  assert(duration > 0.0 && dt > 0.0);
+  const std::size_t n = static_cast<std::size_t>(std::floor(duration / dt + 1e-9)) + 1;
+  constexpr int kWaves = 40;
+  double freq[kWaves], phase[kWaves];
+  std::uint64_t state = 0x9E3779B97F4A7C15ull ^ seed;
+  auto uniform01 = [&state] {  // SplitMix64, fixed across platforms
+    state += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < kWaves; ++k) {
+    freq[k] = 0.5 * std::pow(16.0, (k + uniform01()) / kWaves);  // 0.5 .. 8 Hz, log-spaced
+    phase[k] = 2.0 * std::numbers::pi * uniform01();
+  }
+  const double t1 = 0.2 * duration, t2 = 0.5 * duration;
+  std::vector<double> accel(n);
+  double peak = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = double(i) * dt;
+    const double envelope = t < t1 ? (t / t1) * (t / t1)
+                                   : (t < t2 ? 1.0 : std::exp(-4.0 * (t - t2) / (duration - t2)));
+    double a = 0.0;
+    for (int k = 0; k < kWaves; ++k)
+      a += std::sin(2.0 * std::numbers::pi * freq[k] * t + phase[k]) / std::sqrt(freq[k]);
+    accel[i] = envelope * a;
+    peak = std::max(peak, std::abs(accel[i]));
+  }
+  for (double& a : accel) a *= pga / peak;
+  return Accelerogram::uniform(dt, std::move(accel), 0.0, "synthetic");
 }
 
 }  // namespace slosh::core

@@ -1,0 +1,499 @@
+// The HDF5 result file (HDF5 C API) and its XDMF 3 companion for ParaView.
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "slosh/io/result_writer.hpp"
+
+namespace slosh::io {
+namespace {
+
+using nlohmann::json;
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Hid {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Hid(hid_t id, Closer close) : id_(id), close_(close) {}
+  Hid(Hid&& other) noexcept
+      : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  Hid& operator=(Hid&&) = delete;
+  ~Hid() {
+    if (id_ >= 0) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  // Closes now and reports the result, for the closes whose failure matters (the file).
+  herr_t close() { return id_ >= 0 ? close_(std::exchange(id_, H5I_INVALID_HID)) : 0; }
+
+ private:
+  hid_t id_;
+  Closer close_;
+};
+
+// Turns off HDF5's printing of error stacks for this thread while alive; errors become
+// exceptions instead.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+herr_t keep_innermost(unsigned n, const H5E_error2_t* error, void* out) {
+  if (n == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
+  return 0;
+}
+
+// Creates the objects of one file; every failure throws, naming the file and the object.
+class Writer {
+ public:
+  explicit Writer(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    std::string detail;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &detail);
+    H5Eclear2(H5E_DEFAULT);
+    throw std::runtime_error(path_ + ": HDF5: cannot " + what +
+                             (detail.empty() ? "" : " (" + detail + ")"));
+  }
+  Hid take(hid_t id, Hid::Closer close, const std::string& what) const {
+    if (id < 0) fail(what);
+    return Hid(id, close);
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+
+  Hid group(hid_t loc, const std::string& where, const std::string& name) const {
+    return take(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                "create group " + join(where, name));
+  }
+
+  // A dataset of doubles with the given shape; data holds the product of dims values.
+  Hid dataset(hid_t loc, const std::string& where, const std::string& name, const double* data,
+              const std::vector<hsize_t>& dims) const {
+    return dataset_of(loc, where, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, dims);
+  }
+  Hid dataset(hid_t loc, const std::string& where, const std::string& name,
+              const std::vector<double>& values) const {
+    return dataset(loc, where, name, values.data(), {values.size()});
+  }
+  Hid dataset(hid_t loc, const std::string& where, const std::string& name,
+              const std::vector<std::int64_t>& values) const {
+    return dataset_of(loc, where, name, H5T_STD_I64LE, H5T_NATIVE_INT64, values.data(),
+                      {values.size()});
+  }
+
+  void attribute(hid_t loc, const std::string& where, const std::string& name, double v) const {
+    write_attribute(loc, where, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, scalar_space());
+  }
+  void attribute(hid_t loc, const std::string& where, const std::string& name,
+                 std::int64_t v) const {
+    write_attribute(loc, where, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, scalar_space());
+  }
+  void attribute(hid_t loc, const std::string& where, const std::string& name,
+                 const std::vector<double>& v) const {
+    const hsize_t n = v.size();
+    Hid space = take(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
+    write_attribute(loc, where, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(),
+                    std::move(space));
+  }
+  void attribute_bool(hid_t loc, const std::string& where, const std::string& name, bool v) const {
+    const std::uint8_t b = v ? 1 : 0;
+    write_attribute(loc, where, name, H5T_STD_U8LE, H5T_NATIVE_UINT8, &b, scalar_space());
+  }
+  // A variable-length UTF-8 string attribute.
+  void attribute(hid_t loc, const std::string& where, const std::string& name,
+                 const std::string& v) const {
+    Hid type = take(H5Tcopy(H5T_C_S1), H5Tclose, "create a string type");
+    check(H5Tset_size(type.get(), H5T_VARIABLE), "create a string type");
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "create a string type");
+    const char* text = v.c_str();
+    write_attribute(loc, where, name, type.get(), type.get(), &text, scalar_space());
+  }
+  void attribute(hid_t loc, const std::string& where, const std::string& name,
+                 const char* v) const {
+    attribute(loc, where, name, std::string(v));
+  }
+  // An attribute with an empty (H5S_NULL) dataspace: the HDF5 spelling of JSON null.
+  void attribute_null(hid_t loc, const std::string& where, const std::string& name) const {
+    Hid space = take(H5Screate(H5S_NULL), H5Sclose, "create a dataspace");
+    write_attribute(loc, where, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nullptr, std::move(space));
+  }
+
+  void hard_link(hid_t file, const std::string& target, hid_t loc, const std::string& where,
+                 const std::string& name) const {
+    check(H5Lcreate_hard(file, target.c_str(), loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          "link " + join(where, name) + " to " + target);
+  }
+
+  static std::string join(const std::string& where, const std::string& name) {
+    return where == "/" ? "/" + name : where + "/" + name;
+  }
+
+ private:
+  Hid scalar_space() const { return take(H5Screate(H5S_SCALAR), H5Sclose, "create a dataspace"); }
+
+  Hid dataset_of(hid_t loc, const std::string& where, const std::string& name, hid_t file_type,
+                 hid_t mem_type, const void* data, const std::vector<hsize_t>& dims) const {
+    const std::string object = "create dataset " + join(where, name);
+    Hid space = take(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                     H5Sclose, object);
+    Hid set = take(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                              H5P_DEFAULT),
+                   H5Dclose, object);
+    hsize_t count = 1;
+    for (hsize_t d : dims) count *= d;
+    if (count > 0) {
+      check(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+            "write dataset " + join(where, name));
+    }
+    return set;
+  }
+
+  void write_attribute(hid_t loc, const std::string& where, const std::string& name,
+                       hid_t file_type, hid_t mem_type, const void* data, Hid space) const {
+    const std::string object = "attribute '" + name + "' of " + where;
+    Hid attr = take(H5Acreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                    H5Aclose, "create " + object);
+    if (data != nullptr) check(H5Awrite(attr.get(), mem_type, data), "write " + object);
+  }
+
+  const std::string& path_;
+};
+
+std::vector<double> flatten(const std::vector<core::Vec2>& points) {
+  std::vector<double> out;
+  out.reserve(2 * points.size());
+  for (const core::Vec2& p : points) {
+    out.push_back(p.x);
+    out.push_back(p.y);
+  }
+  return out;
+}
+
+void units(const Writer& w, const Hid& object, const std::string& where, const char* unit) {
+  w.attribute(object.get(), where, "units", unit);
+}
+
+// One effective parameter as attributes of /parameters: nested objects flattened with '.',
+// numbers as double or int64, bools as uint8, strings as strings, arrays of numbers as 1-D
+// doubles, other arrays as their JSON text, null as an empty attribute.
+void write_parameter(const Writer& w, hid_t group, const std::string& name, const json& v) {
+  constexpr const char* kWhere = "/parameters";
+  switch (v.type()) {
+    case json::value_t::object:
+      for (const auto& [key, item] : v.items()) {
+        write_parameter(w, group, name.empty() ? key : name + "." + key, item);
+      }
+      return;
+    case json::value_t::number_float:
+      w.attribute(group, kWhere, name, v.get<double>());
+      return;
+    case json::value_t::number_integer:
+      w.attribute(group, kWhere, name, v.get<std::int64_t>());
+      return;
+    case json::value_t::number_unsigned:
+      if (v.get<std::uint64_t>() <=
+          static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+        w.attribute(group, kWhere, name, v.get<std::int64_t>());
+      } else {
+        w.attribute(group, kWhere, name, v.get<double>());
+      }
+      return;
+    case json::value_t::boolean:
+      w.attribute_bool(group, kWhere, name, v.get<bool>());
+      return;
+    case json::value_t::string:
+      w.attribute(group, kWhere, name, v.get<std::string>());
+      return;
+    case json::value_t::null:
+      w.attribute_null(group, kWhere, name);
+      return;
+    case json::value_t::array: {
+      bool numbers = !v.empty();
+      for (const json& item : v) numbers = numbers && item.is_number();
+      if (numbers) {
+        std::vector<double> values;
+        values.reserve(v.size());
+        for (const json& item : v) values.push_back(item.get<double>());
+        w.attribute(group, kWhere, name, values);
+      } else {
+        w.attribute(group, kWhere, name, v.dump());
+      }
+      return;
+    }
+    default:
+      w.attribute(group, kWhere, name, v.dump());
+      return;
+  }
+}
+
+void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
+                    const json& effective, const core::Accelerogram& record) {
+  // run status and the parameters, also as their JSON text for a lossless copy
+  w.attribute(file, "/", "status", core::to_string(result.status));
+  w.attribute(file, "/", "model", result.model);
+  w.attribute(file, "/", "reason", result.reason);
+  w.attribute(file, "/", "end_time", result.end_time);
+  w.attribute(file, "/", "effective_json", effective.dump());
+  {
+    Hid parameters = w.group(file, "/", "parameters");
+    if (effective.is_object()) {
+      write_parameter(w, parameters.get(), "", effective);
+    } else if (!effective.is_null()) {
+      write_parameter(w, parameters.get(), "value", effective);
+    }
+  }
+
+  // the ground motion that drove the run
+  {
+    Hid group = w.group(file, "/", "record");
+    w.attribute(group.get(), "/record", "name", record.name());
+    units(w, w.dataset(group.get(), "/record", "time", record.time()), "/record/time", "s");
+    units(w, w.dataset(group.get(), "/record", "accel", record.accel()), "/record/accel", "m/s^2");
+  }
+
+  // time series
+  units(w, w.dataset(file, "/", "time", result.time), "/time", "s");
+  units(w, w.dataset(file, "/", "force", result.force), "/force", "N/m");
+  {
+    Hid probes = w.group(file, "/", "probes");
+    for (const core::ProbeSeries& series : result.probes) {
+      const std::string where = "/probes/" + series.probe.name;
+      Hid set = w.dataset(probes.get(), "/probes", series.probe.name, series.elevation);
+      w.attribute(set.get(), where, "x", series.probe.x);
+      units(w, set, where, "m");
+    }
+  }
+
+  // peaks of the whole run
+  {
+    Hid peaks = w.group(file, "/", "peaks");
+    for (const core::ProbeSeries& series : result.probes) {
+      const std::string& name = series.probe.name;
+      w.attribute(peaks.get(), "/peaks", name + ".max", series.peak.max);
+      w.attribute(peaks.get(), "/peaks", name + ".t_max", series.peak.t_max);
+      w.attribute(peaks.get(), "/peaks", name + ".min", series.peak.min);
+      w.attribute(peaks.get(), "/peaks", name + ".t_min", series.peak.t_min);
+    }
+    w.attribute(peaks.get(), "/peaks", "force.max_abs", result.force_max_abs);
+    w.attribute(peaks.get(), "/peaks", "force.t", result.force_t_max);
+  }
+
+  // diagnostics
+  {
+    const core::Diagnostics& d = result.diagnostics;
+    Hid group = w.group(file, "/", "diagnostics");
+    const hid_t g = group.get();
+    w.attribute(g, "/diagnostics", "steps", d.steps);
+    w.attribute(g, "/diagnostics", "wall_seconds", d.wall_seconds);
+    w.attribute(g, "/diagnostics", "max_density_deviation", d.max_density_deviation);
+    w.attribute(g, "/diagnostics", "max_speed", d.max_speed);
+    w.attribute(g, "/diagnostics", "bounce_events", d.bounce_events);
+    w.attribute(g, "/diagnostics", "bounced_particles", d.bounced_particles);
+    w.attribute(g, "/diagnostics", "mass_initial", d.mass_initial);
+    w.attribute(g, "/diagnostics", "mass_final", d.mass_final);
+    units(w, w.dataset(g, "/diagnostics", "kinetic_energy", d.kinetic_energy),
+          "/diagnostics/kinetic_energy", "J/m");
+  }
+
+  // particle snapshots; connectivity (0..N-1) is the XDMF Polyvertex topology, stored once per
+  // particle count and hard-linked into every snapshot of that count
+  Hid snapshots = w.group(file, "/", "snapshots");
+  std::map<std::size_t, std::string> connectivity_of_count;
+  for (std::size_t i = 0; i < result.snapshots.size(); ++i) {
+    const core::Snapshot& s = result.snapshots[i];
+    const std::string name = std::to_string(i);
+    const std::string where = "/snapshots/" + name;
+    Hid group = w.group(snapshots.get(), "/snapshots", name);
+    const hid_t g = group.get();
+    w.attribute(g, where, "t", s.t);
+    const std::vector<double> position = flatten(s.position);
+    const std::vector<double> velocity = flatten(s.velocity);
+    const std::vector<double> surface = flatten(s.surface);
+    units(w, w.dataset(g, where, "position", position.data(), {s.position.size(), 2}),
+          where + "/position", "m");
+    units(w, w.dataset(g, where, "velocity", velocity.data(), {s.velocity.size(), 2}),
+          where + "/velocity", "m/s");
+    units(w, w.dataset(g, where, "density", s.density), where + "/density", "kg/m^3");
+    units(w, w.dataset(g, where, "pressure", s.pressure), where + "/pressure", "Pa");
+    units(w, w.dataset(g, where, "surface", surface.data(), {s.surface.size(), 2}),
+          where + "/surface", "m");
+    const std::size_t n = s.position.size();
+    if (auto it = connectivity_of_count.find(n); it != connectivity_of_count.end()) {
+      w.hard_link(file, it->second, g, where, "connectivity");
+    } else {
+      std::vector<std::int64_t> ids(n);
+      for (std::size_t k = 0; k < n; ++k) ids[k] = static_cast<std::int64_t>(k);
+      w.dataset(g, where, "connectivity", ids);
+      connectivity_of_count.emplace(n, where + "/connectivity");
+    }
+  }
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::string("nan");
+}
+
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::string base_name(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string xdmf_path_for(const std::string& path) {
+  const std::string ext = ".h5";
+  if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0) {
+    return path.substr(0, path.size() - ext.size()) + ".xmf";
+  }
+  return path + ".xmf";
+}
+
+// XDMF 3 temporal collection of the snapshots, one Polyvertex grid each, for ParaView. velocity
+// is a Vector of two components: ParaView 5.11's XDMF 3 readers load it as a 2-component array
+// and its XDMF 2 reader pads it to three. Snapshots without particles are left out.
+std::string xdmf_text(const std::string& h5_path, const core::RunResult& result) {
+  const std::string file = xml_escaped(base_name(h5_path));
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+      "  <Domain>\n"
+      "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  const auto item = [&](const std::string& dims, const char* type, const std::string& object) {
+    return "          <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
+           "\" Precision=\"8\" Format=\"HDF\">" + file + ":" + object + "</DataItem>\n";
+  };
+  for (std::size_t i = 0; i < result.snapshots.size(); ++i) {
+    const core::Snapshot& s = result.snapshots[i];
+    const std::size_t n = s.position.size();
+    if (n == 0) continue;
+    const std::string where = "/snapshots/" + std::to_string(i);
+    const std::string count = std::to_string(n);
+    out += "      <Grid Name=\"snapshot_" + std::to_string(i) + "\" GridType=\"Uniform\">\n";
+    out += "        <Time Value=\"" + shortest(s.t) + "\"/>\n";
+    out += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + count +
+           "\" NodesPerElement=\"1\">\n" + item(count, "Int", where + "/connectivity") +
+           "        </Topology>\n";
+    out += "        <Geometry GeometryType=\"XY\">\n" +
+           item(count + " 2", "Float", where + "/position") + "        </Geometry>\n";
+    if (s.velocity.size() == n) {
+      out += "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" +
+             item(count + " 2", "Float", where + "/velocity") + "        </Attribute>\n";
+    }
+    if (s.density.size() == n) {
+      out += "        <Attribute Name=\"density\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+             item(count, "Float", where + "/density") + "        </Attribute>\n";
+    }
+    if (s.pressure.size() == n) {
+      out += "        <Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+             item(count, "Float", where + "/pressure") + "        </Attribute>\n";
+    }
+    out += "      </Grid>\n";
+  }
+  out +=
+      "    </Grid>\n"
+      "  </Domain>\n"
+      "</Xdmf>\n";
+  return out;
+}
+
+// Writes the whole HDF5 file at tmp and closes it; errors name path, the file users asked for.
+void write_temporary(const std::string& path, const std::string& tmp, const core::RunResult& result,
+                     const json& effective, const core::Accelerogram& record) {
+  const Writer w(path);
+  // the 1.8 file format stores attributes over 64 KiB (long parameter arrays); no file locks
+  // on a name that only this call knows
+  Hid fapl = w.take(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access properties");
+  w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
+          "set the file format version");
+  w.check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "set the file close degree");
+#if H5_VERSION_GE(1, 10, 7)
+  w.check(H5Pset_file_locking(fapl.get(), false, true), "turn off file locking");
+#endif
+  Hid file = w.take(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose,
+                    "create temporary file " + tmp);
+  write_contents(w, file.get(), result, effective, record);
+  w.check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush " + tmp);
+  w.check(file.close(), "close " + tmp);
+}
+
+}  // namespace
+
+void write_hdf5(const std::string& path, const core::RunResult& result, const json& effective,
+                const core::Accelerogram& record) {
+  const QuietHdf5Errors quiet;
+  const std::string tmp = temporary_path_for(path);
+  try {
+    write_temporary(path, tmp, result, effective, record);
+  } catch (...) {
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  commit_temporary(tmp, path);
+
+  // ParaView's XDMF 2 reader crashes on a file without grids, so a run with no particles to
+  // show (the linear model) gets no XDMF file, and a stale one of the same name goes
+  const std::string xdmf_path = xdmf_path_for(path);
+  const bool any_particles =
+      std::any_of(result.snapshots.begin(), result.snapshots.end(),
+                  [](const core::Snapshot& s) { return !s.position.empty(); });
+  if (any_particles) {
+    write_file_atomic(xdmf_path, xdmf_text(path, result));
+  } else if (::unlink(xdmf_path.c_str()) != 0 && errno != ENOENT) {
+    throw std::runtime_error(xdmf_path +
+                             ": cannot remove the stale XDMF file: " + std::strerror(errno));
+  }
+}
+
+}  // namespace slosh::io

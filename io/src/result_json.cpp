@@ -1,0 +1,236 @@
+// The JSON result document, the CSV time series and atomic file replacement.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "slosh/io/result_writer.hpp"
+
+namespace slosh::io {
+namespace {
+
+using nlohmann::json;
+
+// A double as JSON; NaN and inf have no JSON spelling, so they become null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json vec2_array(const std::vector<core::Vec2>& points) {
+  json out = json::array();
+  for (const core::Vec2& p : points) out.push_back(json::array({number(p.x), number(p.y)}));
+  return out;
+}
+
+json number_array(const std::vector<double>& values) {
+  json out = json::array();
+  for (double v : values) out.push_back(number(v));
+  return out;
+}
+
+// Indices of the time samples kept by options: inside [t0, t1], then every N-th of those.
+std::vector<std::size_t> kept_samples(const std::vector<double>& time, const JsonOptions& options) {
+  const std::size_t every = options.every > 1 ? static_cast<std::size_t>(options.every) : 1;
+  std::vector<std::size_t> kept;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (!(time[i] >= options.t0 && time[i] <= options.t1)) continue;
+    if (inside % every == 0) kept.push_back(i);
+    ++inside;
+  }
+  return kept;
+}
+
+// The kept samples of a series that runs parallel to time; a series cut short gives null.
+json thinned(const std::vector<double>& series, const std::vector<std::size_t>& kept) {
+  json out = json::array();
+  for (std::size_t i : kept) out.push_back(i < series.size() ? number(series[i]) : json(nullptr));
+  return out;
+}
+
+std::runtime_error io_error(const std::string& path, const std::string& what, int err) {
+  return std::runtime_error(path + ": " + what + ": " + std::strerror(err));
+}
+
+// Shortest text that reads back to the same double; "nan", "inf", "-inf" otherwise.
+void append_number(std::string& out, double v) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  if (ec == std::errc()) {
+    out.append(buf, end);
+  } else {
+    const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
+    out.append(buf, static_cast<std::size_t>(n > 0 ? n : 0));
+  }
+}
+
+// A CSV field, quoted when RFC 4180 asks for it (comma, quote, CR or LF inside).
+void append_field(std::string& out, std::string_view field) {
+  if (field.find_first_of(",\"\r\n") == std::string_view::npos) {
+    out.append(field);
+    return;
+  }
+  out.push_back('"');
+  for (char c : field) {
+    if (c == '"') out.push_back('"');
+    out.push_back(c);
+  }
+  out.push_back('"');
+}
+
+void append_cell(std::string& out, const std::vector<double>& series, std::size_t i) {
+  out.push_back(',');
+  if (i < series.size()) append_number(out, series[i]);
+}
+
+}  // namespace
+
+json snapshot_to_json(const core::Snapshot& snapshot) {
+  return json{{"t", number(snapshot.t)},
+              {"position", vec2_array(snapshot.position)},
+              {"velocity", vec2_array(snapshot.velocity)},
+              {"density", number_array(snapshot.density)},
+              {"pressure", number_array(snapshot.pressure)},
+              {"surface", vec2_array(snapshot.surface)}};
+}
+
+json result_to_json(const core::RunResult& result, const json& effective,
+                    const JsonOptions& options) {
+  const std::vector<std::size_t> kept = kept_samples(result.time, options);
+
+  // series, thinned alike
+  json probes = json::object();
+  json probe_peaks = json::object();
+  for (const core::ProbeSeries& series : result.probes) {
+    probes[series.probe.name] = {{"x", number(series.probe.x)},
+                                 {"elevation", thinned(series.elevation, kept)}};
+    probe_peaks[series.probe.name] = {{"max", number(series.peak.max)},
+                                      {"t_max", number(series.peak.t_max)},
+                                      {"min", number(series.peak.min)},
+                                      {"t_min", number(series.peak.t_min)}};
+  }
+
+  // snapshots inside the time window
+  json snapshots = json::array();
+  if (options.snapshots) {
+    for (const core::Snapshot& s : result.snapshots) {
+      if (s.t >= options.t0 && s.t <= options.t1) snapshots.push_back(snapshot_to_json(s));
+    }
+  }
+
+  const core::Diagnostics& d = result.diagnostics;
+  return json{
+      {"status", core::to_string(result.status)},
+      {"model", result.model},
+      {"reason", result.reason.empty() ? json(nullptr) : json(result.reason)},
+      {"end_time", number(result.end_time)},
+      {"effective", effective},
+      {"time", thinned(result.time, kept)},
+      {"probes", std::move(probes)},
+      {"force", thinned(result.force, kept)},
+      {"peaks",
+       {{"probes", std::move(probe_peaks)},
+        {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}}}},
+      {"snapshots", std::move(snapshots)},
+      {"diagnostics",
+       {{"steps", d.steps},
+        {"wall_seconds", number(d.wall_seconds)},
+        {"max_density_deviation", number(d.max_density_deviation)},
+        {"max_speed", number(d.max_speed)},
+        {"bounce_events", d.bounce_events},
+        {"bounced_particles", d.bounced_particles},
+        {"mass_initial", number(d.mass_initial)},
+        {"mass_final", number(d.mass_final)},
+        {"kinetic_energy", thinned(d.kinetic_energy, kept)}}}};
+}
+
+std::string result_to_csv(const core::RunResult& result) {
+  std::string out = "t";
+  for (const core::ProbeSeries& series : result.probes) {
+    out.push_back(',');
+    append_field(out, series.probe.name);
+  }
+  out += ",force,kinetic_energy\n";
+  for (std::size_t i = 0; i < result.time.size(); ++i) {
+    append_number(out, result.time[i]);
+    for (const core::ProbeSeries& series : result.probes) append_cell(out, series.elevation, i);
+    append_cell(out, result.force, i);
+    append_cell(out, result.diagnostics.kinetic_energy, i);
+    out.push_back('\n');
+  }
+  return out;
+}
+
+std::string temporary_path_for(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
+         std::to_string(counter.fetch_add(1));
+}
+
+void commit_temporary(const std::string& tmp, const std::string& path) {
+  // the file's data, then its new name, then the directory entry
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw io_error(path, "cannot reopen temporary file " + tmp, err);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw io_error(path, "cannot fsync temporary file " + tmp, err);
+  }
+  ::close(fd);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw io_error(path, "cannot rename " + tmp, err);
+  }
+  // best effort: the file is in place either way, so a failing directory sync is not reported
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = temporary_path_for(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw io_error(path, "cannot create temporary file " + tmp, errno);
+  const auto fail = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return io_error(path, what + " " + tmp, err);
+  };
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw fail("cannot write temporary file");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // commit_temporary syncs the data: fsync acts on the file, whichever descriptor asks
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw io_error(path, "cannot close temporary file " + tmp, err);
+  }
+  commit_temporary(tmp, path);
+}
+
+}  // namespace slosh::io

@@ -67,4 +67,10 @@ class Accelerogram {
   double dt_ = 0.0;            // s, spacing when uniform_
 };
 
+/// A deterministic synthetic ground motion for examples and defaults: a sum of 40 sinusoids
+/// between 0.5 and 8 Hz with phases from a fixed-seed generator, shaped by the Jennings et al.
+/// (1968) envelope (quadratic rise to 0.2 of the duration, plateau to 0.5, exponential decay)
+/// and scaled to the peak pga (m/s^2). Sampled at dt (s) from t = 0 to duration (s).
+Accelerogram synthetic_accelerogram(double duration, double dt, double pga, unsigned seed = 1);
+
 }  // namespace slosh::core

@@ -16,9 +16,9 @@ namespace slosh::io {
 /// window the first and every every-th after it are kept. Snapshots are kept when their time is
 /// inside the window. Peaks are always those of the whole run.
 struct JsonOptions {
-  int every = 1;                 // keep every N-th time sample (values below 1 count as 1)
-  double t0 = -1e300, t1 = 1e300; // keep samples with t0 <= t <= t1 (s)
-  bool snapshots = true;         // include the particle snapshots ("snapshots": [] if false)
+  int every = 1;                   // keep every N-th time sample (values below 1 count as 1)
+  double t0 = -1e300, t1 = 1e300;  // keep samples with t0 <= t <= t1 (s)
+  bool snapshots = true;           // include the particle snapshots ("snapshots": [] if false)
 };
 
 /// The result document: {"status", "model", "reason", "end_time", "effective", "time",

@@ -1,0 +1,86 @@
+#pragma once
+// The job document: one JSON schema for the command line and the HTTP API. parse_job() turns a
+// document into a validated, typed JobSpec once, at the boundary; nothing past it re-validates.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "slosh/core/accelerogram.hpp"
+#include "slosh/core/linear_model.hpp"
+#include "slosh/core/params.hpp"
+#include "slosh/core/result.hpp"
+
+namespace slosh::api {
+
+/// A document that is well-formed JSON but has an invalid or missing value. field is the path
+/// of the offending value ("tank.fill_height", "output.probes[1].x"); what() reads
+/// "<field>: <reason>".
+class ValidationError : public std::runtime_error {
+ public:
+  ValidationError(std::string field, const std::string& reason);
+  const std::string& field() const { return field_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string field_;
+  std::string reason_;
+};
+
+/// Configurable limits, enforced by parse_job() with errors that name the limit.
+struct Limits {
+  std::int64_t max_particles = 200000;      // fluid particles of an SPH run
+  double max_duration = 600.0;              // s of simulated time (record window)
+  std::int64_t max_steps = 50'000'000;      // time steps of an SPH run
+  std::size_t max_record_points = 2'000'000;
+  std::size_t max_snapshots = 2000;
+  std::size_t max_probes = 64;
+};
+
+enum class Model { kSph, kLinear };
+const char* to_string(Model model);
+
+/// A validated job: the engine's specifications, the prepared record (scaled and windowed) and
+/// what to output.
+struct JobSpec {
+  Model model = Model::kSph;
+  std::string preset = "paper";
+  core::TankSpec tank;
+  core::FluidSpec fluid;
+  core::NumericsSpec numerics;
+  core::LinearSpec linear;
+  core::OutputSpec output;
+  core::Accelerogram record;       // m/s^2, scaled and windowed: what the run sees
+  core::RecordInfo record_source;  // the record as given, before scaling and windowing
+  std::string record_name;
+  double scale = 1.0;              // factor applied to the record
+  double start = 0.0, end = 0.0;   // s, the window in the record's time base
+};
+
+/// Looks up a stored record by id (the service's records); nullopt when unknown.
+using RecordResolver = std::function<std::optional<core::Accelerogram>(const std::string& id)>;
+
+/// Where parse_job() may find records referenced by the document.
+struct ParseContext {
+  Limits limits;
+  bool allow_paths = true;        // accept {"path": ...} records (the CLI; not the service)
+  std::string base_dir;           // relative record paths are resolved against it
+  RecordResolver resolver;        // {"id": ...} records; unset = not accepted
+};
+
+/// Validates a job document and prepares its record. Unknown keys are rejected (they are
+/// usually typos). Throws ValidationError naming the field and the reason.
+JobSpec parse_job(const nlohmann::json& document, const ParseContext& context = {});
+
+/// The effective parameters of a job: every input after defaults, and everything derived
+/// (particles, dx, dy, h, mass, c0, B, dt, steps), as echoed in results.
+nlohmann::json effective_parameters(const JobSpec& job);
+
+/// The numerics of a named preset ("paper"), or nullopt for an unknown name.
+std::optional<core::NumericsSpec> preset_numerics(const std::string& name);
+
+}  // namespace slosh::api
