@@ -1,0 +1,590 @@
+// Result writer tests: the JSON document (keys, values, thinning, non-finite numbers), the CSV
+// time series, atomic replacement, and the HDF5 + XDMF pair read back with the HDF5 C API.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "slosh/core/accelerogram.hpp"
+#include "slosh/core/result.hpp"
+#include "slosh/io/result_writer.hpp"
+
+namespace slosh::io {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// 2 probes, 5 output times, 1 snapshot of 3 particles; peaks set by hand so that a thinned
+// document which recomputed them would differ.
+core::RunResult make_result() {
+  core::RunResult r;
+  r.model = "sph";
+  r.status = core::RunStatus::kSucceeded;
+  r.end_time = 0.4;
+  r.time = {0.0, 0.1, 0.2, 0.3, 0.4};
+  core::ProbeSeries left;
+  left.probe = {"left", 0.05};
+  left.elevation = {0.0, 0.01, 0.02, -0.01, 0.005};
+  left.peak = {0.02, 0.2, -0.01, 0.3};
+  core::ProbeSeries right;
+  right.probe = {"right", 0.95};
+  right.elevation = {0.0, -0.01, -0.02, 0.01, -0.005};
+  right.peak = {0.01, 0.3, -0.02, 0.2};
+  r.probes = {left, right};
+  r.force = {0.0, 1.5, -3.0, 2.0, 0.5};
+  r.force_max_abs = 3.0;
+  r.force_t_max = 0.2;
+  core::Snapshot s;
+  s.t = 0.2;
+  s.position = {{0.1, 0.2}, {0.3, 0.4}, {0.5, 0.6}};
+  s.velocity = {{1.0, -1.0}, {2.0, -2.0}, {3.0, -3.0}};
+  s.density = {1000.0, 1001.0, 999.5};
+  s.pressure = {10.0, 20.0, -5.0};
+  s.surface = {{0.0, 0.5}, {1.0, 0.52}};
+  r.snapshots = {s};
+  r.diagnostics.steps = 1234;
+  r.diagnostics.wall_seconds = 0.75;
+  r.diagnostics.max_density_deviation = 0.012;
+  r.diagnostics.max_speed = 4.5;
+  r.diagnostics.bounce_events = 7;
+  r.diagnostics.bounced_particles = 3;
+  r.diagnostics.mass_initial = 500.0;
+  r.diagnostics.mass_final = 499.9;
+  r.diagnostics.kinetic_energy = {0.0, 0.1, 0.4, 0.3, 0.2};
+  return r;
+}
+
+json make_effective() {
+  return json{{"tank", {{"length", 1.0}, {"fill", 0.5}}},
+              {"particles", 1200},
+              {"kernel", "wendland"},
+              {"xsph", true},
+              {"snapshot_times", {0.2, 0.4}},
+              {"probes", json::array({{{"name", "left"}, {"x", 0.05}}})},
+              {"note", nullptr}};
+}
+
+core::Accelerogram make_record() {
+  return core::Accelerogram::uniform(0.01, {0.0, 0.5, -0.5, 0.25}, 0.0, "test record");
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "slosh_result_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// JSON
+
+TEST(ResultJson, HasEveryKeyAndTheValuesRoundTrip) {
+  const core::RunResult r = make_result();
+  const json effective = make_effective();
+  const json doc = json::parse(result_to_json(r, effective).dump());
+
+  for (const char* key : {"status", "model", "reason", "end_time", "effective", "time", "probes",
+                          "force", "peaks", "snapshots", "diagnostics"}) {
+    EXPECT_TRUE(doc.contains(key)) << key;
+  }
+  EXPECT_EQ(doc["status"], "succeeded");
+  EXPECT_EQ(doc["model"], "sph");
+  EXPECT_TRUE(doc["reason"].is_null());
+  EXPECT_DOUBLE_EQ(doc["end_time"].get<double>(), 0.4);
+  EXPECT_EQ(doc["effective"], effective);
+  EXPECT_EQ(doc["time"].get<std::vector<double>>(), r.time);
+  EXPECT_DOUBLE_EQ(doc["probes"]["left"]["x"].get<double>(), 0.05);
+  EXPECT_EQ(doc["probes"]["left"]["elevation"].get<std::vector<double>>(), r.probes[0].elevation);
+  EXPECT_EQ(doc["probes"]["right"]["elevation"].get<std::vector<double>>(), r.probes[1].elevation);
+  EXPECT_EQ(doc["force"].get<std::vector<double>>(), r.force);
+
+  const json& peaks = doc["peaks"];
+  EXPECT_DOUBLE_EQ(peaks["probes"]["left"]["max"].get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(peaks["probes"]["left"]["t_max"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["probes"]["right"]["min"].get<double>(), -0.02);
+  EXPECT_DOUBLE_EQ(peaks["probes"]["right"]["t_min"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["force"]["max_abs"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(peaks["force"]["t"].get<double>(), 0.2);
+
+  ASSERT_EQ(doc["snapshots"].size(), 1u);
+  const json& s = doc["snapshots"][0];
+  EXPECT_DOUBLE_EQ(s["t"].get<double>(), 0.2);
+  EXPECT_EQ(s["position"], json::parse("[[0.1,0.2],[0.3,0.4],[0.5,0.6]]"));
+  EXPECT_EQ(s["velocity"], json::parse("[[1.0,-1.0],[2.0,-2.0],[3.0,-3.0]]"));
+  EXPECT_EQ(s["density"].get<std::vector<double>>(), r.snapshots[0].density);
+  EXPECT_EQ(s["pressure"].get<std::vector<double>>(), r.snapshots[0].pressure);
+  EXPECT_EQ(s["surface"], json::parse("[[0.0,0.5],[1.0,0.52]]"));
+  EXPECT_EQ(snapshot_to_json(r.snapshots[0]), s);
+
+  const json& d = doc["diagnostics"];
+  EXPECT_EQ(d["steps"].get<std::int64_t>(), 1234);
+  EXPECT_DOUBLE_EQ(d["wall_seconds"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(d["max_density_deviation"].get<double>(), 0.012);
+  EXPECT_DOUBLE_EQ(d["max_speed"].get<double>(), 4.5);
+  EXPECT_EQ(d["bounce_events"].get<std::int64_t>(), 7);
+  EXPECT_EQ(d["bounced_particles"].get<std::int64_t>(), 3);
+  EXPECT_DOUBLE_EQ(d["mass_initial"].get<double>(), 500.0);
+  EXPECT_DOUBLE_EQ(d["mass_final"].get<double>(), 499.9);
+  EXPECT_EQ(d["kinetic_energy"].get<std::vector<double>>(), r.diagnostics.kinetic_energy);
+}
+
+TEST(ResultJson, FailedRunCarriesStatusAndReason) {
+  core::RunResult r = make_result();
+  r.status = core::RunStatus::kDiverged;
+  r.reason = "density blow-up at t = 0.3 s";
+  const json doc = result_to_json(r, json::object());
+  EXPECT_EQ(doc["status"], "diverged");
+  EXPECT_EQ(doc["reason"], "density blow-up at t = 0.3 s");
+}
+
+TEST(ResultJson, ThinsEverySeriesAlikeAndKeepsWholeRunPeaks) {
+  const core::RunResult r = make_result();
+  JsonOptions options;
+  options.every = 2;
+  options.t0 = 0.05;
+  options.t1 = 0.4;
+  const json doc = result_to_json(r, json::object(), options);
+
+  // inside the window: samples 1..4; every second of those: 1 and 3
+  EXPECT_EQ(doc["time"].get<std::vector<double>>(), (std::vector<double>{0.1, 0.3}));
+  EXPECT_EQ(doc["probes"]["left"]["elevation"].get<std::vector<double>>(),
+            (std::vector<double>{0.01, -0.01}));
+  EXPECT_EQ(doc["probes"]["right"]["elevation"].get<std::vector<double>>(),
+            (std::vector<double>{-0.01, 0.01}));
+  EXPECT_EQ(doc["force"].get<std::vector<double>>(), (std::vector<double>{1.5, 2.0}));
+  EXPECT_EQ(doc["diagnostics"]["kinetic_energy"].get<std::vector<double>>(),
+            (std::vector<double>{0.1, 0.3}));
+  // the peak at t = 0.2 is not among the kept samples but is still reported
+  EXPECT_DOUBLE_EQ(doc["peaks"]["force"]["max_abs"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(doc["peaks"]["force"]["t"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(doc["peaks"]["probes"]["left"]["max"].get<double>(), 0.02);
+  EXPECT_EQ(doc["snapshots"].size(), 1u);  // t = 0.2 lies in the window
+
+  JsonOptions every_only;
+  every_only.every = 2;
+  EXPECT_EQ(result_to_json(r, json::object(), every_only)["time"].get<std::vector<double>>(),
+            (std::vector<double>{0.0, 0.2, 0.4}));
+
+  JsonOptions late;
+  late.t0 = 0.25;
+  const json late_doc = result_to_json(r, json::object(), late);
+  EXPECT_EQ(late_doc["time"].get<std::vector<double>>(), (std::vector<double>{0.3, 0.4}));
+  EXPECT_TRUE(late_doc["snapshots"].empty());  // t = 0.2 lies before the window
+}
+
+TEST(ResultJson, SnapshotsCanBeLeftOut) {
+  JsonOptions options;
+  options.snapshots = false;
+  const json doc = result_to_json(make_result(), json::object(), options);
+  ASSERT_TRUE(doc["snapshots"].is_array());
+  EXPECT_TRUE(doc["snapshots"].empty());
+}
+
+TEST(ResultJson, NonFiniteNumbersBecomeNull) {
+  core::RunResult r = make_result();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  r.probes[0].elevation[2] = nan;
+  r.force[1] = inf;
+  r.force[3] = -inf;
+  r.snapshots[0].density[1] = nan;
+  r.snapshots[0].position[0].x = inf;
+  r.probes[0].peak.max = nan;
+  r.diagnostics.max_speed = inf;
+  r.diagnostics.kinetic_energy[4] = nan;
+
+  const json built = result_to_json(r, json::object());
+  const std::string text = built.dump();
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  const json doc = json::parse(text);  // throws if the text is not JSON
+  EXPECT_TRUE(doc["probes"]["left"]["elevation"][2].is_null());
+  EXPECT_DOUBLE_EQ(doc["probes"]["left"]["elevation"][1].get<double>(), 0.01);
+  EXPECT_TRUE(doc["force"][1].is_null());
+  EXPECT_TRUE(doc["force"][3].is_null());
+  EXPECT_TRUE(doc["snapshots"][0]["density"][1].is_null());
+  EXPECT_TRUE(doc["snapshots"][0]["position"][0][0].is_null());
+  EXPECT_TRUE(doc["peaks"]["probes"]["left"]["max"].is_null());
+  EXPECT_TRUE(doc["diagnostics"]["max_speed"].is_null());
+  EXPECT_TRUE(doc["diagnostics"]["kinetic_energy"][4].is_null());
+  // null in memory too, not only in the text
+  EXPECT_TRUE(built["force"][1].is_null());
+}
+
+TEST(ResultJson, WriteFileAtomicReplacesTheFileAndLeavesNoTemporary) {
+  const TempDir dir;
+  const fs::path path = dir.path() / "result.json";
+  write_file_atomic(path.string(), "first");
+  write_file_atomic(path.string(), "{\"second\": true}\n");
+  EXPECT_EQ(read_text(path), "{\"second\": true}\n");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"result.json"}));
+}
+
+TEST(ResultJson, WriteFileAtomicNamesThePathOnFailure) {
+  const TempDir dir;
+  const std::string path = (dir.path() / "missing" / "result.json").string();
+  try {
+    write_file_atomic(path, "text");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+TEST(ResultCsv, HeaderAndOneRowPerSample) {
+  const core::RunResult r = make_result();
+  const std::vector<std::string> lines = lines_of(result_to_csv(r));
+  ASSERT_EQ(lines.size(), 1 + r.time.size());
+  EXPECT_EQ(lines[0], "t,left,right,force,kinetic_energy");
+  EXPECT_EQ(lines[2], "0.1,0.01,-0.01,1.5,0.1");
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> fields = fields_of(lines[i]);
+    ASSERT_EQ(fields.size(), 5u) << lines[i];
+    // shortest round-trip formatting: the text reads back to the very same double
+    EXPECT_EQ(std::strtod(fields[0].c_str(), nullptr), r.time[i - 1]);
+    EXPECT_EQ(std::strtod(fields[1].c_str(), nullptr), r.probes[0].elevation[i - 1]);
+    EXPECT_EQ(std::strtod(fields[3].c_str(), nullptr), r.force[i - 1]);
+    EXPECT_EQ(std::strtod(fields[4].c_str(), nullptr), r.diagnostics.kinetic_energy[i - 1]);
+  }
+}
+
+TEST(ResultCsv, FullPrecisionAndMissingValues) {
+  core::RunResult r = make_result();
+  r.time[1] = 0.1 + 0.2;                   // 0.30000000000000004: needs 17 digits
+  r.diagnostics.kinetic_energy.resize(3);  // cut short: the last rows have an empty field
+  const std::vector<std::string> lines = lines_of(result_to_csv(r));
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(std::strtod(fields_of(lines[2])[0].c_str(), nullptr), 0.1 + 0.2);
+  EXPECT_EQ(fields_of(lines[5]).size(), 5u);
+  EXPECT_EQ(fields_of(lines[5])[4], "");
+}
+
+TEST(ResultCsv, QuotesNamesPerRfc4180) {
+  core::RunResult r = make_result();
+  r.probes[0].probe.name = "a,b";
+  r.probes[1].probe.name = "say \"hi\"";
+  EXPECT_EQ(lines_of(result_to_csv(r))[0], "t,\"a,b\",\"say \"\"hi\"\"\",force,kinetic_energy");
+}
+
+TEST(ResultCsv, NoSamplesGivesTheHeaderOnly) {
+  core::RunResult r;
+  EXPECT_EQ(result_to_csv(r), "t,force,kinetic_energy\n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// HDF5 + XDMF, read back with the C API
+
+class H5 {
+ public:
+  H5(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  H5(const H5&) = delete;
+  H5& operator=(const H5&) = delete;
+  ~H5() {
+    if (id_ >= 0) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+struct Array {
+  std::vector<hsize_t> dims;
+  std::vector<double> values;
+};
+
+Array read_dataset(hid_t file, const std::string& name) {
+  Array out;
+  const H5 set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) throw std::runtime_error("no dataset " + name);
+  const H5 space(H5Dget_space(set.get()), H5Sclose);
+  out.dims.resize(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.get())));
+  H5Sget_simple_extent_dims(space.get(), out.dims.data(), nullptr);
+  out.values.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
+  if (!out.values.empty()) {
+    H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data());
+  }
+  return out;
+}
+
+// A numeric attribute as doubles, whatever its stored number type.
+std::vector<double> read_numbers(hid_t object, const std::string& name) {
+  const H5 attr(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) throw std::runtime_error("no attribute " + name);
+  const H5 space(H5Aget_space(attr.get()), H5Sclose);
+  std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
+  if (!values.empty()) H5Aread(attr.get(), H5T_NATIVE_DOUBLE, values.data());
+  return values;
+}
+
+double read_number(hid_t object, const std::string& name) {
+  const std::vector<double> values = read_numbers(object, name);
+  if (values.size() != 1) throw std::runtime_error("not a scalar: " + name);
+  return values[0];
+}
+
+H5T_class_t attribute_class(hid_t object, const std::string& name) {
+  const H5 attr(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  const H5 type(H5Aget_type(attr.get()), H5Tclose);
+  return H5Tget_class(type.get());
+}
+
+std::string read_string(hid_t object, const std::string& name) {
+  const H5 attr(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) throw std::runtime_error("no attribute " + name);
+  const H5 type(H5Aget_type(attr.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0) {
+    throw std::runtime_error("not a variable-length string: " + name);
+  }
+  char* text = nullptr;
+  H5Aread(attr.get(), type.get(), &text);
+  std::string out = text != nullptr ? text : "";
+  H5free_memory(text);
+  return out;
+}
+
+class ResultHdf5 : public ::testing::Test {
+ protected:
+  void SetUp() override { write_hdf5(h5_path(), make_result(), make_effective(), make_record()); }
+  std::string h5_path() const { return (dir_.path() / "run.h5").string(); }
+
+  TempDir dir_;
+};
+
+TEST_F(ResultHdf5, SeriesRoundTrip) {
+  const H5 file(H5Fopen(h5_path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  const core::RunResult r = make_result();
+
+  const Array time = read_dataset(file.get(), "/time");
+  EXPECT_EQ(time.dims, (std::vector<hsize_t>{5}));
+  EXPECT_EQ(time.values, r.time);
+
+  const Array left = read_dataset(file.get(), "/probes/left");
+  EXPECT_EQ(left.values, r.probes[0].elevation);
+  const H5 left_set(H5Dopen2(file.get(), "/probes/left", H5P_DEFAULT), H5Dclose);
+  EXPECT_DOUBLE_EQ(read_number(left_set.get(), "x"), 0.05);
+  EXPECT_EQ(read_string(left_set.get(), "units"), "m");
+  EXPECT_EQ(read_dataset(file.get(), "/probes/right").values, r.probes[1].elevation);
+
+  EXPECT_EQ(read_dataset(file.get(), "/force").values, r.force);
+  EXPECT_EQ(read_dataset(file.get(), "/diagnostics/kinetic_energy").values,
+            r.diagnostics.kinetic_energy);
+
+  EXPECT_EQ(read_dataset(file.get(), "/record/time").values,
+            (std::vector<double>{0.0, 0.01, 0.02, 0.03}));
+  EXPECT_EQ(read_dataset(file.get(), "/record/accel").values,
+            (std::vector<double>{0.0, 0.5, -0.5, 0.25}));
+  const H5 accel(H5Dopen2(file.get(), "/record/accel", H5P_DEFAULT), H5Dclose);
+  EXPECT_EQ(read_string(accel.get(), "units"), "m/s^2");
+}
+
+TEST_F(ResultHdf5, SnapshotShapesAndTime) {
+  const H5 file(H5Fopen(h5_path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  const Array position = read_dataset(file.get(), "/snapshots/0/position");
+  EXPECT_EQ(position.dims, (std::vector<hsize_t>{3, 2}));
+  EXPECT_EQ(position.values, (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6}));
+  const Array velocity = read_dataset(file.get(), "/snapshots/0/velocity");
+  EXPECT_EQ(velocity.dims, (std::vector<hsize_t>{3, 2}));
+  EXPECT_EQ(velocity.values, (std::vector<double>{1.0, -1.0, 2.0, -2.0, 3.0, -3.0}));
+  EXPECT_EQ(read_dataset(file.get(), "/snapshots/0/density").values,
+            (std::vector<double>{1000.0, 1001.0, 999.5}));
+  EXPECT_EQ(read_dataset(file.get(), "/snapshots/0/pressure").dims, (std::vector<hsize_t>{3}));
+  EXPECT_EQ(read_dataset(file.get(), "/snapshots/0/surface").dims, (std::vector<hsize_t>{2, 2}));
+  EXPECT_EQ(read_dataset(file.get(), "/snapshots/0/connectivity").values,
+            (std::vector<double>{0, 1, 2}));
+  const H5 group(H5Gopen2(file.get(), "/snapshots/0", H5P_DEFAULT), H5Gclose);
+  ASSERT_TRUE(group.ok());
+  EXPECT_DOUBLE_EQ(read_number(group.get(), "t"), 0.2);
+}
+
+TEST_F(ResultHdf5, ParametersPeaksDiagnosticsAndStatus) {
+  const H5 file(H5Fopen(h5_path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  EXPECT_EQ(read_string(file.get(), "status"), "succeeded");
+  EXPECT_EQ(read_string(file.get(), "model"), "sph");
+  EXPECT_EQ(read_string(file.get(), "reason"), "");
+  EXPECT_EQ(json::parse(read_string(file.get(), "effective_json")), make_effective());
+
+  const H5 parameters(H5Gopen2(file.get(), "/parameters", H5P_DEFAULT), H5Gclose);
+  ASSERT_TRUE(parameters.ok());
+  const hid_t p = parameters.get();
+  EXPECT_DOUBLE_EQ(read_number(p, "tank.length"), 1.0);
+  EXPECT_EQ(attribute_class(p, "tank.length"), H5T_FLOAT);
+  EXPECT_DOUBLE_EQ(read_number(p, "tank.fill"), 0.5);
+  EXPECT_EQ(read_number(p, "particles"), 1200.0);
+  EXPECT_EQ(attribute_class(p, "particles"), H5T_INTEGER);
+  EXPECT_EQ(read_string(p, "kernel"), "wendland");
+  EXPECT_EQ(read_number(p, "xsph"), 1.0);
+  EXPECT_EQ(read_numbers(p, "snapshot_times"), (std::vector<double>{0.2, 0.4}));
+  EXPECT_EQ(json::parse(read_string(p, "probes")), make_effective()["probes"]);
+  EXPECT_GT(H5Aexists(p, "note"), 0);  // null: an attribute with an empty dataspace
+
+  const H5 peaks(H5Gopen2(file.get(), "/peaks", H5P_DEFAULT), H5Gclose);
+  EXPECT_DOUBLE_EQ(read_number(peaks.get(), "left.max"), 0.02);
+  EXPECT_DOUBLE_EQ(read_number(peaks.get(), "right.t_min"), 0.2);
+  EXPECT_DOUBLE_EQ(read_number(peaks.get(), "force.max_abs"), 3.0);
+  EXPECT_DOUBLE_EQ(read_number(peaks.get(), "force.t"), 0.2);
+
+  const H5 diagnostics(H5Gopen2(file.get(), "/diagnostics", H5P_DEFAULT), H5Gclose);
+  EXPECT_EQ(read_number(diagnostics.get(), "steps"), 1234.0);
+  EXPECT_EQ(attribute_class(diagnostics.get(), "steps"), H5T_INTEGER);
+  EXPECT_DOUBLE_EQ(read_number(diagnostics.get(), "mass_final"), 499.9);
+  EXPECT_EQ(read_number(diagnostics.get(), "bounce_events"), 7.0);
+}
+
+TEST_F(ResultHdf5, LeavesNoTemporaryFiles) {
+  EXPECT_EQ(dir_.entries(), (std::vector<std::string>{"run.h5", "run.xmf"}));
+  // writing again replaces both files
+  write_hdf5(h5_path(), make_result(), make_effective(), make_record());
+  EXPECT_EQ(dir_.entries(), (std::vector<std::string>{"run.h5", "run.xmf"}));
+}
+
+TEST_F(ResultHdf5, XdmfDescribesTheSnapshotsByBaseName) {
+  const fs::path xmf = dir_.path() / "run.xmf";
+  ASSERT_TRUE(fs::exists(xmf));
+  const std::string text = read_text(xmf);
+  EXPECT_NE(text.find("<Xdmf"), std::string::npos);
+  EXPECT_NE(text.find("CollectionType=\"Temporal\""), std::string::npos);
+  EXPECT_NE(text.find("TopologyType=\"Polyvertex\""), std::string::npos);
+  EXPECT_NE(text.find("GeometryType=\"XY\""), std::string::npos);
+  EXPECT_NE(text.find("<Time Value=\"0.2\"/>"), std::string::npos);
+  EXPECT_NE(text.find(">run.h5:/snapshots/0/position<"), std::string::npos);
+  EXPECT_NE(text.find("Name=\"density\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"pressure\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"velocity\""), std::string::npos);
+  EXPECT_EQ(text.find(dir_.path().string()), std::string::npos);  // base name, not the path
+
+  // every opened element is closed, in order
+  std::vector<std::string> open;
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    const std::size_t end = text.find('>', at);
+    ASSERT_NE(end, std::string::npos);
+    const std::string tag = text.substr(at + 1, end - at - 1);
+    if (tag[0] == '?' || tag[0] == '!' || tag.back() == '/') continue;
+    if (tag[0] == '/') {
+      ASSERT_FALSE(open.empty()) << tag;
+      EXPECT_EQ(open.back(), tag.substr(1));
+      open.pop_back();
+    } else {
+      open.push_back(tag.substr(0, tag.find(' ')));
+    }
+  }
+  EXPECT_TRUE(open.empty());
+}
+
+TEST_F(ResultHdf5, XdmfNameWithoutH5Extension) {
+  const TempDir dir;
+  write_hdf5((dir.path() / "run.hdf").string(), make_result(), json::object(), make_record());
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"run.hdf", "run.hdf.xmf"}));
+  EXPECT_NE(read_text(dir.path() / "run.hdf.xmf").find(">run.hdf:/snapshots/0/"),
+            std::string::npos);
+}
+
+TEST_F(ResultHdf5, RunWithoutSnapshotsAndLongParameterArrays) {
+  // a linear-model run: no probes, no snapshots, no samples; and a parameter array over 64 KiB
+  const TempDir dir;
+  core::RunResult r;
+  r.model = "linear";
+  json effective = {{"record", {{"accel", std::vector<double>(20000, 0.125)}}}};
+  const std::string path = (dir.path() / "linear.h5").string();
+  write_hdf5(path, r, effective, core::Accelerogram());
+  const H5 file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  EXPECT_TRUE(read_dataset(file.get(), "/time").values.empty());
+  EXPECT_TRUE(read_dataset(file.get(), "/record/accel").values.empty());
+  const H5 parameters(H5Gopen2(file.get(), "/parameters", H5P_DEFAULT), H5Gclose);
+  EXPECT_EQ(read_numbers(parameters.get(), "record.accel").size(), 20000u);
+  // nothing for ParaView to show: no XDMF file, and a stale one from an earlier run goes
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"linear.h5"}));
+  const std::string again = (dir.path() / "run.h5").string();
+  write_hdf5(again, make_result(), json::object(), make_record());
+  ASSERT_TRUE(fs::exists(dir.path() / "run.xmf"));
+  write_hdf5(again, r, json::object(), core::Accelerogram());
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"linear.h5", "run.h5"}));
+}
+
+TEST_F(ResultHdf5, FailureNamesPathAndObjectAndLeavesNothing) {
+  const TempDir dir;
+  core::RunResult r = make_result();
+  r.probes[1].probe.name = "left";  // a second dataset of the same name cannot be created
+  const std::string path = (dir.path() / "dup.h5").string();
+  try {
+    write_hdf5(path, r, json::object(), make_record());
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("/probes/left"), std::string::npos) << what;
+  }
+  EXPECT_TRUE(dir.entries().empty());
+
+  const std::string missing = (dir.path() / "no" / "such" / "dir.h5").string();
+  try {
+    write_hdf5(missing, make_result(), json::object(), make_record());
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace slosh::io
