@@ -70,9 +70,10 @@ class Fields {
   double number(const std::string& key, double fallback) {
     return has(key) ? number(key) : fallback;
   }
-  // A number with lo < v (or lo <= v when closed) and v <= hi.
-  double bounded(const std::string& key, double fallback, double lo, double hi, bool lo_open) {
-    const double v = number(key, fallback);
+  // A number with lo < v (or lo <= v when closed) and v <= hi; required when fallback is empty.
+  double bounded(const std::string& key, std::optional<double> fallback, double lo, double hi,
+                 bool lo_open) {
+    const double v = fallback ? number(key, *fallback) : number(key);
     if ((lo_open ? v <= lo : v < lo) || v > hi)
       throw ValidationError(at(key), std::string("must be in ") + (lo_open ? "(" : "[") + fmt(lo) +
                                          ", " + fmt(hi) + "], got " + fmt(v));
@@ -158,7 +159,7 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
     throw ValidationError("excitation.record", "needs exactly one of \"path\", \"data\", "
                                                "\"accel\", \"id\" or \"synthetic\"");
   std::optional<double> dt;
-  if (f.has("dt")) dt = f.bounded("dt", 0.0, 0.0, 10.0, true);
+  if (f.has("dt")) dt = f.bounded("dt", std::nullopt, 0.0, 10.0, true);
 
   core::Accelerogram rec;
   if (f.has("synthetic")) {
@@ -279,7 +280,7 @@ std::vector<double> parse_snapshots(const json& j, double start, double end, con
     }
   } else if (j.is_object()) {
     Fields f(j, "output.snapshots");
-    const double every = f.bounded("every", 0.0, 0.0, 1e6, true);
+    const double every = f.bounded("every", std::nullopt, 0.0, 1e6, true);
     const double t0 = f.bounded("start", start, start, end, false);
     const double t1 = f.bounded("end", end, t0, end, false);
     f.finish();
@@ -315,8 +316,8 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   if (!top.has("tank")) throw ValidationError("tank", "is required");
   {
     Fields f(top.raw("tank"), "tank");
-    job.tank.length = f.bounded("length", 0.0, 0.0, 1000.0, true);
-    job.tank.height = f.bounded("height", 0.0, 0.0, 1000.0, true);
+    job.tank.length = f.bounded("length", std::nullopt, 0.0, 1000.0, true);
+    job.tank.height = f.bounded("height", std::nullopt, 0.0, 1000.0, true);
     job.tank.breadth = f.bounded("breadth", 1.0, 0.0, 1000.0, true);
     job.tank.fill_height = f.number("fill_height");
     if (!(job.tank.fill_height > 0.0))
@@ -356,7 +357,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       throw ValidationError("excitation.scale", "give either scale or scale_to_pga, not both");
     job.scale = 1.0;
     if (f.has("scale_to_pga")) {
-      const double pga = f.bounded("scale_to_pga", 0.0, 0.0, 100.0, true);
+      const double pga = f.bounded("scale_to_pga", std::nullopt, 0.0, 100.0, true);
       if (!(job.record_source.pga > 0.0))
         throw ValidationError("excitation.scale_to_pga", "the record's PGA is zero, it cannot be scaled");
       job.scale = pga * core::kGravity / job.record_source.pga;

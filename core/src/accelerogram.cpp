@@ -66,10 +66,6 @@ Accelerogram Accelerogram::window(double t_start, double t_end) const {
   // past the last sample the ground is at rest: the acceleration returns to zero over one
   // nominal sample spacing (a record's last sample is the end of its motion, not a step)
   if (t_end > time_.back() && !time_.empty()) {
-    if (time_.back() > t_start) {
-      t.push_back(time_.back());
-      a.push_back(accel_.back());
-    }
     const double t_zero = time_.back() + (time_.size() > 1 ? info().dt : 0.0);
     if (t_zero < t_end && t_zero > t.back()) {
       t.push_back(t_zero);

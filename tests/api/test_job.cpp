@@ -1,1 +1,209 @@
-// Job document tests: written with the job parser.
+// The job document: defaults, the paper preset, record forms, and errors that name the field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "slosh/api/default_job.hpp"
+#include "slosh/api/job.hpp"
+
+namespace slosh::api {
+namespace {
+
+using nlohmann::json;
+
+json base_job() {
+  return json::parse(R"({
+    "tank": {"length": 0.4, "breadth": 0.3, "height": 0.4, "fill_height": 0.1},
+    "excitation": {"record": {"dt": 0.01, "accel": [0.0, 0.1, -0.2, 0.05, 0.0], "units": "g"}}
+  })");
+}
+
+// Expects parse_job to fail on `field` with a reason containing `words`.
+void expect_error(const json& doc, const std::string& field, const std::string& words,
+                  const ParseContext& ctx = {}) {
+  try {
+    parse_job(doc, ctx);
+    FAIL() << "accepted a document that should fail on " << field;
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(JobDocument, PaperPresetIsThePaper) {
+  const JobSpec job = parse_job(base_job());
+  EXPECT_EQ(job.preset, "paper");
+  EXPECT_EQ(job.numerics.particles_x, 60);
+  EXPECT_EQ(job.numerics.beta, 2.0);
+  EXPECT_EQ(job.numerics.dt, 5e-5);
+  EXPECT_EQ(job.numerics.gamma, 7.0);
+  EXPECT_EQ(job.numerics.restitution, 0.5);
+  EXPECT_EQ(job.numerics.density_diffusion, 0.0);
+  EXPECT_EQ(job.numerics.artificial_viscosity, 0.0);
+  const json e = effective_parameters(job);
+  EXPECT_EQ(e["particles"], 900);  // 60 x 15 (seed section 3.3)
+  EXPECT_NEAR(e["dx"].get<double>(), 0.4 / 60, 1e-15);
+  EXPECT_NEAR(e["h"].get<double>(), 2 * 0.4 / 60, 1e-15);
+  EXPECT_NEAR(e["c0"].get<double>(), std::sqrt(200 * 9.81 * 0.1), 1e-9);  // c0^2 = 200 g h_l
+  EXPECT_NEAR(e["B"].get<double>(), 200 * 1000 * 9.81 * 0.1 / 7, 1e-9);   // seed eq. 13
+  ASSERT_EQ(job.output.probes.size(), 3u);  // default probes: near each wall and the centre
+  EXPECT_EQ(job.output.probes[1].name, "centre");
+  EXPECT_DOUBLE_EQ(job.output.probes[1].x, 0.2);
+}
+
+TEST(JobDocument, OverridesAndUnits) {
+  json doc = base_job();
+  doc["numerics"] = {{"preset", "paper"}, {"particles_x", 120}, {"dt", 2.5e-5}, {"beta", 2.5}};
+  doc["excitation"]["record"]["units"] = "m/s2";
+  doc["excitation"]["scale"] = 2.0;
+  const JobSpec job = parse_job(doc);
+  EXPECT_EQ(job.numerics.particles_x, 120);
+  EXPECT_EQ(job.numerics.dt, 2.5e-5);
+  EXPECT_DOUBLE_EQ(job.record.at(0.02), -0.4);  // m/s2 kept, times the scale
+  EXPECT_EQ(effective_parameters(job)["particles"], 120 * 30);
+}
+
+TEST(JobDocument, ScaleToPgaAndWindow) {
+  json doc = base_job();
+  doc["excitation"]["scale_to_pga"] = 0.1;
+  doc["excitation"]["start"] = 0.01;
+  doc["excitation"]["end"] = 0.035;
+  const JobSpec job = parse_job(doc);
+  EXPECT_NEAR(job.scale, 0.5, 1e-12);  // the record's PGA is 0.2 g
+  EXPECT_DOUBLE_EQ(job.record.start_time(), 0.01);
+  EXPECT_DOUBLE_EQ(job.record.end_time(), 0.035);
+  EXPECT_NEAR(job.record.at(0.02), -0.1 * 9.81, 1e-12);
+  EXPECT_NEAR(job.record_source.pga_g, 0.2, 1e-12);
+}
+
+TEST(JobDocument, WindowPastTheRecordContinuesAtRest) {
+  json doc = base_job();
+  doc["excitation"]["record"]["accel"] = {0.0, 0.1, 0.1};
+  doc["excitation"]["end"] = 1.0;
+  const JobSpec job = parse_job(doc);
+  EXPECT_DOUBLE_EQ(job.record.end_time(), 1.0);
+  EXPECT_NEAR(job.record.at(0.02), 0.1 * 9.81, 1e-12);
+  EXPECT_NEAR(job.record.at(0.025), 0.05 * 9.81, 1e-12);  // ramps to zero over one dt
+  EXPECT_EQ(job.record.at(0.5), 0.0);
+}
+
+TEST(JobDocument, InlineCsvAndAt2) {
+  json doc = base_job();
+  doc["excitation"]["record"] = {{"format", "csv"}, {"data", "t,a\n0,0\n0.01,0.1\n0.02,0\n"}};
+  EXPECT_NEAR(parse_job(doc).record.at(0.01), 0.981, 1e-12);
+  doc["excitation"]["record"] = {{"format", "csv"}, {"data", "0\n0.1\n0\n"}, {"dt", 0.02}};
+  EXPECT_NEAR(parse_job(doc).record.at(0.02), 0.981, 1e-12);
+  doc["excitation"]["record"] = {
+      {"format", "at2"},
+      {"data", "PEER\nrecord\nUNITS OF G\nNPTS=   3, DT=   .0100 SEC,\n 0.0 0.2 0.0\n"}};
+  EXPECT_NEAR(parse_job(doc).record.at(0.01), 0.2 * 9.81, 1e-12);
+}
+
+TEST(JobDocument, ErrorsNameTheField) {
+  json doc = base_job();
+  doc["tank"]["fill_height"] = 0.45;
+  expect_error(doc, "tank.fill_height", "must be below tank.height (0.4 m), got 0.45");
+  doc = base_job();
+  doc["tank"].erase("length");
+  expect_error(doc, "tank.length", "is required");
+  doc = base_job();
+  doc["tank"]["length"] = -1;
+  expect_error(doc, "tank.length", "must be in");
+  doc = base_job();
+  doc["tank"]["height"] = "tall";
+  expect_error(doc, "tank.height", "must be a number");
+  doc = base_job();
+  doc["tank"]["lenght"] = 0.4;
+  expect_error(doc, "tank.lenght", "unknown field");
+  doc = base_job();
+  doc["numerics"] = {{"preset", "fastest"}};
+  expect_error(doc, "numerics.preset", "unknown preset");
+  doc = base_job();
+  doc["numerics"] = {{"particles_x", 2.5}};
+  expect_error(doc, "numerics.particles_x", "must be an integer");
+  doc = base_job();
+  doc["numerics"] = {{"dt", 0}};
+  expect_error(doc, "numerics.dt", "must be in (0");
+  doc = base_job();
+  doc["excitation"]["record"]["accel"][2] = "x";
+  expect_error(doc, "excitation.record.accel[2]", "must be a finite number");
+  doc = base_job();
+  doc["excitation"]["record"].erase("dt");
+  expect_error(doc, "excitation.record.dt", "is required");
+  doc = base_job();
+  doc["excitation"]["record"] = {{"format", "csv"}, {"data", "0,0\n0.01,0.1\n0.005,0\n"}};
+  expect_error(doc, "excitation.record.data", "line 3");
+  doc = base_job();
+  doc["excitation"]["start"] = 0.5;
+  expect_error(doc, "excitation.start", "must be within the record");
+  doc = base_job();
+  doc["excitation"]["scale"] = 1;
+  doc["excitation"]["scale_to_pga"] = 1;
+  expect_error(doc, "excitation.scale", "not both");
+  doc = base_job();
+  doc["output"] = {{"probes", {{{"name", "a"}, {"x", 0.5}}}}};
+  expect_error(doc, "output.probes[0].x", "must be within the tank");
+  doc = base_job();
+  doc["output"] = {{"probes", {{{"name", "a"}, {"x", 0.1}}, {{"name", "a"}, {"x", 0.2}}}}};
+  expect_error(doc, "output.probes[1].name", "duplicate");
+  doc = base_job();
+  doc["output"] = {{"snapshots", {0.02, 7.0}}};
+  expect_error(doc, "output.snapshots[1]", "must be within the excitation window");
+  doc = base_job();
+  doc["model"] = "cfd";
+  expect_error(doc, "model", "must be");
+  expect_error(json::array(), "(document)", "must be an object");
+}
+
+TEST(JobDocument, LimitsAreEnforcedAndNamed) {
+  ParseContext ctx;
+  ctx.limits.max_particles = 1000;
+  json doc = base_job();
+  doc["numerics"] = {{"particles_x", 120}};
+  expect_error(doc, "numerics.particles_x", "max_particles = 1000", ctx);
+  ctx.limits = Limits{};
+  ctx.limits.max_duration = 0.02;
+  expect_error(base_job(), "excitation.end", "max_duration", ctx);
+  ctx.limits = Limits{};
+  ctx.limits.max_steps = 100;
+  expect_error(base_job(), "numerics.dt", "max_steps = 100", ctx);
+}
+
+TEST(JobDocument, PathsOnlyWhereAllowed) {
+  const auto dir = std::filesystem::temp_directory_path() / "slosh_test_job_paths";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "rec.csv") << "0,0\n0.01,0.1\n0.02,0\n";
+  json doc = base_job();
+  doc["excitation"]["record"] = {{"format", "csv"}, {"path", "rec.csv"}};
+  ParseContext ctx;
+  ctx.base_dir = dir.string();
+  EXPECT_EQ(parse_job(doc, ctx).record_name, "rec.csv");
+  ctx.allow_paths = false;
+  expect_error(doc, "excitation.record.path", "not accepted", ctx);
+  ctx.allow_paths = true;
+  doc["excitation"]["record"]["path"] = "missing.csv";
+  expect_error(doc, "excitation.record.path", "cannot read", ctx);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(JobDocument, DefaultJobIsValidAndSynthetic) {
+  const JobSpec job = parse_job(default_job());
+  EXPECT_NEAR(job.record.info().pga_g, 0.2457, 1e-9);
+  EXPECT_DOUBLE_EQ(job.end, 10.0);
+  EXPECT_EQ(job.output.snapshot_times.size(), 3u);
+  // deterministic: the same document gives the same record
+  EXPECT_EQ(parse_job(default_job()).record.accel(), job.record.accel());
+}
+
+TEST(JobDocument, SnapshotInterval) {
+  json doc = base_job();
+  doc["output"] = {{"snapshots", {{"every", 0.01}}}};
+  const JobSpec job = parse_job(doc);
+  ASSERT_EQ(job.output.snapshot_times.size(), 5u);
+  EXPECT_NEAR(job.output.snapshot_times.back(), 0.04, 1e-12);
+}
+
+}  // namespace
+}  // namespace slosh::api
