@@ -15,8 +15,9 @@ template <class Weight>
 double kernel_sum(const SimParams& p, const SimState& s, double x, double y, Weight weight) {
   const WendlandC2Kernel kernel(p.h);
   const double h2 = p.h * p.h;
-  const int cx = static_cast<int>(std::floor((x + p.h) / p.h));
-  const int cy = static_cast<int>(std::floor((y + p.h) / p.h));
+  // cells are at least h wide, so the 3 x 3 block around (x, y) holds the whole support
+  const int cx = static_cast<int>(std::floor((x + s.cell_size) / s.cell_size));
+  const int cy = static_cast<int>(std::floor((y + s.cell_size) / s.cell_size));
   double sum = 0.0;
   for (int j = std::max(cy - 1, 0); j <= std::min(cy + 1, s.ncy - 1); ++j) {
     for (int i = std::max(cx - 1, 0); i <= std::min(cx + 1, s.ncx - 1); ++i) {

@@ -11,79 +11,152 @@
 namespace slosh::core {
 namespace {
 
+// Verlet skin as a fraction of h: 0.1 h keeps the list 21% larger than the interaction area and
+// lets a particle move 0.05 h between rebuilds.
+constexpr double kSkinFraction = 0.1;
+
 // Largest number of ghosts one fluid particle can have: two walls and their corner when the tank
-// is at least 2h long and 2h high, otherwise all four walls and four corners.
-int ghost_capacity(const SimParams& p) {
-  const bool roomy = p.tank.length >= 2.0 * p.h && p.tank.height >= 2.0 * p.h;
+// is at least 2(h + skin) long and high, otherwise all four walls and four corners.
+int ghost_capacity(const SimParams& p, double band) {
+  const bool roomy = p.tank.length >= 2.0 * band && p.tank.height >= 2.0 * band;
   return (roomy ? 3 : 8) * p.particles;
 }
 
-void add_ghost(SimState& s, int source, GhostKind kind, double x, double y, double u, double v) {
-  const int g = s.ghosts++;
-  assert(g < static_cast<int>(s.gx.size()));
-  s.ghost_source[g] = source;
-  s.ghost_kind[g] = kind;
-  s.gx[g] = x;
-  s.gy[g] = y;
-  s.gu[g] = u;
-  s.gv[g] = v;
-}
-
-// Mirrored ghosts within h of each wall (seed eq. 14): same density and pressure, normal velocity
-// reversed, tangential velocity kept (free slip). Corner ghosts are point mirrors with both
-// components reversed, so that a particle in a corner sees a full kernel support.
-void build_ghosts(const SimParams& p, SimState& s) {
-  const double L = p.tank.length, H = p.tank.height, h = p.h;
+// Mirrored ghosts of the particles within `band` (h plus the skin) of each wall (seed eq. 14):
+// same density and pressure, normal velocity reversed, tangential velocity kept (free slip).
+// Corner ghosts are point mirrors with both components reversed, so that a particle in a corner
+// sees a full kernel support.
+void build_ghosts(const SimParams& p, SimState& s, double band) {
+  const double L = p.tank.length, H = p.tank.height;
   const bool corners = p.numerics.corner_ghosts;
   s.ghosts = 0;
+  auto add = [&s](int source, GhostKind kind, double sx, double ox, double sy, double oy) {
+    const int g = s.ghosts++;
+    assert(g < static_cast<int>(s.ghost_source.size()));
+    s.ghost_source[g] = source;
+    s.ghost_kind[g] = kind;
+    s.ghost_sign_x[g] = sx;
+    s.ghost_offset_x[g] = ox;
+    s.ghost_sign_y[g] = sy;
+    s.ghost_offset_y[g] = oy;
+  };
   for (int i = 0; i < p.particles; ++i) {
-    const double x = s.x[i], y = s.y[i], u = s.u[i], v = s.v[i];
-    const bool left = x < h, right = x > L - h, bottom = y < h, top = y > H - h;
-    if (left) add_ghost(s, i, GhostKind::kLeft, -x, y, -u, v);
-    if (right) add_ghost(s, i, GhostKind::kRight, 2.0 * L - x, y, -u, v);
-    if (bottom) add_ghost(s, i, GhostKind::kBottom, x, -y, u, -v);
-    if (top) add_ghost(s, i, GhostKind::kTop, x, 2.0 * H - y, u, -v);
+    const double x = s.x[i], y = s.y[i];
+    const bool left = x < band, right = x > L - band, bottom = y < band, top = y > H - band;
+    if (left) add(i, GhostKind::kLeft, -1.0, 0.0, 1.0, 0.0);
+    if (right) add(i, GhostKind::kRight, -1.0, 2.0 * L, 1.0, 0.0);
+    if (bottom) add(i, GhostKind::kBottom, 1.0, 0.0, -1.0, 0.0);
+    if (top) add(i, GhostKind::kTop, 1.0, 0.0, -1.0, 2.0 * H);
     if (!corners) continue;
-    if (left && bottom) add_ghost(s, i, GhostKind::kLeftBottom, -x, -y, -u, -v);
-    if (right && bottom) add_ghost(s, i, GhostKind::kRightBottom, 2.0 * L - x, -y, -u, -v);
-    if (left && top) add_ghost(s, i, GhostKind::kLeftTop, -x, 2.0 * H - y, -u, -v);
-    if (right && top) add_ghost(s, i, GhostKind::kRightTop, 2.0 * L - x, 2.0 * H - y, -u, -v);
+    if (left && bottom) add(i, GhostKind::kLeftBottom, -1.0, 0.0, -1.0, 0.0);
+    if (right && bottom) add(i, GhostKind::kRightBottom, -1.0, 2.0 * L, -1.0, 0.0);
+    if (left && top) add(i, GhostKind::kLeftTop, -1.0, 0.0, -1.0, 2.0 * H);
+    if (right && top) add(i, GhostKind::kRightTop, -1.0, 2.0 * L, -1.0, 2.0 * H);
   }
 }
 
-inline int cell_index(double inv_h, double h, int ncx, int ncy, double x, double y) {
-  const int cx = std::clamp(static_cast<int>((x + h) * inv_h), 0, ncx - 1);
-  const int cy = std::clamp(static_cast<int>((y + h) * inv_h), 0, ncy - 1);
-  return cy * ncx + cx;
+// Copies positions, velocities and densities of fluid and ghosts into cell order.
+void gather(const SimParams& p, SimState& s) {
+  const int n = p.particles, total = n + s.ghosts;
+  for (int a = 0; a < total; ++a) {
+    const int k = s.order[a];
+    if (k < n) {
+      s.sx[a] = s.x[k];
+      s.sy[a] = s.y[k];
+      s.su[a] = s.u[k];
+      s.sv[a] = s.v[k];
+      s.srho[a] = s.rho[k];
+    } else {
+      const int g = k - n, src = s.ghost_source[g];
+      const double mx = s.ghost_sign_x[g], my = s.ghost_sign_y[g];
+      s.sx[a] = s.ghost_offset_x[g] + mx * s.x[src];
+      s.sy[a] = s.ghost_offset_y[g] + my * s.y[src];
+      s.su[a] = mx * s.u[src];
+      s.sv[a] = my * s.v[src];
+      s.srho[a] = s.rho[src];
+    }
+  }
 }
 
-// Cell-linked list by counting sort, then a gather of every field the pair loop reads into cell
-// order, so that the loop walks contiguous memory.
-void build_cells(const SimParams& p, SimState& s) {
+// Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather into cell order, and
+// the half neighbour list of pairs closer than h + skin with at least one fluid particle.
+void rebuild(const SimParams& p, SimState& s) {
+  const double reach = p.h + s.skin;
+  build_ghosts(p, s, reach);
   const int n = p.particles, total = n + s.ghosts, cells = s.ncx * s.ncy;
-  const double inv_h = 1.0 / p.h;
+  const double inv = 1.0 / s.cell_size;
+  auto cell_index = [&](double x, double y) {
+    const int cx = std::clamp(static_cast<int>((x + s.cell_size) * inv), 0, s.ncx - 1);
+    const int cy = std::clamp(static_cast<int>((y + s.cell_size) * inv), 0, s.ncy - 1);
+    return cy * s.ncx + cx;
+  };
   std::fill(s.cell_start.begin(), s.cell_start.end(), 0);
   for (int k = 0; k < total; ++k) {
-    const int c = k < n ? cell_index(inv_h, p.h, s.ncx, s.ncy, s.x[k], s.y[k])
-                        : cell_index(inv_h, p.h, s.ncx, s.ncy, s.gx[k - n], s.gy[k - n]);
+    double x, y;
+    if (k < n) {
+      x = s.x[k];
+      y = s.y[k];
+    } else {
+      const int g = k - n, src = s.ghost_source[g];
+      x = s.ghost_offset_x[g] + s.ghost_sign_x[g] * s.x[src];
+      y = s.ghost_offset_y[g] + s.ghost_sign_y[g] * s.y[src];
+    }
+    const int c = cell_index(x, y);
     s.cell_of[k] = c;
     ++s.cell_start[c + 1];
   }
   for (int c = 0; c < cells; ++c) s.cell_start[c + 1] += s.cell_start[c];
-  // cell_start[c] is used as a fill cursor, then restored by one shift
+  // cell_start[c] serves as a fill cursor, then is restored by one shift
   for (int k = 0; k < total; ++k) s.order[s.cell_start[s.cell_of[k]]++] = k;
   for (int c = cells; c > 0; --c) s.cell_start[c] = s.cell_start[c - 1];
   s.cell_start[0] = 0;
-  for (int a = 0; a < total; ++a) {
-    const int k = s.order[a];
-    const int src = k < n ? k : s.ghost_source[k - n];
-    s.sx[a] = k < n ? s.x[k] : s.gx[k - n];
-    s.sy[a] = k < n ? s.y[k] : s.gy[k - n];
-    s.su[a] = k < n ? s.u[k] : s.gu[k - n];
-    s.sv[a] = k < n ? s.v[k] : s.gv[k - n];
-    s.srho[a] = s.rho[src];
-    s.s_fluid[a] = k < n ? 1 : 0;
+  for (int a = 0; a < total; ++a) s.s_fluid[a] = s.order[a] < n ? 1 : 0;
+  gather(p, s);
+
+  // half list: the rest of a's cell, then east, north-west, north, north-east
+  const double reach2 = reach * reach;
+  const int* cs = s.cell_start.data();
+  int count = 0;
+  for (int cy = 0; cy < s.ncy; ++cy) {
+    for (int cx = 0; cx < s.ncx; ++cx) {
+      const int c = cy * s.ncx + cx;
+      int lo[5], hi[5], ranges = 0;
+      auto add_cell = [&](int cell) {
+        lo[ranges] = cs[cell];
+        hi[ranges] = cs[cell + 1];
+        ranges += lo[ranges] < hi[ranges];
+      };
+      if (cx + 1 < s.ncx) add_cell(c + 1);
+      if (cy + 1 < s.ncy) {
+        if (cx > 0) add_cell(c + s.ncx - 1);
+        add_cell(c + s.ncx);
+        if (cx + 1 < s.ncx) add_cell(c + s.ncx + 1);
+      }
+      for (int a = cs[c]; a < cs[c + 1]; ++a) {
+        s.neighbour_start[a] = count;
+        lo[ranges] = a + 1;
+        hi[ranges] = cs[c + 1];
+        for (int r = 0; r <= ranges; ++r) {
+          for (int b = lo[r]; b < hi[r]; ++b) {
+            if (!(s.s_fluid[a] | s.s_fluid[b])) continue;
+            const double rx = s.sx[a] - s.sx[b], ry = s.sy[a] - s.sy[b];
+            if (rx * rx + ry * ry >= reach2) continue;
+            // the list outgrows its reserve only under extreme clustering; it then doubles
+            if (count == static_cast<int>(s.neighbours.size())) s.neighbours.resize(2 * count + 64);
+            s.neighbours[count++] = b;
+          }
+        }
+      }
+    }
   }
+  s.neighbour_start[total] = count;
+  for (int i = 0; i < n; ++i) {
+    s.x_build[i] = s.x[i];
+    s.y_build[i] = s.y[i];
+  }
+  s.max_displacement2 = 0.0;
+  s.rebuild_needed = false;
+  ++s.rebuilds;
 }
 
 // p / rho^2 in sorted order. Ghosts take the pressure of their source (seed eq. 14) or, with
@@ -102,15 +175,16 @@ void gather_pressure(const SimParams& p, SimState& s, double a_g) {
     const int g = k - n, src = s.ghost_source[g];
     double pg = s.p[src];
     if (hydrostatic)
-      pg += s.rho[src] * (-a_g * (s.gx[g] - s.x[src]) - kGravity * (s.gy[g] - s.y[src]));
+      pg += s.rho[src] * (-a_g * (s.sx[a] - s.x[src]) - kGravity * (s.sy[a] - s.y[src]));
     s.sp_rho2[a] = pg / (s.rho[src] * s.rho[src]);
   }
 }
 
 // The pair interaction of seed eqs. 9, 10 and 12 (spiky kernel, eq. 4), with the optional
 // delta-SPH density diffusion of Molteni & Colagrossi (2009) and Monaghan's (1992) artificial
-// viscosity. Each pair is visited once and its contributions are added antisymmetrically, so
-// momentum is conserved to round-off. Returns the x-force of the ghosts on the fluid (N/m).
+// viscosity, over the neighbour list. Each pair is visited once and its contributions are added
+// antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the ghosts
+// on the fluid (N per m of breadth).
 template <bool kDiffusion, bool kArtificial>
 double pair_loop(const SimParams& p, SimState& s) {
   const double h = p.h, h2 = h * h, eta2 = 0.01 * h2;
@@ -126,85 +200,63 @@ double pair_loop(const SimParams& p, SimState& s) {
   const double* __restrict srho = s.srho.data();
   const double* __restrict sp = s.sp_rho2.data();
   const std::uint8_t* __restrict fluid = s.s_fluid.data();
+  const int* __restrict start = s.neighbour_start.data();
+  const int* __restrict nb = s.neighbours.data();
   double* __restrict ax = s.sax.data();
   double* __restrict ay = s.say.data();
   double* __restrict ar = s.sdrho.data();
-  const int* cs = s.cell_start.data();
-  const int ncx = s.ncx, ncy = s.ncy;
+  const int total = p.particles + s.ghosts;
   double wall_force = 0.0;
 
-  for (int cy = 0; cy < ncy; ++cy) {
-    for (int cx = 0; cx < ncx; ++cx) {
-      const int c = cy * ncx + cx;
-      const int a0 = cs[c], a1 = cs[c + 1];
-      if (a0 == a1) continue;
-      // half stencil: the rest of this cell, then east, north-west, north, north-east
-      int lo[5], hi[5], count = 0;
-      auto add_cell = [&](int cell) {
-        lo[count] = cs[cell];
-        hi[count] = cs[cell + 1];
-        count += lo[count] < hi[count];
-      };
-      if (cx + 1 < ncx) add_cell(c + 1);
-      if (cy + 1 < ncy) {
-        if (cx > 0) add_cell(c + ncx - 1);
-        add_cell(c + ncx);
-        if (cx + 1 < ncx) add_cell(c + ncx + 1);
+  for (int a = 0; a < total; ++a) {
+    const int k0 = start[a], k1 = start[a + 1];
+    if (k0 == k1) continue;
+    const double xa = sx[a], ya = sy[a], ua = su[a], va = sv[a];
+    const double rho_a = srho[a], pa = sp[a];
+    const bool fa = fluid[a];
+    double acc_x = 0.0, acc_y = 0.0, acc_r = 0.0, wall = 0.0;
+    for (int k = k0; k < k1; ++k) {
+      const int b = nb[k];
+      const double rx = xa - sx[b], ry = ya - sy[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= h2 || r2 < 1e-24 * h2) continue;
+      const double r = std::sqrt(r2);
+      const double q = h - r;
+      const double fac = -three_alpha * q * q / r;  // (dW/dr) / r
+      const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
+      const double du = ua - su[b], dv = va - sv[b];
+      const double rho_b = srho[b];
+      // continuity, seed eq. 9
+      const double dr = mass * (du * gx + dv * gy);
+      double dra = dr, drb = dr;
+      if constexpr (kDiffusion) {
+        const double d = diffusion * (rho_b - rho_a) * (-fac * r2) / (r2 + eta2);
+        dra += d / rho_b;
+        drb -= d / rho_a;
       }
-      for (int a = a0; a < a1; ++a) {
-        const double xa = sx[a], ya = sy[a], ua = su[a], va = sv[a];
-        const double rho_a = srho[a], pa = sp[a];
-        const bool fa = fluid[a];
-        double acc_x = 0.0, acc_y = 0.0, acc_r = 0.0, wall = 0.0;
-        lo[count] = a + 1;
-        hi[count] = a1;
-        for (int range = 0; range <= count; ++range) {
-          for (int b = lo[range]; b < hi[range]; ++b) {
-            const bool fb = fluid[b];
-            if (!(fa || fb)) continue;
-            const double rx = xa - sx[b], ry = ya - sy[b];
-            const double r2 = rx * rx + ry * ry;
-            if (r2 >= h2 || r2 < 1e-24 * h2) continue;
-            const double r = std::sqrt(r2);
-            const double q = h - r;
-            const double fac = -three_alpha * q * q / r;  // (dW/dr) / r
-            const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
-            const double du = ua - su[b], dv = va - sv[b];
-            const double rho_b = srho[b];
-            // continuity, seed eq. 9
-            const double dr = mass * (du * gx + dv * gy);
-            double dra = dr, drb = dr;
-            if constexpr (kDiffusion) {
-              const double d = diffusion * (rho_b - rho_a) * (-fac * r2) / (r2 + eta2);
-              dra += d / rho_b;
-              drb -= d / rho_a;
-            }
-            // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
-            double pp = mass * (pa + sp[b]);
-            if constexpr (kArtificial) {
-              // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
-              const double ur = du * rx + dv * ry;
-              if (ur < 0.0) pp -= artificial * ur / (0.5 * (rho_a + rho_b) * (r2 + eta2));
-            }
-            const double vis = visc / (rho_a * rho_b) * fac * r2 / (r2 + eta2);
-            const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
-            acc_x += fx;
-            acc_y += fy;
-            acc_r += dra;
-            ax[b] -= fx;
-            ay[b] -= fy;
-            ar[b] += drb;
-            // the walls' share: ghost-on-fluid x-forces, per metre of breadth
-            if (!fb) wall += fx;
-            if (!fa) wall -= fx;
-          }
-        }
-        ax[a] += acc_x;
-        ay[a] += acc_y;
-        ar[a] += acc_r;
-        wall_force += mass * wall;
+      // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
+      double pp = mass * (pa + sp[b]);
+      if constexpr (kArtificial) {
+        // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
+        const double ur = du * rx + dv * ry;
+        if (ur < 0.0) pp -= artificial * ur / (0.5 * (rho_a + rho_b) * (r2 + eta2));
       }
+      const double vis = visc / (rho_a * rho_b) * fac * r2 / (r2 + eta2);
+      const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
+      acc_x += fx;
+      acc_y += fy;
+      acc_r += dra;
+      ax[b] -= fx;
+      ay[b] -= fy;
+      ar[b] += drb;
+      // the walls' share: ghost-on-fluid x-forces
+      if (!fluid[b]) wall += fx;
+      if (!fa) wall -= fx;
     }
+    ax[a] += acc_x;
+    ay[a] += acc_y;
+    ar[a] += acc_r;
+    wall_force += mass * wall;
   }
   return wall_force;
 }
@@ -238,22 +290,30 @@ double tait_pressure(const SimParams& p, double rho) {
 SimState make_initial_state(const SimParams& p) {
   SimState s;
   const int n = p.particles;
-  for (auto* f : {&s.x, &s.y, &s.u, &s.v, &s.rho, &s.p}) f->assign(n, 0.0);
+  for (auto* f : {&s.x, &s.y, &s.u, &s.v, &s.rho, &s.p, &s.x_build, &s.y_build}) f->assign(n, 0.0);
   for (int k = 0; k < 4; ++k) {
     s.du[k].assign(n, 0.0);
     s.dv[k].assign(n, 0.0);
     s.drho[k].assign(n, 0.0);
   }
-  const int gcap = ghost_capacity(p);
+  s.skin = kSkinFraction * p.h;
+  s.cell_size = p.h + s.skin;
+  const int gcap = ghost_capacity(p, s.cell_size);
   s.ghost_source.assign(gcap, 0);
   s.ghost_kind.assign(gcap, GhostKind::kLeft);
-  for (auto* f : {&s.gx, &s.gy, &s.gu, &s.gv}) f->assign(gcap, 0.0);
-  s.ncx = static_cast<int>(std::ceil((p.tank.length + 2.0 * p.h) / p.h)) + 1;
-  s.ncy = static_cast<int>(std::ceil((p.tank.height + 2.0 * p.h) / p.h)) + 1;
+  for (auto* f : {&s.ghost_sign_x, &s.ghost_offset_x, &s.ghost_sign_y, &s.ghost_offset_y})
+    f->assign(gcap, 0.0);
+  s.ncx = static_cast<int>(std::ceil((p.tank.length + 2.0 * s.cell_size) / s.cell_size)) + 1;
+  s.ncy = static_cast<int>(std::ceil((p.tank.height + 2.0 * s.cell_size) / s.cell_size)) + 1;
   s.cell_start.assign(static_cast<std::size_t>(s.ncx) * s.ncy + 1, 0);
   const int total = n + gcap;
   s.cell_of.assign(total, 0);
   s.order.assign(total, 0);
+  s.neighbour_start.assign(total + 1, 0);
+  // reserve: a lattice has about pi (1.1 beta)^2 / 2 = 7.6 half-list neighbours per particle at
+  // beta = 2; 4x that margin covers any weakly compressible state
+  const double per_particle = 2.0 * std::numbers::pi * std::pow(s.cell_size, 2) / (p.dx * p.dy);
+  s.neighbours.assign(static_cast<std::size_t>(per_particle * total) + 64, 0);
   for (auto* f : {&s.sx, &s.sy, &s.su, &s.sv, &s.srho, &s.sp_rho2, &s.sax, &s.say, &s.sdrho})
     f->assign(total, 0.0);
   s.s_fluid.assign(total, 0);
@@ -274,10 +334,7 @@ SimState make_initial_state(const SimParams& p) {
   return s;
 }
 
-void refresh_neighbours(const SimParams& p, SimState& s) {
-  build_ghosts(p, s);
-  build_cells(p, s);
-}
+void refresh_neighbours(const SimParams& p, SimState& s) { rebuild(p, s); }
 
 void compute_rates(const SimParams& p, SimState& s, double a_g) {
   const int n = p.particles, total = n + s.ghosts;
@@ -292,9 +349,9 @@ void compute_rates(const SimParams& p, SimState& s, double a_g) {
   else if (artificial) s.wall_force = pair_loop<false, true>(p, s);
   else s.wall_force = pair_loop<false, false>(p, s);
   // body force per unit mass in the tank frame: inertial -a_g along x, gravity along -y
-  std::vector<double>& du = s.du[s.head];
-  std::vector<double>& dv = s.dv[s.head];
-  std::vector<double>& drho = s.drho[s.head];
+  double* du = s.du[s.head].data();
+  double* dv = s.dv[s.head].data();
+  double* drho = s.drho[s.head].data();
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k >= n) continue;
@@ -305,8 +362,10 @@ void compute_rates(const SimParams& p, SimState& s, double a_g) {
 }
 
 StepStatus step(const SimParams& p, SimState& s, double a_g) {
-  // neighbours and ghosts of the current positions
-  refresh_neighbours(p, s);
+  // neighbours: rebuild the list when a particle has moved half the skin, else refresh the
+  // gathered state of the fixed list
+  if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
+  else gather(p, s);
   // rates F (acceleration) and G (density rate) at step k
   s.head = (s.head + 1) & 3;
   compute_rates(p, s, a_g);
@@ -314,10 +373,11 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
 
   // integrate: AB4 for velocity and density (seed eqs. 16-17; lower order while the history
   // fills), bounce-back (eq. 15) on the new velocity, Crank-Nicolson for position (eq. 18)
+  // (unused history slots have zero coefficients, so the four-term sum holds at every order)
   const double* c = kAB[s.history - 1];
-  const double* du[4];
-  const double* dv[4];
-  const double* dr[4];
+  const double* __restrict du[4];
+  const double* __restrict dv[4];
+  const double* __restrict dr[4];
   for (int k = 0; k < 4; ++k) {
     const int slot = (s.head - k + 4) & 3;
     du[k] = s.du[slot].data();
@@ -325,48 +385,53 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     dr[k] = s.drho[slot].data();
   }
   const double dt = p.dt, L = p.tank.length, H = p.tank.height, br = p.bounce_range;
-  const double e = p.numerics.restitution, rho0 = p.fluid.density;
+  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density;
+  const double c0 = dt * c[0], c1 = dt * c[1], c2 = dt * c[2], c3 = dt * c[3];
   const double t_new = s.time + dt;
-  double max_dev = 0.0;
+  double* __restrict x = s.x.data();
+  double* __restrict y = s.y.data();
+  double* __restrict u = s.u.data();
+  double* __restrict v = s.v.data();
+  double* __restrict rho = s.rho.data();
+  double* __restrict pres = s.p.data();
+  const double* __restrict xb = s.x_build.data();
+  const double* __restrict yb = s.y_build.data();
+  double max_dev = 0.0, disp2 = s.max_displacement2;
   int worst = -1, bad = -1, outside = -1;
   for (int i = 0; i < p.particles; ++i) {
-    double au = 0.0, av = 0.0, ar = 0.0;
-    for (int k = 0; k < s.history; ++k) {
-      au += c[k] * du[k][i];
-      av += c[k] * dv[k][i];
-      ar += c[k] * dr[k][i];
-    }
-    double un = s.u[i] + dt * au, vn = s.v[i] + dt * av;
-    const double rn = s.rho[i] + dt * ar;
-    const double x = s.x[i], y = s.y[i];
+    double un = u[i] + c0 * du[0][i] + c1 * du[1][i] + c2 * du[2][i] + c3 * du[3][i];
+    double vn = v[i] + c0 * dv[0][i] + c1 * dv[1][i] + c2 * dv[2][i] + c3 * dv[3][i];
+    const double rn = rho[i] + c0 * dr[0][i] + c1 * dr[1][i] + c2 * dr[2][i] + c3 * dr[3][i];
+    const double xi = x[i], yi = y[i];
     bool bounce = false;
-    if (x < br && un < 0.0) { un = -e * un; bounce = true; }
-    if (x > L - br && un > 0.0) { un = -e * un; bounce = true; }
-    if (y < br && vn < 0.0) { vn = -e * vn; bounce = true; }
-    if (y > H - br && vn > 0.0) { vn = -e * vn; bounce = true; }
+    if (xi < br && un < 0.0) { un = -e * un; bounce = true; }
+    if (xi > L - br && un > 0.0) { un = -e * un; bounce = true; }
+    if (yi < br && vn < 0.0) { vn = -e * vn; bounce = true; }
+    if (yi > H - br && vn > 0.0) { vn = -e * vn; bounce = true; }
     if (bounce) {
       ++s.bounce_events;
       s.bounced[i] = 1;
     }
-    const double xn = x + 0.5 * dt * (un + s.u[i]);
-    const double yn = y + 0.5 * dt * (vn + s.v[i]);
-    s.u[i] = un;
-    s.v[i] = vn;
-    s.x[i] = xn;
-    s.y[i] = yn;
-    s.rho[i] = rn;
-    s.p[i] = tait_pressure(p, rn);
-    // divergence checks; the comparisons are false for NaN, so a non-finite value is caught
-    const double dev = std::abs(rn / rho0 - 1.0);
-    if (!(dev <= max_dev)) {
-      if (!std::isfinite(dev)) bad = i;
-      else { max_dev = dev; worst = i; }
+    const double xn = xi + 0.5 * dt * (un + u[i]);
+    const double yn = yi + 0.5 * dt * (vn + v[i]);
+    u[i] = un;
+    v[i] = vn;
+    x[i] = xn;
+    y[i] = yn;
+    rho[i] = rn;
+    pres[i] = tait_pressure(p, rn);
+    const double mx = xn - xb[i], my = yn - yb[i];
+    disp2 = std::max(disp2, mx * mx + my * my);
+    // divergence checks: a non-finite value makes the sum non-finite
+    const double dev = std::abs(rn * inv_rho0 - 1.0);
+    if (dev > max_dev) {
+      max_dev = dev;
+      worst = i;
     }
-    if (!(std::isfinite(xn) && std::isfinite(yn) && std::isfinite(un) && std::isfinite(vn)))
-      bad = i;
-    else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && outside < 0)
-      outside = i;
+    if (!std::isfinite(xn + yn + un + vn + rn)) bad = i;
+    else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && outside < 0) outside = i;
   }
+  s.max_displacement2 = disp2;
   s.time = t_new;
   ++s.step;
   s.max_density_deviation = std::max(s.max_density_deviation, max_dev);

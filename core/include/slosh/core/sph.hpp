@@ -37,19 +37,31 @@ struct SimState {
   int history = 0;  // valid slots, 0..4
   int head = 0;     // slot holding the most recent rates
 
-  // ghost particles (seed eq. 14): mirror images of fluid particles within h of a wall
+  // ghost particles (seed eq. 14): mirror images of the fluid particles near a wall. The set
+  // is fixed between neighbour-list rebuilds; each ghost's position and velocity follow its
+  // source through x' = offset_x + sign_x x, u' = sign_x u (and the same in y).
   int ghosts = 0;
   std::vector<int> ghost_source;        // fluid index mirrored
   std::vector<GhostKind> ghost_kind;
-  std::vector<double> gx, gy, gu, gv;   // m, m/s
+  std::vector<double> ghost_sign_x, ghost_offset_x, ghost_sign_y, ghost_offset_y;  // -, m
 
-  // cell-linked list over fluid and ghosts (cell edge = h), rebuilt every step; the sorted
-  // arrays hold the particles in cell order, fluid first-class and ghosts flagged
+  // Verlet neighbour list over fluid and ghosts (Verlet 1967): pairs closer than h + skin at
+  // the last rebuild, rebuilt when a particle has moved skin/2 since then. Built from a
+  // cell-linked list (cell edge h + skin) in cell order; the sorted arrays hold the particles in
+  // that order and are refreshed from the fluid state every step.
+  double skin = 0.0;                    // m
+  double cell_size = 0.0;               // m, h + skin
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
   std::vector<int> cell_start;          // ncx*ncy + 1 offsets into the sorted order
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
-  std::vector<int> order;               // sorted position -> particle (fluid index or
+  std::vector<int> order;               // sorted position -> particle (fluid index, or
                                         // particles + ghost index)
+  std::vector<int> neighbour_start;     // per sorted position: offset into neighbours
+  std::vector<int> neighbours;          // sorted positions b > a of the half list
+  bool rebuild_needed = true;
+  double max_displacement2 = 0.0;       // m^2, largest squared move since the last rebuild
+  std::vector<double> x_build, y_build; // m, positions at the last rebuild
+  std::int64_t rebuilds = 0;
   std::vector<double> sx, sy, su, sv, srho, sp_rho2;  // gathered in sorted order
   std::vector<double> sax, say, sdrho;                // rate accumulators, sorted order
   std::vector<std::uint8_t> s_fluid;                  // 1 for fluid, 0 for ghost
@@ -82,8 +94,8 @@ struct StepStatus {
 /// the tank and density deviations beyond params.numerics.max_density_deviation.
 StepStatus step(const SimParams& params, SimState& state, double a_g);
 
-/// Rebuilds ghosts and the cell list for the current positions, as needed by the measurement
-/// functions (free_surface.hpp). step() does this itself at its start.
+/// Rebuilds ghosts, the cell list and the neighbour list for the current positions, as needed
+/// by the measurement functions (free_surface.hpp). step() rebuilds by itself when needed.
 void refresh_neighbours(const SimParams& params, SimState& state);
 
 /// Evaluates the rates of the current state (accelerations, density rates, wall force) into
