@@ -244,7 +244,9 @@ core::NumericsSpec parse_numerics(const json* j, std::string& preset) {
   if (!base) throw ValidationError(f.at("preset"), "unknown preset \"" + preset + "\" (known: paper)");
   core::NumericsSpec n = *base;
   const std::string kernel = f.string("kernel", core::to_string(n.kernel));
-  if (kernel != "spiky") throw ValidationError(f.at("kernel"), "must be \"spiky\", got \"" + kernel + "\"");
+  if (kernel == "spiky") n.kernel = core::KernelType::kSpiky;
+  else if (kernel == "wendland_c2") n.kernel = core::KernelType::kWendlandC2;
+  else throw ValidationError(f.at("kernel"), "must be \"spiky\" or \"wendland_c2\", got \"" + kernel + "\"");
   const std::string integrator = f.string("integrator", core::to_string(n.integrator));
   if (integrator != "ab4")
     throw ValidationError(f.at("integrator"), "must be \"ab4\", got \"" + integrator + "\"");
@@ -262,6 +264,8 @@ core::NumericsSpec parse_numerics(const json* j, std::string& preset) {
   n.artificial_viscosity = f.bounded("artificial_viscosity", n.artificial_viscosity, 0.0, 10.0, false);
   n.max_density_deviation =
       f.bounded("max_density_deviation", n.max_density_deviation, 0.0, 10.0, true);
+  n.settle_time = f.bounded("settle_time", n.settle_time, 0.0, 60.0, false);
+  n.settle_damping_time = f.bounded("settle_damping_time", n.settle_damping_time, 0.0, 10.0, true);
   f.finish();
   return n;
 }
@@ -435,7 +439,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     if (derived.h * 2.0 > job.tank.length || derived.h * 2.0 > job.tank.height)
       throw ValidationError("numerics.particles_x", "too few particles: the smoothing length " +
                                                         fmt(derived.h) + " m exceeds half the tank");
-    const double steps = std::ceil((job.end - job.start) / job.numerics.dt);
+    const double steps = std::ceil((job.end - job.start + job.numerics.settle_time) / job.numerics.dt);
     if (steps > double(ctx.limits.max_steps))
       throw ValidationError("numerics.dt", fmt(steps) + " time steps exceed the limit max_steps = " +
                                                std::to_string(ctx.limits.max_steps));
@@ -484,7 +488,9 @@ json effective_parameters(const JobSpec& job) {
                      {"hydrostatic_ghosts", n.hydrostatic_ghosts},
                      {"density_diffusion", n.density_diffusion},
                      {"artificial_viscosity", n.artificial_viscosity},
-                     {"max_density_deviation", n.max_density_deviation}};
+                     {"max_density_deviation", n.max_density_deviation},
+                     {"settle_time", n.settle_time},
+                     {"settle_damping_time", n.settle_damping_time}};
     e["particles"] = p.particles;
     e["dx"] = p.dx;
     e["dy"] = p.dy;

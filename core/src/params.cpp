@@ -35,6 +35,7 @@ SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const Nume
 const char* to_string(KernelType kernel) {
   switch (kernel) {
     case KernelType::kSpiky: return "spiky";
+    case KernelType::kWendlandC2: return "wendland_c2";
   }
   return "?";
 }

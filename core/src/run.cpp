@@ -63,9 +63,18 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   }
 
   SimState s = make_initial_state(p);
-  s.time = t0;
   Diagnostics& diag = result.diagnostics;
   diag.mass_initial = p.mass * p.particles;
+  // optional settling at rest before the record starts (NumericsSpec::settle_time)
+  if (const StepStatus settled = settle(p, s, control.cancel); !settled.ok) {
+    result.status = control.cancel && control.cancel->load() ? RunStatus::kCancelled
+                                                             : RunStatus::kDiverged;
+    result.reason = settled.reason;
+    result.end_time = t0;
+    diag.wall_seconds = seconds_since(start);
+    return result;
+  }
+  s.time = t0;
 
   auto sample = [&](double force) {
     refresh_neighbours(p, s);

@@ -180,15 +180,18 @@ void gather_pressure(const SimParams& p, SimState& s, double a_g) {
   }
 }
 
-// The pair interaction of seed eqs. 9, 10 and 12 (spiky kernel, eq. 4), with the optional
-// delta-SPH density diffusion of Molteni & Colagrossi (2009) and Monaghan's (1992) artificial
-// viscosity, over the neighbour list. Each pair is visited once and its contributions are added
-// antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the ghosts
-// on the fluid (N per m of breadth).
-template <bool kDiffusion, bool kArtificial>
+// The pair interaction of seed eqs. 9, 10 and 12 (spiky kernel, eq. 4, or Wendland C2), with
+// the optional delta-SPH density diffusion of Molteni & Colagrossi (2009) and Monaghan's (1992)
+// artificial viscosity, over the neighbour list. Each pair is visited once and its contributions
+// are added antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the
+// ghosts on the fluid (N per m of breadth).
+template <KernelType kKernel, bool kDiffusion, bool kArtificial>
 double pair_loop(const SimParams& p, SimState& s) {
   const double h = p.h, h2 = h * h, eta2 = 0.01 * h2;
+  // (dW/dr)/r = -3 alpha (h - r)^2 / r for the spiky kernel (alpha = 10/(pi h^5)) and
+  // -140/(pi h^4) (1 - r/h)^3 for Wendland C2 (see kernel.hpp)
   const double three_alpha = 30.0 / (std::numbers::pi * h2 * h2 * h);
+  const double wendland = 140.0 / (std::numbers::pi * h2 * h2);
   const double mass = p.mass;
   const double visc = 2.0 * p.fluid.viscosity * mass;
   const double diffusion = 2.0 * p.numerics.density_diffusion * h * p.c0 * mass;
@@ -221,8 +224,14 @@ double pair_loop(const SimParams& p, SimState& s) {
       const double r2 = rx * rx + ry * ry;
       if (r2 >= h2 || r2 < 1e-24 * h2) continue;
       const double r = std::sqrt(r2);
-      const double q = h - r;
-      const double fac = -three_alpha * q * q / r;  // (dW/dr) / r
+      double fac;  // (dW/dr) / r
+      if constexpr (kKernel == KernelType::kSpiky) {
+        const double q = h - r;
+        fac = -three_alpha * q * q / r;
+      } else {
+        const double q = 1.0 - r / h;
+        fac = -wendland * q * q * q;
+      }
       const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
       const double du = ua - su[b], dv = va - sv[b];
       const double rho_b = srho[b];
@@ -259,6 +268,15 @@ double pair_loop(const SimParams& p, SimState& s) {
     wall_force += mass * wall;
   }
   return wall_force;
+}
+
+// The pair loop instantiated for the options that are switched on.
+template <KernelType kKernel>
+double pair_loop_for(const SimParams& p, SimState& s, bool diffusion, bool artificial) {
+  if (diffusion && artificial) return pair_loop<kKernel, true, true>(p, s);
+  if (diffusion) return pair_loop<kKernel, true, false>(p, s);
+  if (artificial) return pair_loop<kKernel, false, true>(p, s);
+  return pair_loop<kKernel, false, false>(p, s);
 }
 
 // Adams-Bashforth coefficients of order 1..4 (seed eqs. 16-17 for order 4), newest first.
@@ -344,10 +362,10 @@ void compute_rates(const SimParams& p, SimState& s, double a_g) {
   gather_pressure(p, s, a_g);
   const bool diffusion = p.numerics.density_diffusion > 0.0;
   const bool artificial = p.numerics.artificial_viscosity > 0.0;
-  if (diffusion && artificial) s.wall_force = pair_loop<true, true>(p, s);
-  else if (diffusion) s.wall_force = pair_loop<true, false>(p, s);
-  else if (artificial) s.wall_force = pair_loop<false, true>(p, s);
-  else s.wall_force = pair_loop<false, false>(p, s);
+  if (p.numerics.kernel == KernelType::kWendlandC2)
+    s.wall_force = pair_loop_for<KernelType::kWendlandC2>(p, s, diffusion, artificial);
+  else
+    s.wall_force = pair_loop_for<KernelType::kSpiky>(p, s, diffusion, artificial);
   // body force per unit mass in the tank frame: inertial -a_g along x, gravity along -y
   double* du = s.du[s.head].data();
   double* dv = s.dv[s.head].data();
@@ -451,6 +469,36 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     status.reason = describe(what, t_new, worst, s);
   }
   return status;
+}
+
+StepStatus settle(const SimParams& p, SimState& s, const std::atomic<bool>* cancel) {
+  const std::int64_t steps = std::llround(p.numerics.settle_time / p.dt);
+  if (steps <= 0) return {};
+  assert(p.numerics.settle_damping_time > 0.0);
+  const double damping = std::exp(-p.dt / p.numerics.settle_damping_time);
+  for (std::int64_t k = 0; k < steps; ++k) {
+    if ((k & 255) == 0 && cancel && cancel->load(std::memory_order_relaxed))
+      return {false, "cancelled while settling"};
+    StepStatus status = step(p, s, 0.0);
+    if (!status.ok) {
+      status.reason = "while settling: " + status.reason;
+      return status;
+    }
+    for (int i = 0; i < p.particles; ++i) {
+      s.u[i] *= damping;
+      s.v[i] *= damping;
+    }
+  }
+  // restart at rest from the settled positions and densities
+  std::fill(s.u.begin(), s.u.end(), 0.0);
+  std::fill(s.v.begin(), s.v.end(), 0.0);
+  s.history = 0;
+  s.time = 0.0;
+  s.step = 0;
+  s.max_density_deviation = 0.0;
+  s.bounce_events = 0;
+  std::fill(s.bounced.begin(), s.bounced.end(), std::uint8_t{0});
+  return {};
 }
 
 double kinetic_energy(const SimParams& p, const SimState& s) {

@@ -9,6 +9,14 @@ namespace slosh::core {
 /// Smoothing kernel of the SPH approximation.
 enum class KernelType {
   kSpiky,  // W = alpha (h - r)^3, alpha = 10/(pi h^5) in 2-D (seed eq. 4; Desbrun & Gascuel 1996)
+  // W = 7/(pi h^2) (1 - q)^4 (1 + 4q), q = r/h < 1 (Wendland 1995), in the pair forces and the
+  // continuity equation; not in the paper. Its positive Fourier transform rules out the pairing
+  // instability (Dehnen & Aly 2012). A linear analysis of the square lattice under positive
+  // pressure at beta = 2 finds no growing mode with it, where the spiky kernel has a zigzag
+  // shear of alternate rows growing at about 43/s at the bottom of the paper tank; so a tank
+  // at rest stays at rest (tests/core/test_sph.cpp). At beta = 2 its first sloshing mode is 8%
+  // stiff (spiky: 4.5%); at beta = 4, 0.6% (spiky: 1.2%).
+  kWendlandC2,
 };
 
 /// Time integrator of the SPH equations.
@@ -43,14 +51,24 @@ struct NumericsSpec {
   double b_coefficient = 200.0;   // B = b_coefficient * rho0 * g * h_l / gamma (seed eq. 13)
   double restitution = 0.5;       // e of the bounce-back (seed eq. 15)
   double bounce_distance = 0.25;  // bounce-back range from a wall, in units of dx
-  bool corner_ghosts = true;
+  bool corner_ghosts = true;       // point-mirrored ghosts in the corners where two walls meet
   bool hydrostatic_ghosts = false; // ghost pressure corrected by the body force across the wall
-                                   // (the paper copies the inner pressure, eq. 14)      // point-mirrored ghosts in the corners where two walls meet
+                                   // (the paper copies the inner pressure, eq. 14)
   double density_diffusion = 0.0; // delta of the delta-SPH density diffusion (Molteni &
                                   // Colagrossi 2009); 0 = off, as in the paper
   double artificial_viscosity = 0.0; // alpha of Monaghan's (1992) artificial viscosity; 0 = off,
                                      // as in the paper
   double max_density_deviation = 0.25;  // |rho/rho0 - 1| beyond which a run is diverged
+  // Settling phase before the record starts (not in the paper, which starts from the lattice):
+  // the liquid is stepped at rest (a_g = 0) for settle_time, its velocities multiplied by
+  // exp(-dt / settle_damping_time) after every step, the damped "dynamic relaxation" of Otter
+  // (1966) and Underwood (1983). It removes the breathing of the initial non-equilibrium (0.5 s
+  // suffices with kWendlandC2) and, with the spiky kernel, lets the lattice go through its
+  // zigzag instability while damped (3 s at 30-90 particles across; not robust: at 120 across
+  // the settled lattice yields again). Then velocities, the Adams-Bashforth history, time, step
+  // count and diagnostics restart from zero. 0 = off, as in the paper.
+  double settle_time = 0.0;          // s of settling; 0 = none
+  double settle_damping_time = 0.1;  // s, e-folding time of the settling velocity damping
 };
 
 /// Everything a run needs, derived once from the specifications by derive_params(). Immutable

@@ -29,6 +29,8 @@ struct RunControl {
 /// Runs the SPH model over the whole record (from its first to its last sample time, so window
 /// the record first) and returns the series, peaks, snapshots and diagnostics. A numerical
 /// failure ends the run with status kDiverged and the reason; a cancellation with kCancelled.
+/// With numerics.settle_time > 0 the liquid first settles at rest (settle(), sph.hpp), which is
+/// neither sampled nor cancellable; a failure there ends the run as kDiverged at the start.
 RunResult run_sph(const SimParams& params, const Accelerogram& record, const OutputSpec& output,
                   const RunControl& control = {});
 

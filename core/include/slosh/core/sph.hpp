@@ -8,6 +8,7 @@
 // function: step() keeps no hidden state, so several runs can proceed side by side.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -93,6 +94,16 @@ struct StepStatus {
 /// bounce-back is applied to the new velocities. Checks for non-finite values, particles outside
 /// the tank and density deviations beyond params.numerics.max_density_deviation.
 StepStatus step(const SimParams& params, SimState& state, double a_g);
+
+/// Settles a fresh state at rest (params.numerics.settle_time; nothing when 0): steps it with
+/// a_g = 0 while multiplying the velocities by exp(-dt / settle_damping_time) after each step,
+/// then sets the velocities, the Adams-Bashforth history, time, step count, density-deviation
+/// maximum and bounce counters to zero, keeping the settled positions and densities. Returns the
+/// failing step's status (reason prefixed "while settling: ") if the state diverges, or a
+/// status with reason "cancelled while settling" when *cancel becomes true (checked every 256
+/// steps).
+StepStatus settle(const SimParams& params, SimState& state,
+                  const std::atomic<bool>* cancel = nullptr);
 
 /// Rebuilds ghosts, the cell list and the neighbour list for the current positions, as needed
 /// by the measurement functions (free_surface.hpp). step() rebuilds by itself when needed.

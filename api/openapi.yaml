@@ -1,0 +1,798 @@
+openapi: 3.0.3
+info:
+  title: slosh simulation service
+  version: 0.1.0
+  description: |
+    `sloshd` runs seismic sloshing simulations of rectangular liquid storage tanks: a 2-D weakly
+    compressible SPH engine (Güray, Yazıcı & Aksel 2018) or a linear modal model, driven by an
+    earthquake record. Upload a record once (`POST /v1/records`), submit jobs that use it
+    (`POST /v1/jobs`), poll them (`GET /v1/jobs/{id}`) and download the results as JSON, CSV or
+    HDF5.
+
+    Jobs wait in a bounded FIFO queue and run on a fixed number of worker threads. Everything
+    accepted is kept in the server's data directory, written atomically; after a restart the
+    finished jobs and the records are all there, and jobs that were queued or running run again
+    to completion.
+
+    Every error answer has the body `{"error": {"code", "message", "field"}}`; `field` is the
+    path of the offending value (`tank.fill_height`, `output.probes[1].x`) or null. Every answer
+    carries `X-Content-Type-Options: nosniff`.
+
+    Limits (request body size, record samples, particles, simulated duration, time steps) are set
+    when the server starts; a request over one is answered 413 (the body) or 422 (the others)
+    with a message that names the limit.
+  license:
+    name: see the repository
+servers:
+  - url: http://127.0.0.1:8080
+tags:
+  - name: records
+  - name: jobs
+  - name: results
+  - name: service
+
+paths:
+  /healthz:
+    get:
+      tags: [service]
+      summary: Liveness and queue depth
+      operationId: health
+      responses:
+        "200":
+          description: The server is up.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Health"}
+
+  /v1/version:
+    get:
+      tags: [service]
+      summary: Server and API version
+      operationId: version
+      responses:
+        "200":
+          description: The versions.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Version"}
+
+  /v1/openapi.yaml:
+    get:
+      tags: [service]
+      summary: This document
+      operationId: openapi
+      responses:
+        "200":
+          description: The OpenAPI document the server was built with.
+          content:
+            application/yaml:
+              schema: {type: string}
+
+  /v1/records:
+    post:
+      tags: [records]
+      summary: Upload an earthquake record
+      description: |
+        The body is the record file itself (any content type other than multipart, e.g.
+        `text/plain`), or `multipart/form-data` with a `file` part (its file name becomes the
+        record's name). The record is parsed at once; the original text is stored and parsed
+        again whenever a job uses the record.
+      operationId: createRecord
+      parameters:
+        - name: format
+          in: query
+          description: The file format; detected when absent (AT2 when a header line gives NPTS and DT).
+          schema: {type: string, enum: [at2, csv]}
+        - name: name
+          in: query
+          description: A name for the record (at most 200 characters); wins over the file name.
+          schema: {type: string, maxLength: 200}
+        - name: dt
+          in: query
+          description: CSV only, s between samples of a one-column file.
+          schema: {type: number, exclusiveMinimum: true, minimum: 0}
+        - name: units
+          in: query
+          description: CSV only, the units of the accelerations (AT2 records are in g).
+          schema: {type: string, enum: [g, m/s2], default: g}
+      requestBody:
+        required: true
+        content:
+          text/plain:
+            schema: {type: string}
+            example: |
+              time,accel
+              0.00,0.000
+              0.01,0.012
+          multipart/form-data:
+            schema:
+              type: object
+              required: [file]
+              properties:
+                file: {type: string, format: binary}
+      responses:
+        "201":
+          description: Stored.
+          headers:
+            Location:
+              description: /v1/records/{id}
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Record"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+    get:
+      tags: [records]
+      summary: List the stored records, oldest first
+      operationId: listRecords
+      responses:
+        "200":
+          description: The records.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [records, count]
+                properties:
+                  records:
+                    type: array
+                    items: {$ref: "#/components/schemas/Record"}
+                  count: {type: integer}
+
+  /v1/records/{id}:
+    parameters:
+      - $ref: "#/components/parameters/RecordId"
+    get:
+      tags: [records]
+      summary: One record's summary
+      operationId: getRecord
+      responses:
+        "200":
+          description: The record.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Record"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [records]
+      summary: Delete a record
+      description: Finished jobs that used the record keep their results.
+      operationId: deleteRecord
+      responses:
+        "204":
+          description: Deleted.
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Queued or running jobs use the record (code `conflict`); the message lists them.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
+
+  /v1/jobs:
+    post:
+      tags: [jobs]
+      summary: Submit a job
+      description: |
+        The body is a job document (JSON; see `JobDocument`), where `excitation.record` may be
+        `{"id": "<record id>"}` for a stored record. File paths (`{"path": ...}`) are not
+        accepted: upload the record instead.
+
+        Or `multipart/form-data` with a `job` part (the JSON document) and a `record` part (the
+        record file), so that `curl -F job=@job.json -F record=@I-ELC180.AT2` submits everything
+        at once. The record part is stored as a record of its own and the stored job refers to it
+        by id; its format is detected, or taken from `excitation.record.format`, and
+        `excitation.record` may then give only `format`, `dt`, `units` and `name`.
+
+        The document is validated before it is queued: 400 for malformed JSON or multipart, 422
+        for a valid document with an invalid value (the error names the field) or over a limit
+        (the message names the limit), 429 with `Retry-After` when the queue is full.
+      operationId: createJob
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/JobDocument"}
+          multipart/form-data:
+            schema:
+              type: object
+              required: [job]
+              properties:
+                job:
+                  type: string
+                  format: binary
+                  description: The job document (JSON).
+                record:
+                  type: string
+                  format: binary
+                  description: The record file (PEER AT2 or CSV).
+      responses:
+        "202":
+          description: Accepted and queued.
+          headers:
+            Location:
+              description: /v1/jobs/{id}
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobAccepted"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+        "429":
+          description: The queue is full (code `queue_full`).
+          headers:
+            Retry-After:
+              description: Seconds to wait before trying again.
+              schema: {type: integer}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
+        "503":
+          description: The server is shutting down (code `unavailable`).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
+    get:
+      tags: [jobs]
+      summary: List the jobs, oldest first
+      description: The list leaves out each job's effective parameters; GET /v1/jobs/{id} has them.
+      operationId: listJobs
+      parameters:
+        - name: status
+          in: query
+          description: Only the jobs with this status.
+          schema: {$ref: "#/components/schemas/JobStatus"}
+      responses:
+        "200":
+          description: The jobs.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [jobs, count]
+                properties:
+                  jobs:
+                    type: array
+                    items: {$ref: "#/components/schemas/Job"}
+                  count: {type: integer}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      summary: A job's status, progress and effective parameters
+      description: Poll this while the job runs; progress is updated about twice a second.
+      operationId: getJob
+      responses:
+        "200":
+          description: The job.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [jobs]
+      summary: Cancel a queued or running job, or delete a finished one
+      description: |
+        A queued job is cancelled at once. A running job is asked to stop (the engine checks
+        every 256 time steps, so it stops within a fraction of a second); the answer comes when
+        it has (200), or after 10 s with the job still running (202). A finished job
+        (succeeded, failed, diverged or cancelled) is deleted with all its files (204).
+      operationId: deleteJob
+      responses:
+        "200":
+          description: Cancelled; the job with status `cancelled`.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "202":
+          description: Asked to stop, still running.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "204":
+          description: Deleted.
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/jobs/{id}/result:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [results]
+      summary: The result document (JSON), without the particle snapshots
+      description: |
+        Time series, probe elevations, force, peaks and diagnostics. Available once the job has
+        succeeded, and also when it diverged (the arrays then hold what was computed up to the
+        failure; `status` and `reason` say so). The snapshots are left out (`snapshots` is
+        empty, `snapshot_count` says how many there are): fetch them under `/snapshots`.
+        `every` and `t0`/`t1` thin the series alike; peaks are always those of the whole run.
+      operationId: getResult
+      parameters:
+        - name: every
+          in: query
+          description: Keep the first and every N-th time sample after it.
+          schema: {type: integer, minimum: 1, default: 1}
+        - name: t0
+          in: query
+          description: s, keep samples at t >= t0.
+          schema: {type: number}
+        - name: t1
+          in: query
+          description: s, keep samples at t <= t1.
+          schema: {type: number}
+      responses:
+        "200":
+          description: The result.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Result"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+
+  /v1/jobs/{id}/result.csv:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [results]
+      summary: The time series as CSV
+      description: "Header `t,<probe names...>,force,kinetic_energy`, one row per output time."
+      operationId: getResultCsv
+      responses:
+        "200":
+          description: The CSV file.
+          content:
+            text/csv:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+
+  /v1/jobs/{id}/result.h5:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [results]
+      summary: The engine's HDF5 file
+      description: |
+        `/parameters` (attributes), `/record/{time,accel}`, `/time`, `/probes/<name>`, `/force`,
+        `/peaks`, `/diagnostics`, `/snapshots/<i>/{position,velocity,density,pressure,surface}`.
+        Sent as an attachment named `<id>.h5`.
+      operationId: getResultH5
+      responses:
+        "200":
+          description: The HDF5 file.
+          headers:
+            Content-Disposition:
+              description: attachment; filename="<id>.h5"
+              schema: {type: string}
+          content:
+            application/x-hdf5:
+              schema: {type: string, format: binary}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+
+  /v1/jobs/{id}/snapshots:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [results]
+      summary: The particle snapshots of a job
+      operationId: listSnapshots
+      responses:
+        "200":
+          description: One entry per snapshot (none for the linear model).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SnapshotList"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+
+  /v1/jobs/{id}/snapshots/{index}:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+      - name: index
+        in: path
+        required: true
+        description: From 0, as listed by /snapshots.
+        schema: {type: integer, minimum: 0}
+    get:
+      tags: [results]
+      summary: One particle snapshot
+      operationId: getSnapshot
+      responses:
+        "200":
+          description: Particles and free surface at one instant.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Snapshot"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+
+components:
+  parameters:
+    JobId:
+      name: id
+      in: path
+      required: true
+      description: 32 lowercase hexadecimal digits; anything else is answered 404.
+      schema: {type: string, pattern: "^[0-9a-f]{32}$"}
+    RecordId:
+      name: id
+      in: path
+      required: true
+      description: 32 lowercase hexadecimal digits; anything else is answered 404.
+      schema: {type: string, pattern: "^[0-9a-f]{32}$"}
+
+  responses:
+    BadRequest:
+      description: |
+        Malformed JSON (`invalid_json`), a malformed or truncated multipart body or a missing part
+        (`invalid_multipart`), a bad query parameter (`invalid_parameter`, `field` names it), or
+        a malformed request (`invalid_request`).
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    TooLarge:
+      description: The body exceeds max_body_bytes (`too_large`; the message names the limit).
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    Unprocessable:
+      description: |
+        Valid JSON with an invalid value (`invalid_field`, `field` is its path; values over a limit
+        name the limit, e.g. max_particles), or a record that cannot be parsed (`invalid_record`;
+        the message names the line).
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    NotFound:
+      description: No such record, job or snapshot, or no such route (`not_found`).
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    NotReady:
+      description: |
+        The job has no results (yet): it is queued or running, failed, or was cancelled
+        (`not_ready`; the message says which).
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+
+  schemas:
+    Error:
+      type: object
+      required: [error]
+      properties:
+        error:
+          type: object
+          required: [code, message, field]
+          properties:
+            code:
+              type: string
+              enum: [invalid_json, invalid_multipart, invalid_parameter, invalid_request,
+                     invalid_field, invalid_record, not_found, not_ready, conflict, queue_full,
+                     too_large, unavailable, internal_error]
+            message: {type: string}
+            field:
+              type: string
+              nullable: true
+              description: The path of the offending value, or null.
+      example:
+        error:
+          code: invalid_field
+          message: "tank.fill_height: must be below tank.height (0.4 m), got 0.45"
+          field: tank.fill_height
+
+    Health:
+      type: object
+      required: [status, queue_depth, running, workers]
+      properties:
+        status: {type: string, enum: [ok]}
+        queue_depth: {type: integer, description: "Jobs waiting for a worker."}
+        running: {type: integer, description: "Jobs running now."}
+        workers: {type: integer}
+
+    Version:
+      type: object
+      required: [version, api]
+      properties:
+        version: {type: string, example: 0.1.0}
+        api: {type: string, example: v1}
+
+    Record:
+      type: object
+      required: [id, name, format, npts, dt, duration, pga_g, pga_time, created]
+      properties:
+        id: {type: string, pattern: "^[0-9a-f]{32}$"}
+        name: {type: string}
+        format: {type: string, enum: [at2, csv]}
+        npts: {type: integer, description: "Number of samples."}
+        dt: {type: number, description: "s, the sample spacing (the mean spacing if non-uniform)."}
+        duration: {type: number, description: "s, last sample time minus the first."}
+        pga_g: {type: number, description: "g, peak absolute ground acceleration."}
+        pga_time: {type: number, description: "s, time of the peak."}
+        created: {type: string, format: date-time}
+        units: {type: string, enum: [g, m/s2], description: "The units the file was read in."}
+        csv_dt:
+          type: number
+          nullable: true
+          description: s, the dt a one-column CSV was read with.
+        links:
+          type: object
+          properties:
+            self: {type: string}
+
+    JobStatus:
+      type: string
+      enum: [queued, running, succeeded, failed, diverged, cancelled]
+
+    JobLinks:
+      type: object
+      properties:
+        self: {type: string}
+        result: {type: string}
+        result_csv: {type: string}
+        result_h5: {type: string}
+        snapshots: {type: string}
+
+    JobAccepted:
+      type: object
+      required: [id, status, links]
+      properties:
+        id: {type: string, pattern: "^[0-9a-f]{32}$"}
+        status: {type: string, enum: [queued]}
+        created: {type: string, format: date-time}
+        links: {$ref: "#/components/schemas/JobLinks"}
+
+    Job:
+      type: object
+      required: [id, status, progress, created, links]
+      properties:
+        id: {type: string, pattern: "^[0-9a-f]{32}$"}
+        status: {$ref: "#/components/schemas/JobStatus"}
+        progress: {type: number, minimum: 0, maximum: 1, description: "Fraction of the simulated span."}
+        sim_time: {type: number, description: "s, simulated time reached (record time base)."}
+        steps_per_second: {type: number}
+        eta_seconds: {type: number, description: "s of wall time left, estimated."}
+        created: {type: string, format: date-time}
+        started: {type: string, format: date-time, nullable: true}
+        finished: {type: string, format: date-time, nullable: true}
+        error:
+          type: string
+          nullable: true
+          description: When failed, what went wrong.
+        reason:
+          type: string
+          nullable: true
+          description: When diverged, what failed, where and when; when cancelled, when.
+        record_id:
+          type: string
+          nullable: true
+          description: The stored record the job uses.
+        effective:
+          type: object
+          additionalProperties: true
+          description: |
+            Every input after defaults and everything derived (particles, dx, dy, h, mass, c0, B,
+            dt, steps, the scaled record's PGA). Left out of the job list.
+        links: {$ref: "#/components/schemas/JobLinks"}
+
+    JobDocument:
+      type: object
+      description: |
+        The job document of the engine (README, "The job document"). Unknown keys are rejected.
+        Lengths in m, times in s, x from the left wall.
+      required: [tank, excitation]
+      additionalProperties: false
+      properties:
+        model: {type: string, enum: [sph, linear], default: sph}
+        tank:
+          type: object
+          required: [length, height, fill_height]
+          additionalProperties: false
+          properties:
+            length: {type: number}
+            breadth: {type: number, default: 1.0}
+            height: {type: number}
+            fill_height: {type: number}
+        fluid:
+          type: object
+          additionalProperties: false
+          properties:
+            density: {type: number, default: 1000}
+            viscosity: {type: number, default: 0.001}
+        excitation:
+          type: object
+          required: [record]
+          additionalProperties: false
+          properties:
+            record:
+              description: |
+                One of: `{"id"}` (a stored record), `{"format", "data"}` (the file text inline),
+                `{"dt", "accel", "units"}` (samples inline), `{"synthetic": {"duration", "dt",
+                "pga_g", "seed"}}`. With a multipart `record` part: only `format`, `dt`,
+                `units`, `name`.
+              type: object
+              properties:
+                id: {type: string}
+                format: {type: string, enum: [at2, csv]}
+                data: {type: string}
+                dt: {type: number}
+                accel:
+                  type: array
+                  items: {type: number}
+                units: {type: string, enum: [g, m/s2]}
+                name: {type: string}
+                synthetic:
+                  type: object
+                  properties:
+                    duration: {type: number}
+                    dt: {type: number}
+                    pga_g: {type: number}
+                    seed: {type: integer}
+            scale_to_pga: {type: number, description: "Scale the record to this peak (g)."}
+            scale: {type: number, description: "Scale the record by this factor."}
+            start: {type: number}
+            end: {type: number}
+        numerics:
+          type: object
+          description: "preset (\"paper\"), then any of particles_x, particles_y, beta, dt, gamma,
+            b_coefficient, restitution, bounce_distance, corner_ghosts, hydrostatic_ghosts,
+            density_diffusion, artificial_viscosity, max_density_deviation, kernel, integrator."
+          additionalProperties: true
+        linear:
+          type: object
+          additionalProperties: false
+          properties:
+            damping_ratio: {type: number, default: 0.005}
+            modes: {type: integer, default: 25}
+        output:
+          type: object
+          additionalProperties: false
+          properties:
+            interval: {type: number, default: 0.01}
+            probes:
+              type: array
+              items:
+                type: object
+                required: [name, x]
+                properties:
+                  name: {type: string}
+                  x: {type: number}
+            snapshots:
+              description: A list of times, or {"every", "start", "end"}.
+              oneOf:
+                - type: array
+                  items: {type: number}
+                - type: object
+                  properties:
+                    every: {type: number}
+                    start: {type: number}
+                    end: {type: number}
+      example:
+        tank: {length: 0.4, breadth: 0.3, height: 0.4, fill_height: 0.1}
+        excitation:
+          record: {id: 0123456789abcdef0123456789abcdef}
+          scale_to_pga: 0.2457
+        numerics: {preset: paper}
+        output:
+          interval: 0.01
+          probes: [{name: left, x: 0.01}, {name: right, x: 0.39}]
+          snapshots: [4.0, 8.0]
+
+    Result:
+      type: object
+      required: [status, model, time, probes, force, peaks, diagnostics, effective]
+      properties:
+        job: {type: string}
+        status: {type: string, enum: [succeeded, diverged]}
+        model: {type: string, enum: [sph, linear]}
+        reason: {type: string, nullable: true}
+        end_time: {type: number, description: "s, the last simulated time."}
+        effective: {type: object, additionalProperties: true}
+        time:
+          type: array
+          items: {type: number}
+          description: s, the output times.
+        probes:
+          type: object
+          additionalProperties:
+            type: object
+            properties:
+              x: {type: number, description: "m from the left wall."}
+              elevation:
+                type: array
+                items: {type: number, nullable: true}
+                description: m above the still level, one per time.
+        force:
+          type: array
+          items: {type: number, nullable: true}
+          description: N/m, horizontal force of the walls on the liquid per metre of breadth.
+        peaks:
+          type: object
+          properties:
+            probes:
+              type: object
+              additionalProperties:
+                type: object
+                properties:
+                  max: {type: number}
+                  t_max: {type: number}
+                  min: {type: number}
+                  t_min: {type: number}
+            force:
+              type: object
+              properties:
+                max_abs: {type: number}
+                t: {type: number}
+        snapshots:
+          type: array
+          maxItems: 0
+          items: {type: object}
+          description: Always empty here; see /snapshots.
+        snapshot_count: {type: integer}
+        diagnostics:
+          type: object
+          properties:
+            steps: {type: integer}
+            wall_seconds: {type: number}
+            max_density_deviation: {type: number}
+            max_speed: {type: number}
+            bounce_events: {type: integer}
+            bounced_particles: {type: integer}
+            mass_initial: {type: number}
+            mass_final: {type: number}
+            kinetic_energy:
+              type: array
+              items: {type: number, nullable: true}
+        links: {$ref: "#/components/schemas/JobLinks"}
+
+    SnapshotList:
+      type: object
+      required: [job, count, snapshots]
+      properties:
+        job: {type: string}
+        count: {type: integer}
+        snapshots:
+          type: array
+          items:
+            type: object
+            required: [index, t, particles]
+            properties:
+              index: {type: integer}
+              t: {type: number, description: "s"}
+              particles: {type: integer}
+              surface_points: {type: integer}
+              link: {type: string}
+
+    Snapshot:
+      type: object
+      required: [index, t, position, velocity, density, pressure, surface]
+      properties:
+        job: {type: string}
+        index: {type: integer}
+        t: {type: number, description: "s"}
+        position:
+          type: array
+          description: m, [x, y] per particle.
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        velocity:
+          type: array
+          description: m/s relative to the tank, [u, v] per particle.
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        density:
+          type: array
+          description: kg/m^3 per particle.
+          items: {type: number}
+        pressure:
+          type: array
+          description: Pa (gauge) per particle.
+          items: {type: number}
+        surface:
+          type: array
+          description: m, the free-surface polyline from the left wall to the right.
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}

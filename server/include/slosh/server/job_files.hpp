@@ -1,0 +1,60 @@
+#pragma once
+// A job's files in <data>/jobs/<id>/: job.json (the submitted document), status.json (its
+// state), and once it has results result.json, result.csv, result.h5 and result.xmf. Every file
+// is written atomically (temporary file, fsync, rename).
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "slosh/core/accelerogram.hpp"
+#include "slosh/core/result.hpp"
+#include "slosh/server/jobs.hpp"
+
+namespace slosh::server {
+
+/// The jobs directory. Ids must have passed is_valid_id(); nothing here checks them again.
+/// Safe to use from several threads for different jobs.
+class JobFiles {
+ public:
+  /// dir: <data>/jobs, created by load() if missing.
+  explicit JobFiles(std::filesystem::path dir);
+
+  /// The path of one of a job's files ("status.json", "result.h5", ...).
+  std::filesystem::path path(const std::string& id, const std::string& file) const;
+
+  /// Creates the job's directory and writes job.json.
+  void create(const std::string& id, const nlohmann::json& document);
+
+  /// Writes status.json from the state.
+  void write_status(const JobState& state);
+
+  /// Reads job.json back.
+  nlohmann::json read_document(const std::string& id) const;
+
+  /// Writes result.h5 (with result.xmf beside it when there are particle snapshots),
+  /// result.csv and result.json. Call before write_status reports the final state.
+  void write_results(const std::string& id, const core::RunResult& result,
+                     const nlohmann::json& effective, const core::Accelerogram& record);
+
+  /// Reads result.json back into a RunResult (see result_from_json).
+  core::RunResult read_result(const std::string& id) const;
+
+  /// The state of every job with a readable status.json, in no particular order; a warning for
+  /// each job directory that could not be read (the job is left out).
+  std::vector<JobState> load(std::vector<std::string>& warnings);
+
+  /// Removes the job's directory and everything in it.
+  void remove(const std::string& id);
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// A result document (io::result_to_json) read back into a RunResult: series, peaks, snapshots
+/// and diagnostics; null numbers become NaN. Probes come in the order of effective.output.probes.
+/// Throws std::runtime_error (or nlohmann::json::exception) when the document is malformed.
+core::RunResult result_from_json(const nlohmann::json& document);
+
+}  // namespace slosh::server

@@ -1,0 +1,125 @@
+// sloshd: the sloshing simulation service. Parses the configuration, starts the Service (which
+// recovers the data directory), serves the v1 HTTP API until SIGINT or SIGTERM, then stops the
+// workers so that interrupted jobs are queued again for the next start.
+
+#include <httplib.h>
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "slosh/server/config.hpp"
+#include "slosh/server/routes.hpp"
+#include "slosh/server/service.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;  // the data directory or the address cannot be used
+constexpr int kExitUsage = 2;
+
+void log_line(const std::string& line) {
+  // one write per line, so lines from different threads do not interleave
+  std::fprintf(stderr, "sloshd: %s\n", line.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<slosh::server::ServerConfig> config;
+  try {
+    config = slosh::server::parse_config(std::vector<std::string>(argv + 1, argv + argc),
+                                         [](const std::string& name) -> std::optional<std::string> {
+                                           const char* value = std::getenv(name.c_str());
+                                           return value ? std::optional<std::string>(value)
+                                                        : std::nullopt;
+                                         });
+  } catch (const slosh::server::ConfigError& e) {
+    std::fprintf(stderr, "sloshd: %s\n\n%s", e.what(), slosh::server::usage_text().c_str());
+    return kExitUsage;
+  }
+  if (!config) {
+    std::fputs(slosh::server::usage_text().c_str(), stdout);
+    return kExitOk;
+  }
+
+  // SIGINT and SIGTERM are taken by one thread with sigwait; block them before any thread starts
+  // so that none of the others receives them. SIGUSR1 wakes that thread when the server stops
+  // by itself.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  slosh::server::ServiceOptions options;
+  options.data_dir = config->data_dir;
+  options.workers = config->workers;
+  options.queue_size = config->queue_size;
+  options.limits = config->limits;
+  slosh::server::Service service(options, log_line);
+  try {
+    service.start();
+  } catch (const std::exception& e) {
+    log_line(std::string("cannot use the data directory: ") + e.what());
+    return kExitFailure;
+  }
+
+  httplib::Server http;
+  http.set_keep_alive_timeout(2);
+  slosh::server::install_routes(http, service, config->max_body_bytes, log_line);
+  int port = config->port;
+  if (port == 0) {
+    port = http.bind_to_any_port(config->host);
+  } else if (!http.bind_to_port(config->host, port)) {
+    port = -1;
+  }
+  if (port <= 0) {
+    log_line("cannot listen on " + config->host + ":" + std::to_string(config->port));
+    service.shutdown();
+    return kExitFailure;
+  }
+  std::printf("sloshd: listening on http://%s:%d\n", config->host.c_str(), port);
+  std::fflush(stdout);
+  log_line(std::to_string(config->workers) + " workers, queue of " +
+           std::to_string(config->queue_size) + ", data in " + config->data_dir);
+
+  // stop() has no effect before listen_after_bind() runs, so it is repeated until it has
+  std::atomic<bool> listening_done{false};
+  std::atomic<bool> signalled{false};
+  std::thread signal_thread([&] {
+    int received = 0;
+    sigwait(&signals, &received);
+    if (received != SIGUSR1) {
+      signalled = true;
+      log_line(std::string("received ") + (received == SIGINT ? "SIGINT" : "SIGTERM") +
+               ", stopping");
+    }
+    while (!listening_done) {
+      http.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+
+  http.listen_after_bind();
+  listening_done = true;
+  pthread_kill(signal_thread.native_handle(), SIGUSR1);
+  signal_thread.join();
+
+  // running jobs are cancelled and marked queued again for the next start
+  service.shutdown();
+  if (!signalled) {
+    log_line("the server stopped listening unexpectedly");
+    return kExitFailure;
+  }
+  log_line("stopped");
+  return kExitOk;
+}

@@ -1,0 +1,581 @@
+// Physics invariants of the SPH engine (sph.hpp, run.hpp): a tank at rest stays at rest, mass is
+// conserved, a mirror-symmetric state stays symmetric, pair forces cancel, and the sloshing
+// frequency and harmonic response match linear theory (THEORY.md section 1) within tolerances
+// stated and justified next to each test. Measured figures are printed as "[ measured ]" lines.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "slosh/core/accelerogram.hpp"
+#include "slosh/core/free_surface.hpp"
+#include "slosh/core/linear_model.hpp"
+#include "slosh/core/params.hpp"
+#include "slosh/core/run.hpp"
+#include "slosh/core/sph.hpp"
+
+namespace slosh::core {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The seed paper's tank: L = 0.4 m, H = 0.4 m, h_l = 0.1 m; f1 = 1.13131 Hz.
+TankSpec paper_tank() {
+  TankSpec tank;
+  tank.length = 0.4;
+  tank.height = 0.4;
+  tank.fill_height = 0.1;
+  return tank;
+}
+
+// Paper numerics with particles_x across the length and the time step scaled with dx from the
+// paper's 5e-5 s at 60 across.
+NumericsSpec numerics_at(int particles_x, KernelType kernel = KernelType::kSpiky,
+                         double settle_time = 0.0) {
+  NumericsSpec n;
+  n.kernel = kernel;
+  n.particles_x = particles_x;
+  n.dt = 5e-5 * 60.0 / particles_x;
+  n.settle_time = settle_time;
+  return n;
+}
+
+SimParams params_for(const NumericsSpec& numerics, const TankSpec& tank = paper_tank()) {
+  return derive_params(tank, FluidSpec{}, numerics);
+}
+
+// A record of zeros: the tank at rest for `duration` seconds.
+Accelerogram rest_record(double duration) {
+  return Accelerogram::uniform(duration, {0.0, 0.0}, 0.0, "rest");
+}
+
+// A record sampled every 1 ms from a function of time over [0, duration].
+template <class F>
+Accelerogram record_of(double duration, F accel) {
+  const double dt = 0.001;
+  const int n = static_cast<int>(std::lround(duration / dt));
+  std::vector<double> a(n + 1);
+  for (int k = 0; k <= n; ++k) a[k] = accel(k * dt);
+  return Accelerogram::uniform(dt, std::move(a));
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+double f1_paper() { return sloshing_omega(0.4, 0.1, 1) / (2.0 * kPi); }
+
+// First-mode frequency and damping of a free oscillation: zero crossings of the series (minus
+// its mean over the window) after t_start, interpolated linearly, give the half period by a
+// least-squares line through crossing times against their index; the peaks |eta| between
+// consecutive crossings give the decay rate by a least-squares line of log(peak) against time.
+struct FreeOscillation {
+  int crossings = 0;
+  double frequency = 0.0;      // Hz
+  double damping_ratio = 0.0;  // decay rate / omega
+  double first_peak = 0.0;     // m
+};
+
+FreeOscillation analyse_free_oscillation(const std::vector<double>& t,
+                                         const std::vector<double>& eta, double t_start) {
+  double mean = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t_start) {
+      mean += eta[i];
+      ++count;
+    }
+  mean /= std::max(count, 1);
+  std::vector<double> zc;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i - 1] < t_start) continue;
+    const double a = eta[i - 1] - mean, b = eta[i] - mean;
+    if ((a < 0.0) != (b < 0.0)) zc.push_back(t[i - 1] + (t[i] - t[i - 1]) * a / (a - b));
+  }
+  FreeOscillation out;
+  out.crossings = static_cast<int>(zc.size());
+  if (zc.size() < 3) return out;
+  const auto line_slope = [](const std::vector<double>& x, const std::vector<double>& y) {
+    const double n = double(x.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      sx += x[i];
+      sy += y[i];
+      sxx += x[i] * x[i];
+      sxy += x[i] * y[i];
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  std::vector<double> index(zc.size());
+  for (std::size_t k = 0; k < zc.size(); ++k) index[k] = double(k);
+  out.frequency = 0.5 / line_slope(index, zc);
+  std::vector<double> tp, lp;
+  for (std::size_t c = 0; c + 1 < zc.size(); ++c) {
+    double peak = 0.0, t_peak = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] > zc[c] && t[i] < zc[c + 1] && std::abs(eta[i] - mean) > peak) {
+        peak = std::abs(eta[i] - mean);
+        t_peak = t[i];
+      }
+    }
+    tp.push_back(t_peak);
+    lp.push_back(std::log(peak));
+  }
+  out.first_peak = std::exp(lp.front());
+  out.damping_ratio = -line_slope(tp, lp) / (2.0 * kPi * out.frequency);
+  return out;
+}
+
+// Amplitude and phase of the component at frequency f (Hz) of a series over [t0, t1], by least
+// squares on eta = a cos(2 pi f t) + b sin(2 pi f t) + c: amplitude hypot(a, b), phase atan2(b, a).
+struct Harmonic {
+  double amplitude = 0.0;  // m
+  double phase = 0.0;      // rad
+};
+
+Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& eta, double f,
+                      double t0, double t1) {
+  double m[3][4] = {};
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t0 || t[i] > t1) continue;
+    const double basis[3] = {std::cos(2 * kPi * f * t[i]), std::sin(2 * kPi * f * t[i]), 1.0};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m[r][c] += basis[r] * basis[c];
+      m[r][3] += basis[r] * eta[i];
+    }
+  }
+  // Gauss-Jordan elimination on the normal equations (symmetric positive definite)
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) {
+      if (k == r) continue;
+      const double q = m[k][r] / m[r][r];
+      for (int c = 0; c < 4; ++c) m[k][c] -= q * m[r][c];
+    }
+  }
+  const double a = m[0][3] / m[0][0], b = m[1][3] / m[1][1];
+  return {std::hypot(a, b), std::atan2(b, a)};
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
+
+// ---------------------------------------------------------------------------------------------
+// 1. A tank at rest stays at rest
+
+struct RestCase {
+  const char* name;
+  KernelType kernel;
+  double settle_time;        // s
+  bool expect_quiet;         // max speed below 1% of sqrt(g h_l)
+  double speed_bound;        // m/s asserted when !expect_quiet
+  double density_deviation;  // bound on max |rho/rho0 - 1|
+};
+
+class SphRest : public ::testing::TestWithParam<RestCase> {};
+
+// Zero excitation for 2 s at the paper resolution (60 x 15): no particle leaves, the density
+// stays within 1% of rho0 (the hydrostatic start is at most 0.5% above it; 1.5% is asserted for
+// the paper preset, whose stirring takes it to 0.0099), the free surface from five gauges at
+// every output time and from the outline at the end is flat within dx/2, and, for the
+// variants, the largest particle speed stays below 1% of sqrt(g h_l) = 0.99 m/s.
+//
+// The paper preset is not at rest: the square lattice of the spiky kernel under positive
+// pressure is linearly unstable to a zigzag shear of alternate rows (about 43/s at the bottom
+// pressure, beta = 2); it erupts at t ~ 0.65 s and the speed reaches about 0.13 m/s (13% of
+// sqrt(g h_l)), a particle-scale stirring that leaves the surface flat. The test asserts a
+// bound of 0.2 m/s, not rest. Measured maximum speeds over the 2 s (output every 0.01 s):
+//   paper (spiky, no settling)           0.127 m/s, density deviation 0.0099
+//   spiky, settle 3 s (tau 0.1 s)        1.9e-4 m/s at 60 across; 5e-4 at 30, 1.4e-3 at 90,
+//                                        but 0.036-0.05 at 120 across: settling the spiky
+//                                        lattice is not robust (it relaxes to a glassy state
+//                                        that can yield again)
+//   Wendland C2, settle 0.5 s            2.3e-4 m/s (9e-5 at 120 across; 2.8e-3 without
+//                                        settling, the breathing of the initial lattice)
+TEST_P(SphRest, TankAtRestStaysAtRest) {
+  const RestCase& c = GetParam();
+  const SimParams p = params_for(numerics_at(60, c.kernel, c.settle_time));
+  const double duration = 2.0;
+  OutputSpec out;
+  out.interval = 0.01;
+  for (double x : {0.5 * p.dx, 0.1, 0.2, 0.3, 0.4 - 0.5 * p.dx}) out.probes.push_back({"g", x});
+  out.snapshot_times = {duration};
+  const RunResult r = run_sph(p, rest_record(duration), out);
+
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  EXPECT_EQ(r.diagnostics.mass_final, r.diagnostics.mass_initial);
+  EXPECT_LT(r.diagnostics.max_density_deviation, c.density_deviation);
+  double eta_max = 0.0;
+  for (const ProbeSeries& s : r.probes) eta_max = std::max(eta_max, max_abs(s.elevation));
+  EXPECT_LT(eta_max, 0.5 * p.dx);
+  ASSERT_EQ(r.snapshots.size(), 1u);
+  ASSERT_EQ(r.snapshots[0].surface.size(), static_cast<std::size_t>(p.nx + 1));
+  double outline_max = 0.0;
+  for (const Vec2& q : r.snapshots[0].surface)
+    outline_max = std::max(outline_max, std::abs(q.y - p.tank.fill_height));
+  EXPECT_LT(outline_max, 0.5 * p.dx);
+
+  const double limit = 0.01 * std::sqrt(kGravity * p.tank.fill_height);
+  std::printf(
+      "[ measured ] %s: max speed %.3g m/s (limit %.3g), density deviation %.4f, "
+      "gauges %.2g m, outline %.2g m (dx/2 = %.2g m)\n",
+      c.name, r.diagnostics.max_speed, limit, r.diagnostics.max_density_deviation, eta_max,
+      outline_max, 0.5 * p.dx);
+  if (c.expect_quiet)
+    EXPECT_LT(r.diagnostics.max_speed, limit);
+  else
+    EXPECT_LT(r.diagnostics.max_speed, c.speed_bound);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SphVariants, SphRest,
+    ::testing::Values(RestCase{"paper", KernelType::kSpiky, 0.0, false, 0.2, 0.015},
+                      RestCase{"spiky_settled", KernelType::kSpiky, 3.0, true, 0.0, 0.01},
+                      RestCase{"wendland_settled", KernelType::kWendlandC2, 0.5, true, 0.0, 0.01}),
+    [](const ::testing::TestParamInfo<RestCase>& info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// 2. Mass conservation
+
+// Resonant shaking (1.5 m/s^2 at f1 for 1.5 s, coarse 30-across lattice) makes a wave of about
+// 14 cm at the left wall with bounce-back (measured: 139 mm, 250 reflections); every particle
+// stays inside, so the mass (particle count times m) is conserved exactly.
+TEST(SphMass, ConservedExactlyInAShakenRun) {
+  const SimParams p = params_for(numerics_at(30));
+  const double f1 = f1_paper();
+  const Accelerogram rec =
+      record_of(1.5, [&](double t) { return 1.5 * std::sin(2 * kPi * f1 * t); });
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.5 * p.dx}};
+  out.snapshot_times = {1.5};
+  const RunResult r = run_sph(p, rec, out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  // the shaking is not trivial
+  EXPECT_GT(r.probes[0].peak.max, 0.05);
+  EXPECT_GT(r.diagnostics.bounce_events, 0);
+  EXPECT_EQ(r.diagnostics.mass_final, r.diagnostics.mass_initial);
+  EXPECT_DOUBLE_EQ(r.diagnostics.mass_initial,
+                   p.fluid.density * p.tank.length * p.tank.fill_height);
+  ASSERT_EQ(r.snapshots.size(), 1u);
+  ASSERT_EQ(r.snapshots[0].position.size(), static_cast<std::size_t>(p.particles));
+  for (const Vec2& q : r.snapshots[0].position) {
+    EXPECT_TRUE(q.x >= 0.0 && q.x <= p.tank.length && q.y >= 0.0 && q.y <= p.tank.height);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Mirror symmetry
+
+class SphSymmetry : public ::testing::TestWithParam<KernelType> {};
+
+// From the mirror-symmetric lattice with a velocity perturbation antisymmetric in x
+// (u(x) = -u(L - x), v(x) = v(L - x); up to 2 cm/s), 0.3 s at rest keep the state mirror-
+// symmetric: x_i + x_mirror(i) = L, y_i = y_mirror(i). The pair sums run in a different order
+// for a particle and its mirror, so the two differ by round-off that the lattice instability
+// amplifies (about 43/s for the spiky kernel). Measured asymmetry of positions after 0.3 s:
+// 2e-11 m with the spiky kernel, 7e-15 m with Wendland C2. The tolerance 1e-10 m (1.5e-8 dx) is
+// round-off order; a one-sided wall error (a right-wall ghost that keeps u instead of reversing
+// it) fails it.
+TEST_P(SphSymmetry, MirrorSymmetricStateStaysSymmetric) {
+  const SimParams p = params_for(numerics_at(60, GetParam()));
+  SimState s = make_initial_state(p);
+  const double L = p.tank.length;
+  for (int j = 0; j < p.ny; ++j) {
+    for (int i = 0; i < p.nx; ++i) {
+      const int k = j * p.nx + i;
+      const double x = s.x[k], y = s.y[k];
+      s.u[k] = 0.02 * std::sin(2 * kPi * x / L) * (y / p.tank.fill_height);
+      s.v[k] = 0.01 * std::cos(2 * kPi * x / L) * std::sin(kPi * y / p.tank.fill_height);
+    }
+  }
+  const int steps = static_cast<int>(std::lround(0.3 / p.dt));
+  for (int n = 0; n < steps; ++n) {
+    const StepStatus st = step(p, s, 0.0);
+    ASSERT_TRUE(st.ok) << st.reason;
+  }
+  double dx_sym = 0.0, dy_sym = 0.0, du_sym = 0.0, moved = 0.0;
+  for (int j = 0; j < p.ny; ++j) {
+    for (int i = 0; i < p.nx; ++i) {
+      const int k = j * p.nx + i, m = j * p.nx + (p.nx - 1 - i);
+      dx_sym = std::max(dx_sym, std::abs(s.x[k] + s.x[m] - L));
+      dy_sym = std::max(dy_sym, std::abs(s.y[k] - s.y[m]));
+      du_sym = std::max(du_sym, std::abs(s.u[k] + s.u[m]) + std::abs(s.v[k] - s.v[m]));
+      moved = std::max(moved, std::abs(s.x[k] - (i + 0.5) * p.dx));
+    }
+  }
+  std::printf(
+      "[ measured ] %s: asymmetry x %.2g m, y %.2g m, velocity %.2g m/s; largest "
+      "displacement %.2g m\n",
+      to_string(GetParam()), dx_sym, dy_sym, du_sym, moved);
+  EXPECT_GT(moved, 0.05 * p.dx);  // the perturbation really moved the particles
+  EXPECT_LT(dx_sym, 1e-10);
+  EXPECT_LT(dy_sym, 1e-10);
+  EXPECT_LT(du_sym, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(SphKernels, SphSymmetry,
+                         ::testing::Values(KernelType::kSpiky, KernelType::kWendlandC2),
+                         [](const ::testing::TestParamInfo<KernelType>& info) {
+                           return std::string(to_string(info.param));
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// 4. Pair forces cancel
+
+struct ForceCase {
+  KernelType kernel;
+  double artificial_viscosity;
+  double density_diffusion;
+};
+
+class SphPairForces : public ::testing::TestWithParam<ForceCase> {};
+
+// A deterministic pseudo-random state: the lattice jittered by up to 0.3 dx, random velocities
+// up to 0.1 m/s and densities within 1% of rho0.
+SimState jittered_state(const SimParams& p, std::uint32_t seed) {
+  SimState s = make_initial_state(p);
+  auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return double(seed >> 8) / double(1u << 24) * 2.0 - 1.0;  // in [-1, 1)
+  };
+  for (int k = 0; k < p.particles; ++k) {
+    s.x[k] += 0.3 * p.dx * next();
+    s.y[k] += 0.3 * p.dy * next();
+    s.u[k] = 0.1 * next();
+    s.v[k] = 0.1 * next();
+    s.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
+    s.p[k] = tait_pressure(p, s.rho[k]);
+  }
+  return s;
+}
+
+// Internal pair forces (pressure, viscosity, artificial viscosity) are antisymmetric, so the
+// total force on the fluid is the body force plus the ghosts' (walls') force: sum over fluid of
+// m (du + a_g) equals state.wall_force in x, and, for a blob away from every wall (no ghosts),
+// the total internal force vanishes in x and y. Tolerance: 1e-12 of the sum of |m du| (round-
+// off); a reaction short by 1e-9 of the action fails it.
+TEST_P(SphPairForces, InternalForcesCancel) {
+  const ForceCase& c = GetParam();
+  NumericsSpec n = numerics_at(40, c.kernel);
+  n.artificial_viscosity = c.artificial_viscosity;
+  n.density_diffusion = c.density_diffusion;
+  const double a_g = 0.7;
+
+  // with walls
+  {
+    const SimParams p = params_for(n);
+    SimState s = jittered_state(p, 12345u);
+    refresh_neighbours(p, s);
+    compute_rates(p, s, a_g);
+    ASSERT_GT(s.ghosts, 0);
+    const std::vector<double>& du = s.du[s.head];
+    double sum = 0.0, scale = 0.0;
+    for (int k = 0; k < p.particles; ++k) {
+      sum += p.mass * (du[k] + a_g);
+      scale += p.mass * std::abs(du[k] + a_g);
+    }
+    EXPECT_GT(std::abs(s.wall_force), 1e-6 * scale);  // the walls do push
+    EXPECT_NEAR(sum, s.wall_force, 1e-12 * scale);
+  }
+  // a blob in the middle of a large tank: no ghosts at all
+  {
+    TankSpec tank;
+    tank.length = 1.0;
+    tank.height = 1.0;
+    tank.fill_height = 0.1;
+    n.particles_x = 100;  // dx = 0.01 m
+    const SimParams p = params_for(n, tank);
+    SimState s = jittered_state(p, 777u);
+    for (int k = 0; k < p.particles; ++k) {
+      // squeeze into x in [0.3, 0.7], lift to y in [0.4, 0.5]
+      s.x[k] = 0.3 + 0.4 * s.x[k];
+      s.y[k] += 0.4;
+    }
+    refresh_neighbours(p, s);
+    compute_rates(p, s, a_g);
+    ASSERT_EQ(s.ghosts, 0);
+    const std::vector<double>& du = s.du[s.head];
+    const std::vector<double>& dv = s.dv[s.head];
+    double fx = 0.0, fy = 0.0, scale = 0.0;
+    for (int k = 0; k < p.particles; ++k) {
+      fx += p.mass * (du[k] + a_g);
+      fy += p.mass * (dv[k] + kGravity);
+      scale += p.mass * (std::abs(du[k] + a_g) + std::abs(dv[k] + kGravity));
+    }
+    EXPECT_GT(scale, 1.0);  // the forces are not trivially zero
+    EXPECT_EQ(s.wall_force, 0.0);
+    EXPECT_NEAR(fx, 0.0, 1e-12 * scale);
+    EXPECT_NEAR(fy, 0.0, 1e-12 * scale);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SphOptions, SphPairForces,
+                         ::testing::Values(ForceCase{KernelType::kSpiky, 0.0, 0.0},
+                                           ForceCase{KernelType::kSpiky, 0.1, 0.1},
+                                           ForceCase{KernelType::kWendlandC2, 0.0, 0.0},
+                                           ForceCase{KernelType::kWendlandC2, 0.1, 0.1}),
+                         [](const ::testing::TestParamInfo<ForceCase>& info) {
+                           return std::string(to_string(info.param.kernel)) +
+                                  (info.param.artificial_viscosity > 0.0 ? "_av_delta" : "_plain");
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// 5. Free decay of the first mode
+
+struct DecayCase {
+  const char* name;
+  int particles_x;
+  double beta;
+  double settle_time;  // s
+  double amplitude;    // m/s^2, peak of the pulse
+  double duration;     // s of record (pulse and free decay)
+  double tolerance;    // relative frequency error allowed
+  double damping_max;  // bound on the measured damping ratio
+};
+
+class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
+
+// A half-sine pulse a_g = A sin(pi t / 0.44 s) (0.44 s is half the first period) excites mainly
+// mode 1 (A = 0.3 m/s^2: about 8 mm at the wall, k eta = 0.06, linear), then the liquid
+// oscillates freely. The gauge at x = L/6 sits on the node of mode 3, so its zero crossings
+// after t = 0.6 s give the first-mode frequency; linear theory gives f1 = 1.13131 Hz.
+//
+// Measured (frequency error, damping ratio; paper numerics unless settled):
+//   60 x 15,  beta 2, A 0.3, 6 s:            +4.5%, 1.2%  (+4.4% to +5.0% over other windows)
+//   120 x 30, beta 2, A 0.3, 3.5 s:          +3.7%, 0.3%  (dt halved)
+//   60 x 15,  beta 4, A 0.3, 3.5 s:          +1.6%, 0.2%  (+1.2% over 4.5 s)
+//   60 x 15,  beta 2, settled 3 s, A 0.1:    +5.2%, 0.1%  (2 mm at L/6)
+//   (settled 3 s, A 0.3: +4.1%, 1.3%; Wendland C2 settled 0.5 s: +7.9%, 0.4%; at A 0.1
+//   +7.1%, 0.15%; at 120 x 30 +8.7%, 0.6%)
+// The paper numerics cannot be measured at A = 0.1: the stirring of the zigzag instability
+// (SphRest) swamps a 2 mm wave. The damping at A = 0.3 is mostly amplitude-dependent (0.1% at
+// A = 0.1 once settled) and falls with resolution.
+// The bias does not fall when dx is halved at fixed beta = h/dx: it is the discretisation error
+// of SPH sums with a fixed number of neighbours, which depends on h/dx only (Quinlan, Basa &
+// Lastiwka 2006), not the smoothing error, which falls with h. It falls when h/dx grows (beta
+// 3: +1.9%, 4: +1.2%; Wendland C2: +8.1%, +1.2%, +0.6% at beta 2, 3, 4). So the paper
+// resolution meets 5% at A = 0.3 (but a settled, small-amplitude wave is 5.2% stiff, asserted at
+// 6%), twice the resolution at the paper's beta does not meet 2% (it is asserted at 5%, the same
+// bias), and 2% is asserted where the neighbour count is raised.
+TEST_P(SphFreeDecay, FirstModeFrequencyMatchesLinearTheory) {
+  const DecayCase& c = GetParam();
+  NumericsSpec n = numerics_at(c.particles_x, KernelType::kSpiky, c.settle_time);
+  n.beta = c.beta;
+  const SimParams p = params_for(n);
+  const double pulse = 0.44, duration = c.duration;
+  const Accelerogram rec = record_of(duration, [&](double t) {
+    return t < pulse ? c.amplitude * std::sin(kPi * t / pulse) : 0.0;
+  });
+  OutputSpec out;
+  out.interval = 0.005;
+  out.probes = {{"sixth", p.tank.length / 6.0}};
+  const RunResult r = run_sph(p, rec, out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  const FreeOscillation osc = analyse_free_oscillation(r.time, r.probes[0].elevation, 0.6);
+  const double f1 = f1_paper();
+  std::printf(
+      "[ measured ] %s: f = %.4f Hz (f1 = %.4f Hz, %+.2f%%), damping ratio %.4f, "
+      "%d crossings, first peak %.2f mm\n",
+      c.name, osc.frequency, f1, 100.0 * (osc.frequency / f1 - 1.0), osc.damping_ratio,
+      osc.crossings, 1e3 * osc.first_peak);
+  ASSERT_GE(osc.crossings, 6);
+  EXPECT_GT(osc.first_peak, 0.2 * p.dx);  // a wave well above the gauge noise at rest
+  EXPECT_NEAR(osc.frequency / f1, 1.0, c.tolerance);
+  EXPECT_LT(osc.damping_ratio, c.damping_max);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SphResolutions, SphFreeDecay,
+    ::testing::Values(DecayCase{"nx60_beta2", 60, 2.0, 0.0, 0.3, 6.0, 0.05, 0.02},
+                      DecayCase{"nx120_beta2", 120, 2.0, 0.0, 0.3, 3.5, 0.05, 0.02},
+                      DecayCase{"nx60_beta4", 60, 4.0, 0.0, 0.3, 3.5, 0.02, 0.02},
+                      DecayCase{"nx60_settled_small", 60, 2.0, 3.0, 0.1, 6.0, 0.06, 0.005}),
+    [](const ::testing::TestParamInfo<DecayCase>& info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// 6. Harmonic forcing off resonance
+
+// a_g = A s(t) sin(2 pi f t) with f = 0.7 f1, A = 0.15 m/s^2 and a sin^2 ramp s over the first
+// two periods (to excite little free oscillation), 5 s, paper numerics. Linear theory
+// (run_linear on the same record, damping ratio 1%, about the SPH run's) gives 5.4 mm at the
+// left wall. Over the last two periods, the component at f of the elevation at x = dx/2 must
+// match in amplitude within 15% and in phase within 0.25 rad. Justification: the SPH first
+// mode is 4.5% stiff at beta = 2 (SphFreeDecay), which lowers the mode-1 amplification
+// 1/(1 - (f/f1)^2) by 8%; the gauge smooths over h = 2 dx next to the wall; the residual free
+// oscillation beats at the shifted frequency. Measured: SPH 4.87 mm, linear 5.36 mm (ratio
+// 0.91), SPH leading by 0.11 rad.
+TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
+  const SimParams p = params_for(numerics_at(60));
+  const double f = 0.7 * f1_paper(), period = 1.0 / f, amp = 0.15, duration = 5.0;
+  const Accelerogram rec = record_of(duration, [&](double t) {
+    const double ramp = t < 2.0 * period ? std::pow(std::sin(0.25 * kPi * t / period), 2) : 1.0;
+    return amp * ramp * std::sin(2 * kPi * f * t);
+  });
+  OutputSpec out;
+  out.interval = 0.005;
+  out.probes = {{"left", 0.5 * p.dx}};
+  const RunResult sph = run_sph(p, rec, out);
+  ASSERT_EQ(sph.status, RunStatus::kSucceeded) << sph.reason;
+  LinearSpec lin;
+  lin.damping_ratio = 0.01;
+  const RunResult linear = run_linear(p.tank, p.fluid, lin, rec, out);
+  const double t0 = duration - 2.0 * period;
+  const Harmonic hs = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration);
+  const Harmonic hl = fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration);
+  const double dphase = wrap_angle(hs.phase - hl.phase);
+  std::printf(
+      "[ measured ] harmonic f = %.4f Hz: SPH %.3f mm, linear %.3f mm (ratio %.3f), "
+      "phase difference %+.3f rad\n",
+      f, 1e3 * hs.amplitude, 1e3 * hl.amplitude, hs.amplitude / hl.amplitude, dphase);
+  EXPECT_GT(hl.amplitude, 0.5 * p.dx);  // resolvable: more than half a particle spacing
+  EXPECT_NEAR(hs.amplitude / hl.amplitude, 1.0, 0.15);
+  EXPECT_LT(std::abs(dphase), 0.25);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. The paper case: El Centro
+
+// The first 3 s of I-ELC180 scaled to PGA 0.2457 g (seed section 3), paper numerics: the run
+// succeeds, keeps every particle and stays within the density-deviation limit.
+TEST(SphElCentro, PaperCaseRunsThreeSecondsWithoutDivergence) {
+  const std::string path = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
+  std::ifstream in(path);
+  if (!in) GTEST_SKIP() << path << " not available";
+  // PEER AT2: four header lines, then values in g at dt = 0.01 s
+  std::string line;
+  for (int k = 0; k < 4; ++k) std::getline(in, line);
+  std::vector<double> accel;
+  for (double a; in >> a;) accel.push_back(a * kGravity);
+  ASSERT_GT(accel.size(), 300u);
+  const Accelerogram full = Accelerogram::uniform(0.01, accel, 0.0, "I-ELC180");
+  const double pga = full.info().pga;
+  ASSERT_GT(pga, 0.0);
+  const Accelerogram rec = full.scaled(0.2457 * kGravity / pga).window(0.0, 3.0);
+
+  const SimParams p = params_for(NumericsSpec{});
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.5 * p.dx}, {"right", p.tank.length - 0.5 * p.dx}};
+  const RunResult r = run_sph(p, rec, out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  EXPECT_NEAR(r.end_time, 3.0, 1e-6);
+  EXPECT_EQ(r.diagnostics.mass_final, r.diagnostics.mass_initial);
+  EXPECT_LT(r.diagnostics.max_density_deviation, p.numerics.max_density_deviation);
+  EXPECT_GT(r.probes[0].peak.max, 0.005);  // the record does move the liquid
+  std::printf(
+      "[ measured ] El Centro 3 s: density deviation %.3f, left peak %.1f mm at %.2f s, "
+      "max speed %.3f m/s\n",
+      r.diagnostics.max_density_deviation, 1e3 * r.probes[0].peak.max, r.probes[0].peak.t_max,
+      r.diagnostics.max_speed);
+}
+
+}  // namespace
+}  // namespace slosh::core
