@@ -2,7 +2,9 @@
 // then the same tank at 4x and 16x the particle count over a shorter span, so that the growth of
 // the cost per step with N shows. Prints figures; asserts nothing (timing is not a test).
 //
-//   bench_paper [RECORD.AT2] [--duration S] [--scaled-duration S] [--repeat N]
+//   bench_paper [RECORD.AT2] [--duration S] [--scaled-duration S] [--repeat N] [--threads N]
+//
+// With --repeat the median wall time of the repeats is reported.
 //
 // Without a record it uses the project's synthetic record (40 s, PGA 0.2457 g).
 
@@ -29,7 +31,7 @@ struct Figures {
   double end_time = 0.0;
 };
 
-Figures run_case(const core::Accelerogram& record, int per_axis, int repeat) {
+Figures run_case(const core::Accelerogram& record, int per_axis, int repeat, int threads) {
   core::TankSpec tank;  // the paper's tank
   core::FluidSpec fluid;
   core::NumericsSpec numerics;  // the paper's numerics
@@ -42,7 +44,9 @@ Figures run_case(const core::Accelerogram& record, int per_axis, int repeat) {
   std::vector<double> walls;
   Figures f;
   for (int r = 0; r < repeat; ++r) {
-    const core::RunResult result = core::run_sph(params, record, output);
+    core::RunControl control;
+    control.threads = threads;
+    const core::RunResult result = core::run_sph(params, record, output, control);
     walls.push_back(result.diagnostics.wall_seconds);
     f.steps = result.diagnostics.steps;
     f.status = core::to_string(result.status);
@@ -62,12 +66,13 @@ Figures run_case(const core::Accelerogram& record, int per_axis, int repeat) {
 int main(int argc, char** argv) {
   std::string record_path;
   double duration = 40.0, scaled_duration = 1.0;
-  int repeat = 1;
+  int repeat = 1, threads = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
     else if (a == "--scaled-duration" && i + 1 < argc) scaled_duration = std::atof(argv[++i]);
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
     else record_path = a;
   }
   core::Accelerogram record;
@@ -84,15 +89,15 @@ int main(int argc, char** argv) {
   const double pga = record.info().pga;
   const core::Accelerogram scaled = record.scaled(0.2457 * core::kGravity / pga);
 
-  std::printf("# paper case: L = 0.4 m, h_l = 0.1 m, record %s scaled to 0.2457 g\n",
-              record_path.empty() ? "synthetic" : record_path.c_str());
+  std::printf("# paper case: L = 0.4 m, h_l = 0.1 m, record %s scaled to 0.2457 g, %d thread(s)\n",
+              record_path.empty() ? "synthetic" : record_path.c_str(), threads);
   std::printf("%-10s %9s %8s %10s %9s %11s %12s %18s  %s\n", "case", "particles", "span_s",
               "steps", "wall_s", "us/step", "steps/s", "particle-steps/s", "status");
   struct Case { const char* name; int per_axis; double span; };
   const Case cases[] = {{"paper", 1, duration}, {"4x", 2, scaled_duration}, {"16x", 4, scaled_duration}};
   double base_cost = 0.0;
   for (const Case& c : cases) {
-    const Figures f = run_case(scaled.window(0.0, c.span), c.per_axis, repeat);
+    const Figures f = run_case(scaled.window(0.0, c.span), c.per_axis, repeat, threads);
     const double cost = f.us_per_step / f.particles;  // us per particle-step
     if (base_cost == 0.0) base_cost = cost;
     std::printf("%-10s %9d %8.2f %10lld %9.2f %11.2f %12.0f %18.3e  %s (t = %.2f s)  cost/particle x%.2f\n",

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -30,7 +31,7 @@ void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: slosh run JOB.json|--default [-o RESULT.h5] [--json RESULT.json]\n"
                "                 [--csv RESULT.csv] [--max-particles N] [--max-duration S]\n"
-               "                 [--max-steps N] [--quiet]\n"
+               "                 [--max-steps N] [--threads N] [--quiet]\n"
                "       slosh default-job            print the embedded default job document\n"
                "       slosh validate JOB.json      check a job document, print its parameters\n"
                "\n"
@@ -42,6 +43,7 @@ void usage(std::FILE* out) {
 struct Options {
   std::string command, job_path, h5, json, csv;
   bool use_default = false, quiet = false;
+  int threads = std::thread::hardware_concurrency() >= 2 ? 2 : 1;
   slosh::api::Limits limits;
 };
 
@@ -80,6 +82,14 @@ bool parse_args(int argc, char** argv, Options& o) {
       if (a == "--max-particles") o.limits.max_particles = static_cast<std::int64_t>(num);
       else if (a == "--max-duration") o.limits.max_duration = num;
       else o.limits.max_steps = static_cast<std::int64_t>(num);
+    } else if (a == "--threads") {
+      const char* v = value("--threads");
+      if (!v) return false;
+      if (!parse_number(v, num) || num < 1 || num > 64) {
+        std::fprintf(stderr, "slosh: --threads must be a number from 1 to 64, got '%s'\n", v);
+        return false;
+      }
+      o.threads = static_cast<int>(num);
     } else if (a == "--default") {
       o.use_default = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -164,6 +174,7 @@ int main(int argc, char** argv) {
   const bool tty = isatty(STDERR_FILENO);
   slosh::core::RunControl control;
   control.progress_interval = tty ? 0.5 : 5.0;
+  control.threads = o.threads;
   if (!o.quiet) {
     control.on_progress = [tty](const slosh::core::Progress& p) {
       std::fprintf(stderr, "%s%5.1f%%  t = %7.3f s  %8.0f steps/s  ETA %s%s", tty ? "\r" : "",

@@ -63,6 +63,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   }
 
   SimState s = make_initial_state(p);
+  set_threads(s, control.threads);
   Diagnostics& diag = result.diagnostics;
   diag.mass_initial = p.mass * p.particles;
   // optional settling at rest before the record starts (NumericsSpec::settle_time)

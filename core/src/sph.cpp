@@ -4,7 +4,9 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <chrono>
 #include <numbers>
+#include <thread>
 
 #include "slosh/core/accelerogram.hpp"
 
@@ -66,6 +68,7 @@ void gather(const SimParams& p, SimState& s) {
       s.su[a] = s.u[k];
       s.sv[a] = s.v[k];
       s.srho[a] = s.rho[k];
+      s.sinv_rho[a] = 1.0 / s.rho[k];
     } else {
       const int g = k - n, src = s.ghost_source[g];
       const double mx = s.ghost_sign_x[g], my = s.ghost_sign_y[g];
@@ -74,6 +77,7 @@ void gather(const SimParams& p, SimState& s) {
       s.su[a] = mx * s.u[src];
       s.sv[a] = my * s.v[src];
       s.srho[a] = s.rho[src];
+      s.sinv_rho[a] = 1.0 / s.rho[src];
     }
   }
 }
@@ -150,6 +154,15 @@ void rebuild(const SimParams& p, SimState& s) {
     }
   }
   s.neighbour_start[total] = count;
+  // chunk boundaries at equal shares of the list entries
+  s.chunk_start[0] = 0;
+  for (int c = 1; c < SimState::kChunks; ++c) {
+    const int target = static_cast<int>(static_cast<std::int64_t>(count) * c / SimState::kChunks);
+    s.chunk_start[c] = static_cast<int>(
+        std::lower_bound(s.neighbour_start.begin(), s.neighbour_start.begin() + total, target) -
+        s.neighbour_start.begin());
+  }
+  s.chunk_start[SimState::kChunks] = total;
   for (int i = 0; i < n; ++i) {
     s.x_build[i] = s.x[i];
     s.y_build[i] = s.y[i];
@@ -186,7 +199,7 @@ void gather_pressure(const SimParams& p, SimState& s, double a_g) {
 // are added antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the
 // ghosts on the fluid (N per m of breadth).
 template <KernelType kKernel, bool kDiffusion, bool kArtificial>
-double pair_loop(const SimParams& p, SimState& s) {
+double pair_loop(const SimParams& p, SimState& s, int chunk) {
   const double h = p.h, h2 = h * h, eta2 = 0.01 * h2;
   // (dW/dr)/r = -3 alpha (h - r)^2 / r for the spiky kernel (alpha = 10/(pi h^5)) and
   // -140/(pi h^4) (1 - r/h)^3 for Wendland C2 (see kernel.hpp)
@@ -201,21 +214,25 @@ double pair_loop(const SimParams& p, SimState& s) {
   const double* __restrict su = s.su.data();
   const double* __restrict sv = s.sv.data();
   const double* __restrict srho = s.srho.data();
+  const double* __restrict sinv = s.sinv_rho.data();
   const double* __restrict sp = s.sp_rho2.data();
   const std::uint8_t* __restrict fluid = s.s_fluid.data();
   const int* __restrict start = s.neighbour_start.data();
   const int* __restrict nb = s.neighbours.data();
-  double* __restrict ax = s.sax.data();
-  double* __restrict ay = s.say.data();
-  double* __restrict ar = s.sdrho.data();
+  double* __restrict ax = s.sax[chunk].data();
+  double* __restrict ay = s.say[chunk].data();
+  double* __restrict ar = s.sdrho[chunk].data();
   const int total = p.particles + s.ghosts;
+  std::fill_n(ax, total, 0.0);
+  std::fill_n(ay, total, 0.0);
+  std::fill_n(ar, total, 0.0);
   double wall_force = 0.0;
 
-  for (int a = 0; a < total; ++a) {
+  for (int a = s.chunk_start[chunk]; a < s.chunk_start[chunk + 1]; ++a) {
     const int k0 = start[a], k1 = start[a + 1];
     if (k0 == k1) continue;
     const double xa = sx[a], ya = sy[a], ua = su[a], va = sv[a];
-    const double rho_a = srho[a], pa = sp[a];
+    const double rho_a = srho[a], inv_a = sinv[a], pa = sp[a];
     const bool fa = fluid[a];
     double acc_x = 0.0, acc_y = 0.0, acc_r = 0.0, wall = 0.0;
     for (int k = k0; k < k1; ++k) {
@@ -223,34 +240,36 @@ double pair_loop(const SimParams& p, SimState& s) {
       const double rx = xa - sx[b], ry = ya - sy[b];
       const double r2 = rx * rx + ry * ry;
       if (r2 >= h2 || r2 < 1e-24 * h2) continue;
-      const double r = std::sqrt(r2);
+      // one division gives both 1/r and 1/(r^2 + eta^2)
+      const double r = std::sqrt(r2), e = r2 + eta2;
+      const double inv = 1.0 / (r * e), inv_r = inv * e, inv_e = inv * r;
       double fac;  // (dW/dr) / r
       if constexpr (kKernel == KernelType::kSpiky) {
         const double q = h - r;
-        fac = -three_alpha * q * q / r;
+        fac = -three_alpha * q * q * inv_r;
       } else {
         const double q = 1.0 - r / h;
         fac = -wendland * q * q * q;
       }
       const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
       const double du = ua - su[b], dv = va - sv[b];
-      const double rho_b = srho[b];
+      const double rho_b = srho[b], inv_b = sinv[b];
       // continuity, seed eq. 9
       const double dr = mass * (du * gx + dv * gy);
       double dra = dr, drb = dr;
       if constexpr (kDiffusion) {
-        const double d = diffusion * (rho_b - rho_a) * (-fac * r2) / (r2 + eta2);
-        dra += d / rho_b;
-        drb -= d / rho_a;
+        const double d = diffusion * (rho_b - rho_a) * (-fac * r2) * inv_e;
+        dra += d * inv_b;
+        drb -= d * inv_a;
       }
       // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
       double pp = mass * (pa + sp[b]);
       if constexpr (kArtificial) {
         // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
         const double ur = du * rx + dv * ry;
-        if (ur < 0.0) pp -= artificial * ur / (0.5 * (rho_a + rho_b) * (r2 + eta2));
+        if (ur < 0.0) pp -= artificial * ur * inv_e / (0.5 * (rho_a + rho_b));
       }
-      const double vis = visc / (rho_a * rho_b) * fac * r2 / (r2 + eta2);
+      const double vis = visc * inv_a * inv_b * fac * r2 * inv_e;
       const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
       acc_x += fx;
       acc_y += fy;
@@ -272,11 +291,19 @@ double pair_loop(const SimParams& p, SimState& s) {
 
 // The pair loop instantiated for the options that are switched on.
 template <KernelType kKernel>
-double pair_loop_for(const SimParams& p, SimState& s, bool diffusion, bool artificial) {
-  if (diffusion && artificial) return pair_loop<kKernel, true, true>(p, s);
-  if (diffusion) return pair_loop<kKernel, true, false>(p, s);
-  if (artificial) return pair_loop<kKernel, false, true>(p, s);
-  return pair_loop<kKernel, false, false>(p, s);
+double pair_loop_for(const SimParams& p, SimState& s, int chunk) {
+  const bool diffusion = p.numerics.density_diffusion > 0.0;
+  const bool artificial = p.numerics.artificial_viscosity > 0.0;
+  if (diffusion && artificial) return pair_loop<kKernel, true, true>(p, s, chunk);
+  if (diffusion) return pair_loop<kKernel, true, false>(p, s, chunk);
+  if (artificial) return pair_loop<kKernel, false, true>(p, s, chunk);
+  return pair_loop<kKernel, false, false>(p, s, chunk);
+}
+
+double pair_chunk(const SimParams& p, SimState& s, int chunk) {
+  return p.numerics.kernel == KernelType::kWendlandC2
+             ? pair_loop_for<KernelType::kWendlandC2>(p, s, chunk)
+             : pair_loop_for<KernelType::kSpiky>(p, s, chunk);
 }
 
 // Adams-Bashforth coefficients of order 1..4 (seed eqs. 16-17 for order 4), newest first.
@@ -295,6 +322,61 @@ std::string describe(const char* what, double t, int i, const SimState& s) {
 }
 
 }  // namespace
+
+// A helper thread that runs one task at a time for compute_rates(): start() hands it a task,
+// wait() returns once it is done. A step takes tens of microseconds, less than a sleep and
+// wake-up, so both sides spin, yielding the core after a while and sleeping once idle long
+// (between output samples, or after the run).
+class PairWorker {
+ public:
+  PairWorker() : thread_([this] { loop(); }) {}
+  ~PairWorker() {
+    stop_.store(true, std::memory_order_release);
+    epoch_.fetch_add(1, std::memory_order_release);
+    thread_.join();
+  }
+  PairWorker(const PairWorker&) = delete;
+  PairWorker& operator=(const PairWorker&) = delete;
+
+  // Runs fn(context) on the helper thread; no allocation.
+  void start(void (*fn)(void*), void* context) {
+    fn_ = fn;
+    context_ = context;
+    epoch_.fetch_add(1, std::memory_order_release);
+  }
+  void wait() const {
+    const unsigned target = epoch_.load(std::memory_order_relaxed);
+    for (unsigned spin = 0; done_.load(std::memory_order_acquire) != target; ++spin) pause(spin);
+  }
+
+ private:
+  static void pause(unsigned spin) {
+    if (spin > (1u << 20)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    else if (spin > 2000) std::this_thread::yield();
+  }
+  void loop() {
+    unsigned seen = 0;
+    for (;;) {
+      for (unsigned spin = 0; epoch_.load(std::memory_order_acquire) == seen; ++spin) pause(spin);
+      seen = epoch_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_acquire)) return;
+      fn_(context_);
+      done_.store(seen, std::memory_order_release);
+    }
+  }
+
+  void (*fn_)(void*) = nullptr;
+  void* context_ = nullptr;
+  std::atomic<unsigned> epoch_{0};
+  std::atomic<unsigned> done_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: starts after the members it reads are initialised
+};
+
+void set_threads(SimState& s, int threads) {
+  if (threads >= 2 && !s.worker) s.worker = std::make_shared<PairWorker>();
+  if (threads < 2) s.worker.reset();
+}
 
 double tait_pressure(const SimParams& p, double rho) {
   const double r = rho / p.fluid.density;
@@ -332,8 +414,12 @@ SimState make_initial_state(const SimParams& p) {
   // beta = 2; 4x that margin covers any weakly compressible state
   const double per_particle = 2.0 * std::numbers::pi * std::pow(s.cell_size, 2) / (p.dx * p.dy);
   s.neighbours.assign(static_cast<std::size_t>(per_particle * total) + 64, 0);
-  for (auto* f : {&s.sx, &s.sy, &s.su, &s.sv, &s.srho, &s.sp_rho2, &s.sax, &s.say, &s.sdrho})
-    f->assign(total, 0.0);
+  for (auto* f : {&s.sx, &s.sy, &s.su, &s.sv, &s.srho, &s.sinv_rho, &s.sp_rho2}) f->assign(total, 0.0);
+  for (int c = 0; c < SimState::kChunks; ++c) {
+    s.sax[c].assign(total, 0.0);
+    s.say[c].assign(total, 0.0);
+    s.sdrho[c].assign(total, 0.0);
+  }
   s.s_fluid.assign(total, 0);
   s.bounced.assign(n, 0);
   // lattice of the still liquid with hydrostatic density: p = rho0 g (h_l - y) inverted through
@@ -355,27 +441,41 @@ SimState make_initial_state(const SimParams& p) {
 void refresh_neighbours(const SimParams& p, SimState& s) { rebuild(p, s); }
 
 void compute_rates(const SimParams& p, SimState& s, double a_g) {
+  static_assert(SimState::kChunks == 2);
   const int n = p.particles, total = n + s.ghosts;
-  std::fill_n(s.sax.begin(), total, 0.0);
-  std::fill_n(s.say.begin(), total, 0.0);
-  std::fill_n(s.sdrho.begin(), total, 0.0);
   gather_pressure(p, s, a_g);
-  const bool diffusion = p.numerics.density_diffusion > 0.0;
-  const bool artificial = p.numerics.artificial_viscosity > 0.0;
-  if (p.numerics.kernel == KernelType::kWendlandC2)
-    s.wall_force = pair_loop_for<KernelType::kWendlandC2>(p, s, diffusion, artificial);
-  else
-    s.wall_force = pair_loop_for<KernelType::kSpiky>(p, s, diffusion, artificial);
+  // pair forces, chunk 1 on the helper thread when there is one
+  struct Chunk1 {
+    const SimParams& p;
+    SimState& s;
+    double wall = 0.0;
+  } chunk1{p, s};
+  auto run_chunk1 = [](void* c) {
+    auto* job = static_cast<Chunk1*>(c);
+    job->wall = pair_chunk(job->p, job->s, 1);
+  };
+  if (s.worker) s.worker->start(run_chunk1, &chunk1);
+  const double wall0 = pair_chunk(p, s, 0);
+  if (s.worker) s.worker->wait();
+  else run_chunk1(&chunk1);
+  const double wall1 = chunk1.wall;
+  s.wall_force = wall0 + wall1;
   // body force per unit mass in the tank frame: inertial -a_g along x, gravity along -y
   double* du = s.du[s.head].data();
   double* dv = s.dv[s.head].data();
   double* drho = s.drho[s.head].data();
+  const double* ax0 = s.sax[0].data();
+  const double* ax1 = s.sax[1].data();
+  const double* ay0 = s.say[0].data();
+  const double* ay1 = s.say[1].data();
+  const double* ar0 = s.sdrho[0].data();
+  const double* ar1 = s.sdrho[1].data();
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k >= n) continue;
-    du[k] = s.sax[a] - a_g;
-    dv[k] = s.say[a] - kGravity;
-    drho[k] = s.sdrho[a];
+    du[k] = (ax0[a] + ax1[a]) - a_g;
+    dv[k] = (ay0[a] + ay1[a]) - kGravity;
+    drho[k] = ar0[a] + ar1[a];
   }
 }
 

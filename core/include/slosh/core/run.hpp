@@ -24,6 +24,7 @@ struct RunControl {
   std::function<void(const Progress&)> on_progress;  // called about every progress_interval
   const std::atomic<bool>* cancel = nullptr;         // set to true to stop the run
   double progress_interval = 0.5;                    // s of wall time between reports
+  int threads = 1;  // threads of the SPH pair loop (1 or 2); results do not depend on it
 };
 
 /// Runs the SPH model over the whole record (from its first to its last sample time, so window

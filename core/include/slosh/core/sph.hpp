@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <memory>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@ namespace slosh::core {
 enum class GhostKind : std::uint8_t {
   kLeft, kRight, kBottom, kTop, kLeftBottom, kRightBottom, kLeftTop, kRightTop
 };
+
+class PairWorker;
 
 /// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
 /// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
@@ -63,9 +66,17 @@ struct SimState {
   double max_displacement2 = 0.0;       // m^2, largest squared move since the last rebuild
   std::vector<double> x_build, y_build; // m, positions at the last rebuild
   std::int64_t rebuilds = 0;
-  std::vector<double> sx, sy, su, sv, srho, sp_rho2;  // gathered in sorted order
-  std::vector<double> sax, say, sdrho;                // rate accumulators, sorted order
+  std::vector<double> sx, sy, su, sv, srho, sinv_rho, sp_rho2;  // gathered in sorted order
   std::vector<std::uint8_t> s_fluid;                  // 1 for fluid, 0 for ghost
+
+  // The pair loop runs in kChunks fixed ranges of sorted positions (split at the rebuild so
+  // that each holds about the same number of list entries), each into its own accumulators,
+  // which are then added in chunk order. The result is therefore the same whether the chunks
+  // run on one thread or several.
+  static constexpr int kChunks = 2;
+  std::array<int, kChunks + 1> chunk_start{};
+  std::array<std::vector<double>, kChunks> sax, say, sdrho;  // m/s^2, kg/m^3/s, sorted order
+  std::shared_ptr<PairWorker> worker;   // runs chunk 1 on a second thread; null = one thread
 
   // run bookkeeping
   double time = 0.0;                     // s
@@ -113,6 +124,11 @@ void refresh_neighbours(const SimParams& params, SimState& state);
 /// the newest history slot without advancing time; exposed for tests of the discretisation.
 /// Precondition: refresh_neighbours() was called for the current positions.
 void compute_rates(const SimParams& params, SimState& state, double a_g);
+
+/// Runs the pair loop on `threads` threads (1 or 2; more are capped at kChunks): starts a
+/// helper thread owned by the state, which it stops when the state is destroyed. Results do not
+/// depend on the number of threads.
+void set_threads(SimState& state, int threads);
 
 /// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa.
 double tait_pressure(const SimParams& params, double rho);
