@@ -19,3 +19,17 @@ slosh_test_binary(slosh_server_tests server "slosh_server;httplib::httplib;${HDF
 target_include_directories(slosh_server_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(slosh_server_tests PRIVATE SLOSHD_PATH="$<TARGET_FILE:sloshd>")
 add_dependencies(slosh_server_tests sloshd)
+# the examples (examples/curl, examples/screen_tanks.py, the C++ client) against a real sloshd,
+# which tests/examples/run_examples.sh starts on an ephemeral port and always stops
+foreach(example curl curl_synthetic screen_tanks cpp_client)
+  add_test(NAME slosh_example_${example}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.sh ${example}
+                   $<TARGET_FILE:sloshd> $<TARGET_FILE:slosh_client_example>
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/../shared)
+  set_tests_properties(slosh_example_${example} PROPERTIES
+    TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS examples)
+endforeach()
+# the Dockerfile, checked without a Docker engine
+add_test(NAME slosh_dockerfile
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_dockerfile.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(slosh_dockerfile PROPERTIES LABELS examples)
