@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <string>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -43,7 +42,7 @@ void usage(std::FILE* out) {
 struct Options {
   std::string command, job_path, h5, json, csv;
   bool use_default = false, quiet = false;
-  int threads = std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  int threads = 1;
   slosh::api::Limits limits;
 };
 

@@ -33,3 +33,9 @@ endforeach()
 add_test(NAME slosh_dockerfile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_dockerfile.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(slosh_dockerfile PROPERTIES LABELS examples)
+
+# Long physics checks, not in the default run (scripts/test.sh excludes the label): ctest -L long
+add_test(NAME slosh_long_free_decay
+         COMMAND slosh_core_tests --gtest_filter=*SphFreeDecay*nx120_beta4*)
+set_tests_properties(slosh_long_free_decay PROPERTIES LABELS long ENVIRONMENT SLOSH_LONG_TESTS=1
+                     TIMEOUT 1800)

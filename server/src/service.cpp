@@ -417,10 +417,9 @@ void Service::run(Job& job) {
     core::RunControl control;
     control.cancel = &job.cancel;
     control.progress_interval = kProgressInterval;
-    // the cores not taken by other workers go to the pair loop (1 or 2 threads; results do not
-    // depend on it)
-    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    control.threads = std::clamp(cores / std::max(1, options_.workers), 1, 2);
+    // one thread per job: a second pair-loop thread gained 17% on short runs but lost 30% over
+    // the full paper case on a shared 2-core machine (README, Benchmark); workers scale instead
+    control.threads = 1;
     control.on_progress = [&job](const core::Progress& p) {
       std::lock_guard lock(job.mutex);
       job.state.progress = std::clamp(p.fraction, 0.0, 1.0);

@@ -2,6 +2,8 @@
 // states, energy, free decay, and agreement with the reference script linear_ref.py.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -329,6 +331,8 @@ struct ReferenceCase {
   double interval;   // s between outputs
   bool nonuniform;   // jittered sample times
 };
+// Test names in ctest read the case name, not its bytes.
+void PrintTo(const ReferenceCase& c, std::ostream* os) { *os << c.name; }
 
 class LinearReference : public ::testing::TestWithParam<ReferenceCase> {};
 

@@ -4,6 +4,8 @@
 // stated and justified next to each test. Measured figures are printed as "[ measured ]" lines.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -179,6 +181,8 @@ struct RestCase {
   double speed_bound;        // m/s asserted when !expect_quiet
   double density_deviation;  // bound on max |rho/rho0 - 1|
 };
+// Test names in ctest read the case name, not its bytes.
+void PrintTo(const RestCase& c, std::ostream* os) { *os << c.name; }
 
 class SphRest : public ::testing::TestWithParam<RestCase> {};
 
@@ -338,6 +342,9 @@ struct ForceCase {
   double artificial_viscosity;
   double density_diffusion;
 };
+void PrintTo(const ForceCase& c, std::ostream* os) {
+  *os << to_string(c.kernel) << " alpha " << c.artificial_viscosity << " delta " << c.density_diffusion;
+}
 
 class SphPairForces : public ::testing::TestWithParam<ForceCase> {};
 
@@ -442,7 +449,9 @@ struct DecayCase {
   double duration;     // s of record (pulse and free decay)
   double tolerance;    // relative frequency error allowed
   double damping_max;  // bound on the measured damping ratio
+  bool long_running = false;  // only with SLOSH_LONG_TESTS set (ctest -L long)
 };
+void PrintTo(const DecayCase& c, std::ostream* os) { *os << c.name; }
 
 class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
 
@@ -473,6 +482,8 @@ class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
 // bias), and 2% is asserted where the neighbour count is raised.
 TEST_P(SphFreeDecay, FirstModeFrequencyMatchesLinearTheory) {
   const DecayCase& c = GetParam();
+  if (c.long_running && !std::getenv("SLOSH_LONG_TESTS"))
+    GTEST_SKIP() << c.name << " takes minutes: run ctest -L long (sets SLOSH_LONG_TESTS)";
   NumericsSpec n = numerics_at(c.particles_x, KernelType::kSpiky, c.settle_time);
   n.beta = c.beta;
   const SimParams p = params_for(n);
@@ -503,7 +514,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(DecayCase{"nx60_beta2", 60, 2.0, 0.0, 0.3, 6.0, 0.05, 0.02},
                       DecayCase{"nx120_beta2", 120, 2.0, 0.0, 0.3, 3.5, 0.05, 0.02},
                       DecayCase{"nx60_beta4", 60, 4.0, 0.0, 0.3, 3.5, 0.02, 0.02},
-                      DecayCase{"nx60_settled_small", 60, 2.0, 3.0, 0.1, 6.0, 0.06, 0.02}),
+                      DecayCase{"nx60_settled_small", 60, 2.0, 3.0, 0.1, 6.0, 0.06, 0.02},
+                      // twice the resolution per axis with the paper's smoothing length h
+                      DecayCase{"nx120_beta4", 120, 4.0, 0.0, 0.3, 3.5, 0.02, 0.02, true}),
     [](const ::testing::TestParamInfo<DecayCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------

@@ -1,6 +1,8 @@
 // Record reader tests: the shared PEER files, the AT2 header variants and fixed-width values,
 // CSV layouts, and every rejected input with the line its error must name.
 #include <gtest/gtest.h>
+
+#include <ostream>
 #include <unistd.h>
 
 #include <cctype>
@@ -51,6 +53,8 @@ struct SharedRecord {
   double pga_g;     // g
   double pga_time;  // s
 };
+// Test names in ctest read the file name, not the bytes of the case.
+void PrintTo(const SharedRecord& c, std::ostream* os) { *os << c.file; }
 
 constexpr double kPgaTolerance = 5e-4;  // g, the table's rounding
 
