@@ -27,31 +27,6 @@ void sync_directory(const fs::path& dir) {
   ::close(fd);
 }
 
-double number(const json& j) {
-  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
-}
-
-std::vector<double> numbers(const json& j) {
-  std::vector<double> out;
-  out.reserve(j.size());
-  for (const json& v : j) out.push_back(number(v));
-  return out;
-}
-
-std::vector<core::Vec2> points(const json& j) {
-  std::vector<core::Vec2> out;
-  out.reserve(j.size());
-  for (const json& p : j) out.push_back({number(p.at(0)), number(p.at(1))});
-  return out;
-}
-
-core::RunStatus run_status(const std::string& text) {
-  if (text == "succeeded") return core::RunStatus::kSucceeded;
-  if (text == "diverged") return core::RunStatus::kDiverged;
-  if (text == "cancelled") return core::RunStatus::kCancelled;
-  throw std::runtime_error("result.json: unknown status \"" + text + "\"");
-}
-
 }  // namespace
 
 JobFiles::JobFiles(fs::path dir) : dir_(std::move(dir)) {}
@@ -84,7 +59,7 @@ void JobFiles::write_results(const std::string& id, const core::RunResult& resul
 }
 
 core::RunResult JobFiles::read_result(const std::string& id) const {
-  return result_from_json(json::parse(io::read_text_file(path(id, "result.json").string())));
+  return io::result_from_json(json::parse(io::read_text_file(path(id, "result.json").string())));
 }
 
 std::vector<JobState> JobFiles::load(std::vector<std::string>& warnings) {
@@ -112,65 +87,6 @@ void JobFiles::remove(const std::string& id) {
   std::error_code ec;
   fs::remove_all(dir_ / id, ec);
   if (ec) throw std::runtime_error((dir_ / id).string() + ": cannot remove: " + ec.message());
-}
-
-core::RunResult result_from_json(const json& doc) {
-  core::RunResult r;
-  r.model = doc.at("model").get<std::string>();
-  r.status = run_status(doc.at("status").get<std::string>());
-  r.reason = doc.at("reason").is_null() ? std::string() : doc.at("reason").get<std::string>();
-  r.end_time = number(doc.at("end_time"));
-  r.time = numbers(doc.at("time"));
-  r.force = numbers(doc.at("force"));
-
-  // probes in the order the job gave them (JSON objects do not keep it)
-  const json& probes = doc.at("probes");
-  const json& peaks = doc.at("peaks");
-  std::vector<std::string> names;
-  const json* given = nullptr;
-  if (doc.contains("effective") && doc["effective"].contains("output") &&
-      doc["effective"]["output"].contains("probes"))
-    given = &doc["effective"]["output"]["probes"];
-  if (given && given->is_array() && given->size() == probes.size()) {
-    for (const json& p : *given) names.push_back(p.at("name").get<std::string>());
-  } else {
-    for (auto it = probes.begin(); it != probes.end(); ++it) names.push_back(it.key());
-  }
-  for (const std::string& name : names) {
-    const json& p = probes.at(name);
-    core::ProbeSeries series;
-    series.probe = {name, number(p.at("x"))};
-    series.elevation = numbers(p.at("elevation"));
-    const json& peak = peaks.at("probes").at(name);
-    series.peak = {number(peak.at("max")), number(peak.at("t_max")), number(peak.at("min")),
-                   number(peak.at("t_min"))};
-    r.probes.push_back(std::move(series));
-  }
-  r.force_max_abs = number(peaks.at("force").at("max_abs"));
-  r.force_t_max = number(peaks.at("force").at("t"));
-
-  for (const json& s : doc.at("snapshots")) {
-    core::Snapshot snap;
-    snap.t = number(s.at("t"));
-    snap.position = points(s.at("position"));
-    snap.velocity = points(s.at("velocity"));
-    snap.density = numbers(s.at("density"));
-    snap.pressure = numbers(s.at("pressure"));
-    snap.surface = points(s.at("surface"));
-    r.snapshots.push_back(std::move(snap));
-  }
-
-  const json& d = doc.at("diagnostics");
-  r.diagnostics.steps = d.at("steps").get<std::int64_t>();
-  r.diagnostics.wall_seconds = number(d.at("wall_seconds"));
-  r.diagnostics.max_density_deviation = number(d.at("max_density_deviation"));
-  r.diagnostics.max_speed = number(d.at("max_speed"));
-  r.diagnostics.bounce_events = d.at("bounce_events").get<std::int64_t>();
-  r.diagnostics.bounced_particles = d.at("bounced_particles").get<std::int64_t>();
-  r.diagnostics.mass_initial = number(d.at("mass_initial"));
-  r.diagnostics.mass_final = number(d.at("mass_final"));
-  r.diagnostics.kinetic_energy = numbers(d.at("kinetic_energy"));
-  return r;
 }
 
 }  // namespace slosh::server

@@ -588,3 +588,34 @@ TEST_F(ResultHdf5, FailureNamesPathAndObjectAndLeavesNothing) {
 
 }  // namespace
 }  // namespace slosh::io
+
+namespace slosh::io {
+namespace {
+
+// result_from_json inverts result_to_json: every series, peak, snapshot and diagnostic comes
+// back, probes in the order the effective parameters give (JSON objects sort their keys).
+TEST(ResultJsonRead, RoundTripsTheResultDocument) {
+  core::RunResult r = make_result();
+  std::swap(r.probes[0], r.probes[1]);  // "right" first: not the alphabetical order
+  json effective = make_effective();
+  effective["output"] = {{"probes", {{{"name", "right"}, {"x", 0.95}}, {{"name", "left"}, {"x", 0.05}}}}};
+  const core::RunResult back = result_from_json(result_to_json(r, effective));
+  EXPECT_EQ(back.model, r.model);
+  EXPECT_EQ(back.status, r.status);
+  EXPECT_EQ(back.time, r.time);
+  EXPECT_EQ(back.force, r.force);
+  ASSERT_EQ(back.probes.size(), 2u);
+  EXPECT_EQ(back.probes[0].probe.name, "right");
+  EXPECT_EQ(back.probes[0].elevation, r.probes[0].elevation);
+  EXPECT_EQ(back.probes[1].peak.t_min, r.probes[1].peak.t_min);
+  EXPECT_EQ(back.force_max_abs, r.force_max_abs);
+  ASSERT_EQ(back.snapshots.size(), 1u);
+  EXPECT_EQ(back.snapshots[0].density, r.snapshots[0].density);
+  EXPECT_EQ(back.snapshots[0].position[2].y, r.snapshots[0].position[2].y);
+  EXPECT_EQ(back.diagnostics.steps, r.diagnostics.steps);
+  EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
+  EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
+}
+
+}  // namespace
+}  // namespace slosh::io

@@ -28,6 +28,11 @@ struct JsonOptions {
 nlohmann::json result_to_json(const core::RunResult& result, const nlohmann::json& effective,
                               const JsonOptions& options = {});
 
+/// A result document (result_to_json) read back into a RunResult: series, peaks, snapshots and
+/// diagnostics; null numbers become NaN. Probes come in the order of effective.output.probes.
+/// Throws std::runtime_error (or nlohmann::json::exception) when the document is malformed.
+core::RunResult result_from_json(const nlohmann::json& document);
+
 /// One snapshot as JSON: {"t", "position", "velocity", "density", "pressure", "surface"}.
 nlohmann::json snapshot_to_json(const core::Snapshot& snapshot);
 

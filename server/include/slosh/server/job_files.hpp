@@ -38,7 +38,7 @@ class JobFiles {
   void write_results(const std::string& id, const core::RunResult& result,
                      const nlohmann::json& effective, const core::Accelerogram& record);
 
-  /// Reads result.json back into a RunResult (see result_from_json).
+  /// Reads result.json back into a RunResult (io::result_from_json).
   core::RunResult read_result(const std::string& id) const;
 
   /// The state of every job with a readable status.json, in no particular order; a warning for
@@ -51,10 +51,5 @@ class JobFiles {
  private:
   std::filesystem::path dir_;
 };
-
-/// A result document (io::result_to_json) read back into a RunResult: series, peaks, snapshots
-/// and diagnostics; null numbers become NaN. Probes come in the order of effective.output.probes.
-/// Throws std::runtime_error (or nlohmann::json::exception) when the document is malformed.
-core::RunResult result_from_json(const nlohmann::json& document);
 
 }  // namespace slosh::server
