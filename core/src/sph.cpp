@@ -32,11 +32,10 @@ void build_ghosts(const SimParams& p, SimState& s, double band) {
   const double L = p.tank.length, H = p.tank.height;
   const bool corners = p.numerics.corner_ghosts;
   s.ghosts = 0;
-  auto add = [&s](int source, GhostKind kind, double sx, double ox, double sy, double oy) {
+  auto add = [&s](int source, double sx, double ox, double sy, double oy) {
     const int g = s.ghosts++;
     assert(g < static_cast<int>(s.ghost_source.size()));
     s.ghost_source[g] = source;
-    s.ghost_kind[g] = kind;
     s.ghost_sign_x[g] = sx;
     s.ghost_offset_x[g] = ox;
     s.ghost_sign_y[g] = sy;
@@ -45,15 +44,16 @@ void build_ghosts(const SimParams& p, SimState& s, double band) {
   for (int i = 0; i < p.particles; ++i) {
     const double x = s.x[i], y = s.y[i];
     const bool left = x < band, right = x > L - band, bottom = y < band, top = y > H - band;
-    if (left) add(i, GhostKind::kLeft, -1.0, 0.0, 1.0, 0.0);
-    if (right) add(i, GhostKind::kRight, -1.0, 2.0 * L, 1.0, 0.0);
-    if (bottom) add(i, GhostKind::kBottom, 1.0, 0.0, -1.0, 0.0);
-    if (top) add(i, GhostKind::kTop, 1.0, 0.0, -1.0, 2.0 * H);
+    // (sign_x, offset_x, sign_y, offset_y) of the mirror across each wall, then each corner
+    if (left) add(i, -1.0, 0.0, 1.0, 0.0);
+    if (right) add(i, -1.0, 2.0 * L, 1.0, 0.0);
+    if (bottom) add(i, 1.0, 0.0, -1.0, 0.0);
+    if (top) add(i, 1.0, 0.0, -1.0, 2.0 * H);
     if (!corners) continue;
-    if (left && bottom) add(i, GhostKind::kLeftBottom, -1.0, 0.0, -1.0, 0.0);
-    if (right && bottom) add(i, GhostKind::kRightBottom, -1.0, 2.0 * L, -1.0, 0.0);
-    if (left && top) add(i, GhostKind::kLeftTop, -1.0, 0.0, -1.0, 2.0 * H);
-    if (right && top) add(i, GhostKind::kRightTop, -1.0, 2.0 * L, -1.0, 2.0 * H);
+    if (left && bottom) add(i, -1.0, 0.0, -1.0, 0.0);
+    if (right && bottom) add(i, -1.0, 2.0 * L, -1.0, 0.0);
+    if (left && top) add(i, -1.0, 0.0, -1.0, 2.0 * H);
+    if (right && top) add(i, -1.0, 2.0 * L, -1.0, 2.0 * H);
   }
 }
 
@@ -400,7 +400,6 @@ SimState make_initial_state(const SimParams& p) {
   s.cell_size = p.h + s.skin;
   const int gcap = ghost_capacity(p, s.cell_size);
   s.ghost_source.assign(gcap, 0);
-  s.ghost_kind.assign(gcap, GhostKind::kLeft);
   for (auto* f : {&s.ghost_sign_x, &s.ghost_offset_x, &s.ghost_sign_y, &s.ghost_offset_y})
     f->assign(gcap, 0.0);
   s.ncx = static_cast<int>(std::ceil((p.tank.length + 2.0 * s.cell_size) / s.cell_size)) + 1;

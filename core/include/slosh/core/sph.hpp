@@ -18,11 +18,6 @@
 
 namespace slosh::core {
 
-/// Which wall a ghost particle is mirrored across (seed eq. 14); corners are point mirrors.
-enum class GhostKind : std::uint8_t {
-  kLeft, kRight, kBottom, kTop, kLeftBottom, kRightBottom, kLeftTop, kRightTop
-};
-
 class PairWorker;
 
 /// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
@@ -46,7 +41,6 @@ struct SimState {
   // source through x' = offset_x + sign_x x, u' = sign_x u (and the same in y).
   int ghosts = 0;
   std::vector<int> ghost_source;        // fluid index mirrored
-  std::vector<GhostKind> ghost_kind;
   std::vector<double> ghost_sign_x, ghost_offset_x, ghost_sign_y, ghost_offset_y;  // -, m
 
   // Verlet neighbour list over fluid and ghosts (Verlet 1967): pairs closer than h + skin at
