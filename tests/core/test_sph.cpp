@@ -464,6 +464,8 @@ class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
 //   60 x 15,  beta 2, A 0.3, 6 s:            +4.5%, 1.2%  (+4.4% to +5.0% over other windows)
 //   120 x 30, beta 2, A 0.3, 3.5 s:          +3.7%, 0.3%  (dt halved)
 //   60 x 15,  beta 4, A 0.3, 3.5 s:          +1.6%, 0.2%  (+1.2% over 4.5 s)
+//   120 x 30, beta 4, A 0.3, 3.5 s:          +0.86%, 0.15% (dt halved; the paper's h; 148 s,
+//                                            so only with ctest -L long)
 //   60 x 15,  beta 2, settled 3 s, A 0.1:    +5.2%, 0.1%  (2 mm at L/6); with another
 //                                            summation order +5.1%, 0.87%: the settled spiky
 //                                            lattice is not robust (SphRest), so its damping
