@@ -1,0 +1,85 @@
+// Properties of the time-step loop: it allocates nothing, and a run is deterministic whatever
+// the number of pair-loop threads.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "slosh/core/run.hpp"
+#include "slosh/core/sph.hpp"
+
+namespace {
+// Counts heap allocations made by this thread while counting is on.
+thread_local bool g_counting = false;
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace slosh::core {
+namespace {
+
+SimParams paper_params() {
+  TankSpec tank;
+  FluidSpec fluid;
+  NumericsSpec numerics;
+  return derive_params(tank, fluid, numerics);
+}
+
+// Shaking at the first mode makes the liquid move, so the neighbour list is rebuilt many times
+// within the counted steps (the rebuild is part of the loop and must not allocate either).
+TEST(SphStep, AllocatesNothing) {
+  const SimParams p = paper_params();
+  SimState s = make_initial_state(p);
+  auto shake = [&](std::int64_t k) { return 3.0 * std::sin(2.0 * M_PI * 1.13 * double(k) * p.dt); };
+  for (std::int64_t k = 0; k < 2000; ++k) ASSERT_TRUE(step(p, s, shake(k)).ok);
+  const std::int64_t rebuilds_before = s.rebuilds;
+  g_allocations = 0;
+  g_counting = true;
+  bool ok = true;
+  for (std::int64_t k = 2000; k < 6000; ++k) ok = ok && step(p, s, shake(k)).ok;
+  g_counting = false;
+  ASSERT_TRUE(ok);
+  EXPECT_GT(s.rebuilds, rebuilds_before);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 4000 steps";
+}
+
+// The same job gives the same bits: twice on one thread, and on two threads (the pair loop's
+// chunks keep their own accumulators, added in a fixed order).
+TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
+  const SimParams p = paper_params();
+  std::vector<double> a(301);
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 2.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
+  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}, {"right", 0.39}};
+  out.snapshot_times = {0.3};
+  RunControl one, two;
+  two.threads = 2;
+  const RunResult r1 = run_sph(p, rec, out, one);
+  const RunResult r2 = run_sph(p, rec, out, one);
+  const RunResult r3 = run_sph(p, rec, out, two);
+  ASSERT_EQ(r1.status, RunStatus::kSucceeded);
+  for (const RunResult* r : {&r2, &r3}) {
+    EXPECT_EQ(r->probes[0].elevation, r1.probes[0].elevation);
+    EXPECT_EQ(r->force, r1.force);
+    ASSERT_EQ(r->snapshots.size(), 1u);
+    for (std::size_t i = 0; i < r1.snapshots[0].position.size(); ++i) {
+      ASSERT_EQ(r->snapshots[0].position[i].x, r1.snapshots[0].position[i].x) << i;
+      ASSERT_EQ(r->snapshots[0].density[i], r1.snapshots[0].density[i]) << i;
+    }
+  }
+  EXPECT_GT(r1.probes[0].peak.max, 0.001);  // the liquid moved: the comparison means something
+}
+
+}  // namespace
+}  // namespace slosh::core
