@@ -368,7 +368,10 @@ void Service::forget_result(const std::string& id) {
 Health Service::health() const { return Health{queue_.size(), running_.load(), options_.workers}; }
 
 int Service::retry_after_seconds() const {
-  double shortest = 5.0;
+  // the shortest ETA of the running jobs; before any reports one (linear jobs, jobs just
+  // started), the recent runs' typical wall time, or 1 s when nothing has run yet
+  const double recent = recent_job_seconds_.load(std::memory_order_relaxed);
+  double shortest = recent > 0.0 ? recent : 1.0;
   bool any = false;
   for (const JobState& s : jobs(JobStatus::kRunning)) {
     if (s.eta_seconds <= 0.0) continue;
@@ -488,8 +491,13 @@ void Service::run(Job& job) {
     }
     persist(s);
   }
-  if (failure.empty() && !cancelled)
+  if (failure.empty() && !cancelled) {
+    const double wall = result.diagnostics.wall_seconds;
+    const double recent = recent_job_seconds_.load(std::memory_order_relaxed);
+    recent_job_seconds_.store(recent > 0.0 ? 0.7 * recent + 0.3 * wall : wall,
+                              std::memory_order_relaxed);
     cache_result(id, std::make_shared<const core::RunResult>(std::move(result)));
+  }
   --running_;
   job.changed.notify_all();
   log(line);

@@ -173,6 +173,7 @@ class Service {
   std::vector<std::thread> workers_;
   std::atomic<bool> stopping_{false};
   std::atomic<int> running_{0};
+  std::atomic<double> recent_job_seconds_{0.0};  // s, moving average of finished runs' wall time
 };
 
 }  // namespace slosh::server
