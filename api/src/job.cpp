@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "slosh/core/code_check.hpp"
 #include "slosh/io/record_reader.hpp"
 
 namespace slosh::api {
@@ -472,6 +473,23 @@ json effective_parameters(const JobSpec& job) {
       {"output", {{"interval", job.output.interval}, {"probes", probes},
                   {"snapshots", job.output.snapshot_times}}},
   };
+  const core::CodeCheck cc = core::code_check(job.tank, job.fluid, job.record);
+  e["code_check"] = {{"mass", cc.mass},
+                     {"impulsive_mass", cc.impulsive_mass},
+                     {"convective_mass", cc.convective_mass},
+                     {"impulsive_height", cc.impulsive_height},
+                     {"convective_height", cc.convective_height},
+                     {"impulsive_height_ibp", cc.impulsive_height_ibp},
+                     {"convective_height_ibp", cc.convective_height_ibp},
+                     {"convective_period", cc.convective_period},
+                     {"convective_stiffness", cc.convective_stiffness},
+                     {"first_mode_period", cc.first_mode_period},
+                     {"sa_first_mode_g", cc.sa_first_mode},
+                     {"sa_convective_g", cc.sa_convective},
+                     {"sloshing_height_first_mode", cc.sloshing_height_first_mode},
+                     {"sloshing_height_aci", cc.sloshing_height_aci},
+                     {"freeboard", cc.freeboard},
+                     {"freeboard_ok", cc.freeboard_ok}};
   if (job.model == Model::kSph) {
     e["preset"] = job.preset;
     e["numerics"] = {{"kernel", core::to_string(n.kernel)},

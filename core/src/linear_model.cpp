@@ -281,4 +281,32 @@ double linear_free_decay(double length, double depth, double theta, double zeta,
   return eta;
 }
 
+double spectral_acceleration(const Accelerogram& record, double period, double zeta) {
+  assert(period > 0.0 && zeta >= 0.0 && zeta < 1.0);
+  const double omega = 2.0 * std::numbers::pi / period;
+  const std::vector<double>& t = record.time();
+  const std::vector<double>& a = record.accel();
+  double x = 0.0, v = 0.0, peak = 0.0;
+  Transition tr;
+  double tr_dt = -1.0;
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    const double dt = t[k + 1] - t[k];
+    if (std::abs(dt - tr_dt) > 1e-13 * dt) {
+      tr = transition(omega, zeta, dt);
+      tr_dt = dt;
+    }
+    exact_step(tr, omega, zeta, dt, a[k], a[k + 1], x, v);
+    peak = std::max(peak, std::abs(x));
+  }
+  // free vibration after the record: the peak may come after the last sample
+  const double dt_free = period / 50.0;
+  const Transition free = transition(omega, zeta, dt_free);
+  const double last = a.empty() ? 0.0 : a.back();
+  for (int k = 0; k < 250; ++k) {
+    exact_step(free, omega, zeta, dt_free, k == 0 ? last : 0.0, 0.0, x, v);
+    peak = std::max(peak, std::abs(x));
+  }
+  return omega * omega * peak;
+}
+
 }  // namespace slosh::core

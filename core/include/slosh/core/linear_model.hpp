@@ -46,4 +46,10 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
 double linear_free_decay(double length, double depth, double theta, double zeta, int modes,
                          double x, double t);
 
+/// Pseudo-spectral acceleration S_a = omega^2 max |x| (m/s^2) of the unit oscillator
+/// x'' + 2 zeta omega x' + omega^2 x = a_g(t), omega = 2 pi / period, from rest, stepped exactly
+/// between the record's samples (Nigam & Jennings 1969), over the record and 5 periods of free
+/// vibration after it. Preconditions: period > 0, 0 <= zeta < 1.
+double spectral_acceleration(const Accelerogram& record, double period, double zeta);
+
 }  // namespace slosh::core
