@@ -589,7 +589,11 @@ components:
       required: [tank, excitation]
       additionalProperties: false
       properties:
-        model: {type: string, enum: [sph, linear], default: sph}
+        model:
+          type: string
+          enum: [sph, linear, auto]
+          default: sph
+          description: '"auto" runs the linear model when its peak stays within 0.1 of the depth, a slope k1 eta of 0.1, half the freeboard, and h/L >= 0.1; SPH otherwise.'
         tank:
           type: object
           required: [length, height, fill_height]
@@ -691,6 +695,7 @@ components:
         job: {type: string}
         status: {type: string, enum: [succeeded, diverged]}
         model: {type: string, enum: [sph, linear]}
+        model_choice: {type: string, nullable: true, description: "For model auto: which model ran and why."}
         reason: {type: string, nullable: true}
         end_time: {type: number, description: "s, the last simulated time."}
         effective: {type: object, additionalProperties: true}

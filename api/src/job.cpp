@@ -20,6 +20,7 @@ const char* to_string(Model model) {
   switch (model) {
     case Model::kSph: return "sph";
     case Model::kLinear: return "linear";
+    case Model::kAuto: return "auto";
   }
   return "?";
 }
@@ -315,7 +316,8 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   const std::string model = top.string("model", "sph");
   if (model == "sph") job.model = Model::kSph;
   else if (model == "linear") job.model = Model::kLinear;
-  else throw ValidationError("model", "must be \"sph\" or \"linear\", got \"" + model + "\"");
+  else if (model == "auto") job.model = Model::kAuto;
+  else throw ValidationError("model", "must be \"sph\", \"linear\" or \"auto\", got \"" + model + "\"");
 
   // tank
   if (!top.has("tank")) throw ValidationError("tank", "is required");
@@ -423,14 +425,14 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       job.output.snapshot_times = parse_snapshots(f.raw("snapshots"), job.start, job.end, ctx.limits);
     f.finish();
   }
-  if (job.model == Model::kSph && job.output.interval < job.numerics.dt)
+  if (job.model != Model::kLinear && job.output.interval < job.numerics.dt)
     throw ValidationError("output.interval", "must be at least numerics.dt (" +
                                                  fmt(job.numerics.dt) + " s), got " +
                                                  fmt(job.output.interval));
   top.finish();
 
   // limits on the cost of an SPH run
-  if (job.model == Model::kSph) {
+  if (job.model != Model::kLinear) {
     if (derived.particles > ctx.limits.max_particles)
       throw ValidationError("numerics.particles_x",
                             std::to_string(derived.nx) + " x " + std::to_string(derived.ny) + " = " +
@@ -490,7 +492,7 @@ json effective_parameters(const JobSpec& job) {
                      {"sloshing_height_aci", cc.sloshing_height_aci},
                      {"freeboard", cc.freeboard},
                      {"freeboard_ok", cc.freeboard_ok}};
-  if (job.model == Model::kSph) {
+  if (job.model != Model::kLinear) {
     e["preset"] = job.preset;
     e["numerics"] = {{"kernel", core::to_string(n.kernel)},
                      {"integrator", core::to_string(n.integrator)},
@@ -519,7 +521,8 @@ json effective_parameters(const JobSpec& job) {
     e["dt"] = p.dt;
     e["steps"] = static_cast<std::int64_t>(std::ceil((job.end - job.start) / p.dt - 1e-9));
     e["gravity"] = core::kGravity;
-  } else {
+  }
+  if (job.model != Model::kSph) {
     e["linear"] = {{"damping_ratio", job.linear.damping_ratio}, {"modes", job.linear.modes}};
     e["f1"] = core::sloshing_omega(job.tank.length, job.tank.fill_height, 1) / (2.0 * M_PI);
   }

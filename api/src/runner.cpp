@@ -1,14 +1,87 @@
 #include "slosh/api/runner.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
 #include "slosh/core/linear_model.hpp"
 
 namespace slosh::api {
 
+namespace {
+
+// The linear prediction at both walls, sampled at the job's output interval.
+core::RunResult linear_at_walls(const JobSpec& job) {
+  core::OutputSpec walls;
+  walls.interval = job.output.interval;
+  walls.probes = {{"left", 0.0}, {"right", job.tank.length}};
+  return core::run_linear(job.tank, job.fluid, job.linear, job.record, walls);
+}
+
+}  // namespace
+
+ModelChoice choose_model(const JobSpec& job) {
+  // validity limits of linear theory (THEORY.md section 5; the header states them)
+  constexpr double kMaxAmplitudeOverDepth = 0.1;
+  constexpr double kMaxSlope = 0.1;
+  constexpr double kMinDepthOverLength = 0.1;
+  constexpr double kMaxFreeboardShare = 0.5;
+  const core::RunResult lin = linear_at_walls(job);
+  double peak = 0.0;
+  for (const core::ProbeSeries& s : lin.probes)
+    peak = std::max({peak, std::abs(s.peak.max), std::abs(s.peak.min)});
+  const double h = job.tank.fill_height, L = job.tank.length;
+  const double freeboard = job.tank.height - h;
+  const double slope = std::numbers::pi / L * peak;
+  ModelChoice choice;
+  choice.linear_peak = peak;
+  char buf[256];
+  if (lin.status != core::RunStatus::kSucceeded) {
+    choice.model = Model::kSph;
+    choice.reason = "the linear model failed: " + lin.reason;
+  } else if (h / L < kMinDepthOverLength) {
+    std::snprintf(buf, sizeof buf, "shallow water: h/L = %.3g < %.3g (bores), SPH", h / L,
+                  kMinDepthOverLength);
+    choice.reason = buf;
+  } else if (peak / h > kMaxAmplitudeOverDepth) {
+    std::snprintf(buf, sizeof buf, "linear peak %.4g m is %.3g of the depth (> %.3g), SPH", peak,
+                  peak / h, kMaxAmplitudeOverDepth);
+    choice.reason = buf;
+  } else if (slope > kMaxSlope) {
+    std::snprintf(buf, sizeof buf, "linear wave slope k1 eta = %.3g > %.3g, SPH", slope, kMaxSlope);
+    choice.reason = buf;
+  } else if (peak > kMaxFreeboardShare * freeboard) {
+    std::snprintf(buf, sizeof buf, "linear peak %.4g m exceeds %.3g of the freeboard %.4g m, SPH",
+                  peak, kMaxFreeboardShare, freeboard);
+    choice.reason = buf;
+  } else {
+    choice.model = Model::kLinear;
+    std::snprintf(buf, sizeof buf,
+                  "linear: peak %.4g m = %.3g of the depth (<= %.3g), slope %.3g (<= %.3g), "
+                  "h/L = %.3g (>= %.3g), %.3g of the freeboard (<= %.3g)",
+                  peak, peak / h, kMaxAmplitudeOverDepth, slope, kMaxSlope, h / L,
+                  kMinDepthOverLength, peak / freeboard, kMaxFreeboardShare);
+    choice.reason = buf;
+  }
+  return choice;
+}
+
 core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
-  if (job.model == Model::kLinear)
-    return core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output);
-  const core::SimParams params = core::derive_params(job.tank, job.fluid, job.numerics);
-  return core::run_sph(params, job.record, job.output, control);
+  Model model = job.model;
+  std::string why;
+  if (model == Model::kAuto) {
+    const ModelChoice choice = choose_model(job);
+    model = choice.model;
+    why = choice.reason;
+  }
+  core::RunResult result =
+      model == Model::kLinear
+          ? core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output)
+          : core::run_sph(core::derive_params(job.tank, job.fluid, job.numerics), job.record,
+                          job.output, control);
+  result.model_choice = why;
+  return result;
 }
 
 }  // namespace slosh::api

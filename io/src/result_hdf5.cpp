@@ -256,6 +256,7 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
   // run status and the parameters, also as their JSON text for a lossless copy
   w.attribute(file, "/", "status", core::to_string(result.status));
   w.attribute(file, "/", "model", result.model);
+  w.attribute(file, "/", "model_choice", result.model_choice);
   w.attribute(file, "/", "reason", result.reason);
   w.attribute(file, "/", "end_time", result.end_time);
   w.attribute(file, "/", "effective_json", effective.dump());

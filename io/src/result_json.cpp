@@ -130,6 +130,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
   return json{
       {"status", core::to_string(result.status)},
       {"model", result.model},
+      {"model_choice", result.model_choice.empty() ? json(nullptr) : json(result.model_choice)},
       {"reason", result.reason.empty() ? json(nullptr) : json(result.reason)},
       {"end_time", number(result.end_time)},
       {"effective", effective},
@@ -265,6 +266,8 @@ core::RunStatus run_status(const std::string& text) {
 core::RunResult result_from_json(const nlohmann::json& doc) {
   core::RunResult r;
   r.model = doc.at("model").get<std::string>();
+  if (doc.contains("model_choice") && doc["model_choice"].is_string())
+    r.model_choice = doc["model_choice"].get<std::string>();
   r.status = run_status(doc.at("status").get<std::string>());
   r.reason = doc.at("reason").is_null() ? std::string() : doc.at("reason").get<std::string>();
   r.end_time = number(doc.at("end_time"));

@@ -207,3 +207,51 @@ TEST(JobDocument, SnapshotInterval) {
 
 }  // namespace
 }  // namespace slosh::api
+
+#include "slosh/api/runner.hpp"
+
+namespace slosh::api {
+namespace {
+
+// A harmonic record of amplitude A (in g) at frequency f for 10 s, as a job document.
+json harmonic_job(double amplitude_g, double frequency, double fill) {
+  json accel = json::array();
+  for (int k = 0; k <= 1000; ++k) accel.push_back(amplitude_g * std::sin(2 * M_PI * frequency * 0.01 * k));
+  json doc = base_job();
+  doc["model"] = "auto";
+  doc["tank"]["fill_height"] = fill;
+  doc["excitation"]["record"] = {{"dt", 0.01}, {"accel", accel}, {"units", "g"}};
+  return doc;
+}
+
+TEST(ModelAuto, SmallMotionRunsLinear) {
+  // 0.002 g at 0.5 f1: a fraction of a millimetre, well inside every limit
+  const JobSpec job = parse_job(harmonic_job(0.002, 0.56, 0.1));
+  const ModelChoice choice = choose_model(job);
+  EXPECT_EQ(choice.model, Model::kLinear) << choice.reason;
+  EXPECT_LT(choice.linear_peak, 0.01 * 0.1);
+  const core::RunResult r = run_job(job);
+  EXPECT_EQ(r.model, "linear");
+  EXPECT_NE(r.model_choice.find("linear: peak"), std::string::npos) << r.model_choice;
+}
+
+TEST(ModelAuto, LargeMotionShallowFillAndRoofGoToSph) {
+  // 0.05 g at resonance: the linear peak is several times 0.1 of the depth
+  const ModelChoice big = choose_model(parse_job(harmonic_job(0.05, 1.131, 0.1)));
+  EXPECT_EQ(big.model, Model::kSph);
+  EXPECT_NE(big.reason.find("of the depth"), std::string::npos) << big.reason;
+  EXPECT_GT(big.linear_peak, 0.01);
+  // fill/L = 0.05: shallow water, whatever the amplitude
+  const ModelChoice shallow = choose_model(parse_job(harmonic_job(0.0001, 0.3, 0.02)));
+  EXPECT_EQ(shallow.model, Model::kSph);
+  EXPECT_NE(shallow.reason.find("shallow water"), std::string::npos) << shallow.reason;
+  // a small wave under a low roof: 0.4 m fill in a 0.41 m tank leaves 1 cm of freeboard
+  json doc = harmonic_job(0.015, 1.0, 0.4);
+  doc["tank"]["height"] = 0.41;
+  const ModelChoice roof = choose_model(parse_job(doc));
+  EXPECT_EQ(roof.model, Model::kSph) << roof.reason << " peak " << roof.linear_peak;
+  EXPECT_NE(roof.reason.find("freeboard"), std::string::npos) << roof.reason;
+}
+
+}  // namespace
+}  // namespace slosh::api

@@ -41,7 +41,7 @@ struct Limits {
   std::size_t max_probes = 64;
 };
 
-enum class Model { kSph, kLinear };
+enum class Model { kSph, kLinear, kAuto };
 const char* to_string(Model model);
 
 /// A validated job: the engine's specifications, the prepared record (scaled and windowed) and
@@ -79,6 +79,19 @@ JobSpec parse_job(const nlohmann::json& document, const ParseContext& context = 
 /// The effective parameters of a job: every input after defaults, and everything derived
 /// (particles, dx, dy, h, mass, c0, B, dt, steps), as echoed in results.
 nlohmann::json effective_parameters(const JobSpec& job);
+
+/// The model "auto" picks, and why. The linear prediction (the job's linear settings) is valid
+/// when its peak wall elevation eta stays within all of (THEORY.md section 5):
+///   eta / h_l <= 0.1        small amplitude relative to depth;
+///   k_1 eta   <= 0.1        small slope, k_1 = pi / L;
+///   h_l / L   >= 0.1        not shallow water (bores and hydraulic jumps below);
+///   eta       <= 0.5 (H - h_l)   well clear of the roof.
+struct ModelChoice {
+  Model model = Model::kSph;  // kLinear or kSph
+  std::string reason;         // the figures and the limit that decided
+  double linear_peak = 0.0;   // m, the linear prediction's peak |eta| at the walls
+};
+ModelChoice choose_model(const JobSpec& job);
 
 /// The numerics of a named preset ("paper"), or nullopt for an unknown name.
 std::optional<core::NumericsSpec> preset_numerics(const std::string& name);

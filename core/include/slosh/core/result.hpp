@@ -72,6 +72,7 @@ struct Diagnostics {
 /// up to end_time, and reason says what went wrong and when.
 struct RunResult {
   std::string model;            // "sph" or "linear"
+  std::string model_choice;     // why this model ran when the job asked for "auto"; else empty
   RunStatus status = RunStatus::kSucceeded;
   std::string reason;           // empty on success
   double end_time = 0.0;        // s, last simulated time

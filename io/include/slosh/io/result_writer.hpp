@@ -21,7 +21,7 @@ struct JsonOptions {
   bool snapshots = true;           // include the particle snapshots ("snapshots": [] if false)
 };
 
-/// The result document: {"status", "model", "reason", "end_time", "effective", "time",
+/// The result document: {"status", "model", "model_choice", "reason", "end_time", "effective", "time",
 /// "probes", "force", "peaks", "snapshots", "diagnostics"}, with effective the derived
 /// parameters of the run (copied as given). reason is null on success. Non-finite numbers
 /// (NaN, inf) become null, so the document is always valid JSON.
