@@ -11,10 +11,14 @@
 // omega ~ 2 c0 / h. The paper's dt = 5e-5 s is C = 0.053, a factor 3-4 inside.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 #include <ostream>
 #include <string>
 
+#include "slosh/core/linear_model.hpp"
 #include "slosh/core/run.hpp"
 
 namespace slosh::core {
@@ -69,6 +73,84 @@ INSTANTIATE_TEST_SUITE_P(
       for (char& ch : name) if (ch == '.') ch = '_';
       return name;
     });
+
+}  // namespace
+}  // namespace slosh::core
+
+namespace slosh::core {
+namespace {
+
+struct ViolentCase {
+  const char* name;
+  double fill;        // m
+  double height;      // m
+  double resonance;   // m/s^2 amplitude of a sine at f1 (0 = none)
+  double pga_g;       // synthetic record peak (0 = none)
+};
+void PrintTo(const ViolentCase& c, std::ostream* os) { *os << c.name; }
+
+class SphViolent : public ::testing::TestWithParam<ViolentCase> {};
+
+// Violent scenes at a coarse resolution (30 across, dt 1e-4 s, C = 0.05): each either completes
+// with every particle inside the tank and the mass unchanged, or ends as diverged with a reason;
+// no output is ever non-finite and no failure passes as a success.
+TEST_P(SphViolent, CompletesOrDivergesCleanly) {
+  const ViolentCase& c = GetParam();
+  TankSpec tank;
+  tank.fill_height = c.fill;
+  tank.height = c.height;
+  FluidSpec fluid;
+  NumericsSpec numerics;
+  numerics.particles_x = 30;
+  numerics.dt = 1e-4;
+  const SimParams p = derive_params(tank, fluid, numerics);
+  const double duration = 2.0, dt = 0.001;
+  const double omega = sloshing_omega(tank.length, tank.fill_height, 1);
+  std::vector<double> a(static_cast<std::size_t>(duration / dt) + 1, 0.0);
+  if (c.resonance > 0.0)
+    for (std::size_t k = 0; k < a.size(); ++k) a[k] = c.resonance * std::sin(omega * dt * double(k));
+  Accelerogram rec = Accelerogram::uniform(dt, a);
+  if (c.pga_g > 0.0) rec = synthetic_accelerogram(duration, 0.01, c.pga_g * kGravity);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}, {"right", 0.39}};
+  out.snapshot_times = {duration};
+  const RunResult r = run_sph(p, rec, out);
+  double eta_max = 0.0;
+  for (const ProbeSeries& s : r.probes) eta_max = std::max(eta_max, s.peak.max);
+  std::printf("[ measured ] %s: %s at t = %.3f s, peak %.3f m (freeboard %.3f m), max density "
+              "deviation %.3f, %lld bounces%s%s\n",
+              c.name, to_string(r.status), r.end_time, eta_max, c.height - c.fill,
+              r.diagnostics.max_density_deviation,
+              static_cast<long long>(r.diagnostics.bounce_events), r.reason.empty() ? "" : ": ",
+              r.reason.c_str());
+  ASSERT_TRUE(r.status == RunStatus::kSucceeded || r.status == RunStatus::kDiverged);
+  for (const ProbeSeries& s : r.probes)
+    for (double e : s.elevation) ASSERT_TRUE(std::isfinite(e));
+  for (double f : r.force) ASSERT_TRUE(std::isfinite(f));
+  // the roof case must reach the roof, or it tests nothing
+  if (c.resonance > 0.0) {
+    EXPECT_GT(eta_max, 0.9 * (c.height - c.fill));
+  }
+  if (r.status == RunStatus::kSucceeded) {
+    EXPECT_EQ(r.diagnostics.mass_final, r.diagnostics.mass_initial);
+    ASSERT_EQ(r.snapshots.size(), 1u);
+    for (const Vec2& q : r.snapshots[0].position) {
+      ASSERT_TRUE(q.x >= 0.0 && q.x <= tank.length && q.y >= 0.0 && q.y <= tank.height);
+    }
+    EXPECT_NEAR(r.end_time, duration, 1e-9);
+  } else {
+    EXPECT_FALSE(r.reason.empty());
+    EXPECT_NE(r.reason.find("at t = "), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SphScenes, SphViolent,
+    ::testing::Values(ViolentCase{"roof_impact", 0.1, 0.15, 2.0, 0.0},
+                      ViolentCase{"shallow_fill", 0.02, 0.4, 0.0, 0.3},
+                      ViolentCase{"pga_1g", 0.1, 0.4, 0.0, 1.0}),
+    [](const ::testing::TestParamInfo<ViolentCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace slosh::core
