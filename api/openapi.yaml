@@ -18,6 +18,12 @@ info:
     path of the offending value (`tank.fill_height`, `output.probes[1].x`) or null. Every answer
     carries `X-Content-Type-Options: nosniff`.
 
+    Authentication: when the server is started with a token (`SLOSH_TOKEN` or `--token-file`),
+    every endpoint except `GET /healthz` requires `Authorization: Bearer <token>` (the
+    `bearerAuth` scheme); a request without it, with another scheme or with a wrong token is
+    answered 401 `unauthorized` with `WWW-Authenticate: Bearer`, whatever its path. Without a
+    token the server is open; it listens on 127.0.0.1 unless told otherwise.
+
     Limits (request body size, record samples, particles, simulated duration, time steps) are set
     when the server starts; a request over one is answered 413 (the body) or 422 (the others)
     with a message that names the limit.
@@ -25,6 +31,8 @@ info:
     name: see the repository
 servers:
   - url: http://127.0.0.1:8080
+security:
+  - bearerAuth: []
 tags:
   - name: records
   - name: jobs
@@ -36,7 +44,9 @@ paths:
     get:
       tags: [service]
       summary: Liveness and queue depth
+      description: Open even when the server requires a bearer token.
       operationId: health
+      security: []
       responses:
         "200":
           description: The server is up.
@@ -55,6 +65,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Version"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/openapi.yaml:
     get:
@@ -67,6 +78,7 @@ paths:
           content:
             application/yaml:
               schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/records:
     post:
@@ -123,6 +135,7 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "422": {$ref: "#/components/responses/Unprocessable"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
     get:
       tags: [records]
       summary: List the stored records, oldest first
@@ -140,6 +153,7 @@ paths:
                     type: array
                     items: {$ref: "#/components/schemas/Record"}
                   count: {type: integer}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/records/{id}:
     parameters:
@@ -155,6 +169,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Record"}
         "404": {$ref: "#/components/responses/NotFound"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
     delete:
       tags: [records]
       summary: Delete a record
@@ -169,6 +184,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs:
     post:
@@ -234,6 +250,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
     get:
       tags: [jobs]
       summary: List the jobs, oldest first
@@ -258,6 +275,7 @@ paths:
                     items: {$ref: "#/components/schemas/Job"}
                   count: {type: integer}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}:
     parameters:
@@ -274,6 +292,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Job"}
         "404": {$ref: "#/components/responses/NotFound"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
     delete:
       tags: [jobs]
       summary: Cancel a queued or running job, or delete a finished one
@@ -297,6 +316,7 @@ paths:
         "204":
           description: Deleted.
         "404": {$ref: "#/components/responses/NotFound"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}/result:
     parameters:
@@ -333,6 +353,7 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}/result.csv:
     parameters:
@@ -350,6 +371,7 @@ paths:
               schema: {type: string}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}/result.h5:
     parameters:
@@ -374,6 +396,7 @@ paths:
               schema: {type: string, format: binary}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}/snapshots:
     parameters:
@@ -390,6 +413,7 @@ paths:
               schema: {$ref: "#/components/schemas/SnapshotList"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs/{id}/snapshots/{index}:
     parameters:
@@ -411,8 +435,17 @@ paths:
               schema: {$ref: "#/components/schemas/Snapshot"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
 components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: |
+        Required only when sloshd was started with SLOSH_TOKEN or --token-file; the token is
+        that value (compared in constant time). GET /healthz never needs it.
+
   parameters:
     JobId:
       name: id
@@ -428,6 +461,16 @@ components:
       schema: {type: string, pattern: "^[0-9a-f]{32}$"}
 
   responses:
+    Unauthorized:
+      description: |
+        The server requires a bearer token and the request has none, uses another scheme or has
+        a wrong one (`unauthorized`). The answer carries `WWW-Authenticate: Bearer`.
+      headers:
+        WWW-Authenticate:
+          schema: {type: string}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
     BadRequest:
       description: |
         Malformed JSON (`invalid_json`), a malformed or truncated multipart body or a missing part
@@ -475,7 +518,7 @@ components:
               type: string
               enum: [invalid_json, invalid_multipart, invalid_parameter, invalid_request,
                      invalid_field, invalid_record, not_found, not_ready, conflict, queue_full,
-                     too_large, unavailable, internal_error]
+                     too_large, unavailable, internal_error, unauthorized]
             message: {type: string}
             field:
               type: string

@@ -13,6 +13,7 @@ add_custom_command(
   VERBATIM)
 
 add_library(slosh_server
+  src/auth.cpp
   src/config.cpp
   src/ids.cpp
   src/jobs.cpp

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "slosh/server/auth.hpp"
 #include "slosh/server/config.hpp"
 #include "slosh/server/routes.hpp"
 #include "slosh/server/service.hpp"
@@ -48,6 +49,14 @@ int main(int argc, char** argv) {
     std::fputs(slosh::server::usage_text().c_str(), stdout);
     return kExitOk;
   }
+  if (!config->token_file.empty()) {
+    try {
+      config->token = slosh::server::read_token_file(config->token_file);
+    } catch (const slosh::server::TokenFileError& e) {
+      std::fprintf(stderr, "sloshd: --token-file: %s\n", e.what());
+      return kExitUsage;
+    }
+  }
 
   // SIGINT and SIGTERM are taken by one thread with sigwait; block them before any thread starts
   // so that none of the others receives them. SIGUSR1 wakes that thread when the server stops
@@ -75,7 +84,7 @@ int main(int argc, char** argv) {
 
   httplib::Server http;
   http.set_keep_alive_timeout(2);
-  slosh::server::install_routes(http, service, config->max_body_bytes, log_line);
+  slosh::server::install_routes(http, service, config->max_body_bytes, log_line, config->token);
   int port = config->port;
   if (port == 0) {
     port = http.bind_to_any_port(config->host);
@@ -91,6 +100,8 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   log_line(std::to_string(config->workers) + " workers, queue of " +
            std::to_string(config->queue_size) + ", data in " + config->data_dir);
+  log_line(config->token.empty() ? "no token: every request is served (keep --host on loopback)"
+                                 : "a bearer token is required on every request but GET /healthz");
 
   // stop() has no effect before listen_after_bind() runs, so it is repeated until it has
   std::atomic<bool> listening_done{false};

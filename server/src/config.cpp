@@ -31,9 +31,10 @@ double parse_positive(const std::string& flag, const std::string& text) {
   return value;
 }
 
-constexpr const char* kFlags[] = {
-    "--host",           "--port",          "--data-dir",     "--workers",           "--queue-size",
-    "--max-body-bytes", "--max-particles", "--max-duration", "--max-record-points", "--max-steps"};
+constexpr const char* kFlags[] = {"--host",          "--port",         "--data-dir",
+                                  "--workers",       "--queue-size",   "--max-body-bytes",
+                                  "--max-particles", "--max-duration", "--max-record-points",
+                                  "--max-steps",     "--token-file"};
 
 bool is_flag(const std::string& name) {
   return std::find(std::begin(kFlags), std::end(kFlags), name) != std::end(kFlags);
@@ -64,6 +65,9 @@ void apply(ServerConfig& c, const std::string& flag, const std::string& value) {
     c.limits.max_record_points = std::size_t(parse_integer(flag, value, 2, kMax));
   } else if (flag == "--max-steps") {
     c.limits.max_steps = parse_integer(flag, value, 1, kMax);
+  } else if (flag == "--token-file") {
+    if (value.empty()) throw ConfigError("--token-file must not be empty");
+    c.token_file = value;
   } else {
     throw ConfigError("unknown option " + flag);
   }
@@ -77,6 +81,7 @@ std::string usage_text() {
   return "usage: sloshd [--host HOST] [--port PORT] [--data-dir DIR] [--workers N]\n"
          "              [--queue-size N] [--max-body-bytes N] [--max-particles N]\n"
          "              [--max-duration S] [--max-record-points N] [--max-steps N]\n"
+         "              [--token-file PATH]\n"
          "\n"
          "The sloshing simulation service (HTTP API v1, see GET /v1/openapi.yaml).\n"
          "\n"
@@ -91,6 +96,13 @@ std::string usage_text() {
          "  --max-duration S         simulated seconds per job (600)\n"
          "  --max-record-points N    samples per record (2000000)\n"
          "  --max-steps N            SPH time steps per job (50000000)\n"
+         "  --token-file PATH        require \"Authorization: Bearer TOKEN\" on every request\n"
+         "                           but GET /healthz, TOKEN being the first line of PATH\n"
+         "                           (none; env SLOSH_TOKEN gives the token itself, and\n"
+         "                           --token-file wins over it)\n"
+         "\n"
+         "Without a token anyone who can reach the port may use the API: keep the default\n"
+         "--host 127.0.0.1 unless a token is set. The token is never logged.\n"
          "\n"
          "The first line on stdout is \"sloshd: listening on http://HOST:PORT\". SIGINT or\n"
          "SIGTERM stops the server; running jobs are queued again and finish after a restart.\n";
@@ -114,6 +126,7 @@ std::optional<ServerConfig> parse_config(
       }
     }
   }
+  if (const auto token = getenv("SLOSH_TOKEN")) c.token = *token;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i];
     if (flag == "-h" || flag == "--help") return std::nullopt;

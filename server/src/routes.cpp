@@ -16,6 +16,7 @@
 #include "slosh/api/job.hpp"
 #include "slosh/io/record_reader.hpp"
 #include "slosh/io/result_writer.hpp"
+#include "slosh/server/auth.hpp"
 #include "slosh/server/ids.hpp"
 #include "slosh/server/openapi.hpp"
 
@@ -316,7 +317,7 @@ std::string printable(const std::string& text) {
 }  // namespace
 
 void install_routes(httplib::Server& http, Service& service, std::size_t max_body_bytes,
-                    LogSink log) {
+                    LogSink log, std::string token) {
   http.set_payload_max_length(max_body_bytes);
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
 
@@ -577,11 +578,22 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
     send_error(res, 500, "internal_error", what);
   });
 
-  // ---- one log line per request
+  // ---- one log line per request, whose clock starts here; then the bearer token, checked
+  // before any route runs or any body is read
 
-  http.set_pre_routing_handler([](const Request&, Response&) {
+  http.set_pre_routing_handler([token = std::move(token)](const Request& req, Response& res) {
     request_start = std::chrono::steady_clock::now();
-    return httplib::Server::HandlerResponse::Unhandled;
+    if (token.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (req.path == "/healthz" && (req.method == "GET" || req.method == "HEAD"))
+      return httplib::Server::HandlerResponse::Unhandled;
+    const std::optional<std::string> refused =
+        check_bearer(req.get_header_value("Authorization"), token);
+    if (!refused) return httplib::Server::HandlerResponse::Unhandled;
+    // the body of a refused request is never read, so the connection cannot carry another one
+    res.set_header("WWW-Authenticate", "Bearer realm=\"sloshd\"");
+    res.set_header("Connection", "close");
+    send_error(res, 401, "unauthorized", *refused);
+    return httplib::Server::HandlerResponse::Handled;
   });
   http.set_logger([log](const Request& req, const Response& res) {
     if (!log) return;

@@ -1,8 +1,8 @@
 // Service tests: the real sloshd started as a child process on 127.0.0.1 with an ephemeral port
 // and a fresh data directory, driven through httplib::Client. Records, JSON and multipart jobs
 // run to completion, every result form (JSON, CSV, HDF5 opened with the HDF5 C API, snapshots),
-// cancellation, deletion, a restart on the same data directory, and every error answer (400,
-// 404, 409, 413, 422, 429) with its JSON body.
+// cancellation, deletion, a restart on the same data directory, every error answer (400, 401,
+// 404, 409, 413, 422, 429) with its JSON body, and the bearer token (SLOSH_TOKEN, --token-file).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -1146,6 +1146,7 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
   std::string output;
   EXPECT_EQ(run_sloshd({"--help"}, output), 0);
   EXPECT_NE(output.find("usage: sloshd"), std::string::npos) << output;
+  EXPECT_NE(output.find("--token-file PATH"), std::string::npos) << output;
   EXPECT_EQ(run_sloshd({"--bogus", "1"}, output), 2);
   EXPECT_NE(output.find("unknown option --bogus"), std::string::npos) << output;
   EXPECT_EQ(run_sloshd({"--workers", "0"}, output), 2);
@@ -1153,6 +1154,188 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
   EXPECT_EQ(run_sloshd({"--port", "http"}, output), 2);
   EXPECT_EQ(run_sloshd({"--max-duration"}, output), 2);
   EXPECT_NE(output.find("needs a value"), std::string::npos) << output;
+}
+
+// ---- authentication
+
+// The answer is 401 unauthorized with the JSON error body and a Bearer challenge.
+void expect_unauthorized(const httplib::Result& r, const std::string& what) {
+  SCOPED_TRACE(what);
+  expect_error(r, 401, "unauthorized");
+  if (r) {
+    EXPECT_EQ(r->get_header_value("WWW-Authenticate").rfind("Bearer", 0), 0u);
+  }
+}
+
+httplib::Headers authorization(const std::string& value) {
+  if (value.empty()) return {};
+  return {{"Authorization", value}};
+}
+
+TEST(ServerAuth, TokenFromTheEnvironmentGuardsEveryEndpointButHealthz) {
+  const fs::path root = make_temp_dir();
+  const std::string token = "t0ken-Of-the-env";
+  std::string record_id;
+  {
+    Sloshd server(root / "var", {}, {"SLOSH_TOKEN=" + token});
+    auto c = server.client();  // one client: a 401 must not spoil its next request
+
+    // the liveness probe stays open, with or without a token
+    for (const char* header : {"", "Bearer wrong"}) {
+      const auto r = c.Get("/healthz", authorization(header));
+      ASSERT_TRUE(r);
+      EXPECT_EQ(r->status, 200) << header;
+      EXPECT_EQ(body_of(r)["status"], "ok");
+    }
+
+    const std::string refused[] = {"",
+                                   "Bearer wrong-token-of-the-env",
+                                   "Bearer " + token.substr(0, token.size() - 1),  // a prefix
+                                   "Bearer " + token + "x",                        // an extension
+                                   "Bearer ",
+                                   token,                             // no scheme
+                                   "Basic dDBrZW4tT2YtdGhlLWVudg==",  // the token, base64
+                                   "Basic " + token};
+    for (const std::string& header : refused) {
+      const std::string what = "Authorization: '" + header + "'";
+      expect_unauthorized(c.Get("/v1/version", authorization(header)), "GET /v1/version " + what);
+      expect_unauthorized(c.Get("/v1/jobs", authorization(header)), "GET /v1/jobs " + what);
+      expect_unauthorized(
+          c.Post("/v1/records?format=csv", authorization(header), pulse_csv(), "text/plain"),
+          "POST /v1/records " + what);
+    }
+    // nothing was stored by the refused uploads
+    const std::string bearer = "Bearer " + token;
+    auto r = c.Get("/v1/records", authorization(bearer));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(body_of(r)["count"], 0);
+    // the other routes, unknown ones too (so that they cannot be probed), and other methods
+    expect_unauthorized(c.Get("/v1/openapi.yaml"), "GET /v1/openapi.yaml");
+    expect_unauthorized(c.Get("/v1/records"), "GET /v1/records");
+    expect_unauthorized(c.Get("/v1/nothing"), "GET /v1/nothing");
+    expect_unauthorized(c.Delete("/v1/jobs/00000000000000000000000000000000"), "DELETE a job");
+    expect_unauthorized(c.Post("/v1/jobs", short_job(synthetic(1.0)).dump(), "application/json"),
+                        "POST /v1/jobs");
+    expect_unauthorized(c.Post("/healthz", "{}", "application/json"), "POST /healthz");
+
+    // the right token
+    r = c.Get("/v1/version", authorization(bearer));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(body_of(r)["api"], "v1");
+    r = c.Get("/v1/jobs", authorization(bearer));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(body_of(r)["count"], 0);
+    r = c.Post("/v1/records?format=csv&name=pulse", authorization(bearer), pulse_csv(),
+               "text/plain");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 201) << r->body;
+    record_id = body_of(r).value("id", "");
+    r = c.Get("/v1/records/" + record_id, authorization("bearer " + token));  // any case
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    // a wrong one after the right one is still refused
+    expect_unauthorized(c.Get("/v1/records/" + record_id, authorization("Bearer nope")),
+                        "GET /v1/records/{id}, wrong token");
+    EXPECT_EQ(server.stop(), 0);
+
+    // the log has every request but never the token
+    const std::string log = read_file(server.log());
+    EXPECT_NE(log.find("GET /v1/version 401"), std::string::npos) << log;
+    EXPECT_NE(log.find("GET /v1/version 200"), std::string::npos) << log;
+    EXPECT_NE(log.find("POST /v1/records 201"), std::string::npos) << log;
+    EXPECT_EQ(log.find(token), std::string::npos) << log;
+    EXPECT_EQ(log.find("Authorization"), std::string::npos) << log;
+    EXPECT_EQ(log.find("Bearer wrong"), std::string::npos) << log;
+  }
+  fs::remove_all(root);
+}
+
+TEST(ServerAuth, TokenFileWinsOverTheEnvironment) {
+  const fs::path root = make_temp_dir();
+  const fs::path token_file = root / "token";
+  std::ofstream(token_file) << "t0ken-of-the-file \r\nnot part of it\n";
+  {
+    Sloshd server(root / "var", {"--token-file", token_file.string()},
+                  {"SLOSH_TOKEN=t0ken-of-the-env"});
+    auto c = server.client();
+    expect_unauthorized(c.Get("/v1/version", authorization("Bearer t0ken-of-the-env")),
+                        "the environment's token");
+    expect_unauthorized(c.Get("/v1/version", authorization("Bearer t0ken-of-the-fil")),
+                        "a prefix of the file's token");
+    expect_unauthorized(c.Get("/v1/version"), "no token");
+    auto r = c.Get("/v1/version", authorization("Bearer t0ken-of-the-file"));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    r = c.Post("/v1/records?format=csv", authorization("Bearer t0ken-of-the-file"), pulse_csv(),
+               "text/plain");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 201) << r->body;
+    r = c.Get("/healthz");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(server.stop(), 0);
+    EXPECT_EQ(read_file(server.log()).find("t0ken-of-the-file"), std::string::npos);
+  }
+  {
+    // --token-file=PATH as well, without SLOSH_TOKEN
+    Sloshd server(root / "var", {"--token-file=" + token_file.string()});
+    auto c = server.client();
+    expect_unauthorized(c.Get("/v1/records"), "no token");
+    const auto r = c.Get("/v1/records", authorization("Bearer t0ken-of-the-file"));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(body_of(r)["count"], 1);  // the record of the first run
+  }
+  fs::remove_all(root);
+}
+
+TEST(ServerAuth, WithoutATokenEverythingIsOpen) {
+  const fs::path root = make_temp_dir();
+  {
+    // an empty SLOSH_TOKEN sets no token; an Authorization header is then ignored
+    Sloshd server(root / "var", {}, {"SLOSH_TOKEN="});
+    auto c = server.client();
+    for (const char* header : {"", "Bearer anything", "Basic Zm9vOmJhcg=="}) {
+      const auto r = c.Get("/v1/version", authorization(header));
+      ASSERT_TRUE(r);
+      EXPECT_EQ(r->status, 200) << header;
+    }
+    const auto r = c.Post("/v1/records?format=csv", pulse_csv(), "text/plain");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 201) << r->body;
+  }
+  fs::remove_all(root);
+}
+
+TEST(ServerAuth, AnEmptyOrUnreadableTokenFileExits2NamingIt) {
+  const fs::path root = make_temp_dir();
+  const fs::path data = root / "var";
+  std::string output;
+  for (const std::string& text : {std::string(), std::string("\n"), std::string("  \n"),
+                                  std::string("\nt0ken-on-the-second-line\n")}) {
+    const fs::path token_file = root / "empty-token";
+    std::ofstream(token_file, std::ios::trunc) << text;
+    EXPECT_EQ(run_sloshd(
+                  {"--port", "0", "--data-dir", data.string(), "--token-file", token_file.string()},
+                  output),
+              2)
+        << output;
+    EXPECT_NE(output.find(token_file.string()), std::string::npos) << output;
+    EXPECT_NE(output.find("empty"), std::string::npos) << output;
+    EXPECT_EQ(output.find("listening"), std::string::npos) << output;
+  }
+  const fs::path missing = root / "no-such-token";
+  EXPECT_EQ(
+      run_sloshd({"--port", "0", "--data-dir", data.string(), "--token-file", missing.string()},
+                 output),
+      2)
+      << output;
+  EXPECT_NE(output.find(missing.string()), std::string::npos) << output;
+  EXPECT_EQ(run_sloshd({"--token-file", ""}, output), 2) << output;
+  EXPECT_NE(output.find("--token-file"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(data));  // it stopped before touching the data directory
+  fs::remove_all(root);
 }
 
 TEST(ServerRestart, JobsOverTighterLimitsFailWithTheReason) {

@@ -21,6 +21,8 @@ struct ServerConfig {
   std::size_t queue_size = 64;                       // jobs waiting to run, at most
   std::size_t max_body_bytes = 64u * 1024u * 1024u;  // request body, at most (bytes)
   api::Limits limits;                                // job limits enforced by api::parse_job
+  std::string token;       // from SLOSH_TOKEN; when not empty, requests need "Bearer <token>"
+  std::string token_file;  // --token-file: read by sloshd at start-up, wins over token
 };
 
 /// A command line that cannot be used; what() says why.
@@ -37,7 +39,8 @@ std::string usage_text();
 
 /// Reads the flags in args (without the program name) over the defaults; SLOSH_HOST, SLOSH_PORT,
 /// SLOSH_DATA_DIR and SLOSH_WORKERS (looked up with getenv, which returns nullopt when unset)
-/// apply first, so a flag wins over its variable. Returns nullopt when --help was asked for.
+/// apply first, so a flag wins over its variable; SLOSH_TOKEN sets token. The --token-file is
+/// only named here, not read. Returns nullopt when --help was asked for.
 /// Throws ConfigError for an unknown flag, a missing value or a value out of range.
 std::optional<ServerConfig> parse_config(
     const std::vector<std::string>& args,

@@ -5,6 +5,7 @@
 #include <httplib.h>
 
 #include <cstddef>
+#include <string>
 
 #include "slosh/server/service.hpp"
 
@@ -12,8 +13,10 @@ namespace slosh::server {
 
 /// Registers the routes, the JSON error answers (unknown routes, bad requests, bodies over
 /// max_body_bytes, exceptions), the default headers and a request logger that writes one line
-/// per request (method, path, status, milliseconds) to log.
+/// per request (method, path, status, milliseconds; never a header) to log. With a non-empty
+/// token every request but GET (or HEAD) /healthz must carry "Authorization: Bearer <token>";
+/// the others are answered 401 unauthorized with WWW-Authenticate: Bearer before any route runs.
 void install_routes(httplib::Server& http, Service& service, std::size_t max_body_bytes,
-                    LogSink log);
+                    LogSink log, std::string token = {});
 
 }  // namespace slosh::server
