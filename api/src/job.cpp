@@ -323,8 +323,8 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   if (!top.has("tank")) throw ValidationError("tank", "is required");
   {
     Fields f(top.raw("tank"), "tank");
-    job.tank.length = f.bounded("length", std::nullopt, 0.0, 1000.0, true);
-    job.tank.height = f.bounded("height", std::nullopt, 0.0, 1000.0, true);
+    job.tank.length = f.bounded("length", std::nullopt, 0.001, 1000.0, false);
+    job.tank.height = f.bounded("height", std::nullopt, 0.001, 1000.0, false);
     job.tank.breadth = f.bounded("breadth", 1.0, 0.0, 1000.0, true);
     job.tank.fill_height = f.number("fill_height");
     if (!(job.tank.fill_height > 0.0))
@@ -433,11 +433,17 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
 
   // limits on the cost of an SPH run
   if (job.model != Model::kLinear) {
-    if (derived.particles > ctx.limits.max_particles)
+    // the count in 64 bits, before anything derived from it (nx * ny overflows an int for
+    // absurd resolutions); the same lattice as derive_params()
+    const double dx = job.tank.length / job.numerics.particles_x;
+    const double ny = job.numerics.particles_y > 0
+                          ? double(job.numerics.particles_y)
+                          : std::max(1.0, std::round(job.tank.fill_height / dx));
+    const double count = double(job.numerics.particles_x) * ny;
+    if (count > double(ctx.limits.max_particles))
       throw ValidationError("numerics.particles_x",
-                            std::to_string(derived.nx) + " x " + std::to_string(derived.ny) + " = " +
-                                std::to_string(derived.particles) +
-                                " particles exceed the limit max_particles = " +
+                            std::to_string(job.numerics.particles_x) + " x " + fmt(ny) + " = " +
+                                fmt(count) + " particles exceed the limit max_particles = " +
                                 std::to_string(ctx.limits.max_particles));
     if (derived.h * 2.0 > job.tank.length || derived.h * 2.0 > job.tank.height)
       throw ValidationError("numerics.particles_x", "too few particles: the smoothing length " +

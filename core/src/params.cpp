@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "slosh/core/accelerogram.hpp"
 
@@ -17,9 +19,11 @@ SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const Nume
   p.dx = tank.length / p.nx;
   p.ny = numerics.particles_y > 0
              ? numerics.particles_y
-             : std::max(1, static_cast<int>(std::lround(tank.fill_height / p.dx)));
+             : static_cast<int>(std::clamp(std::round(tank.fill_height / p.dx), 1.0, 1e9));
   p.dy = tank.fill_height / p.ny;
-  p.particles = p.nx * p.ny;
+  // saturates instead of overflowing; the API rejects such counts before any run
+  p.particles = static_cast<int>(std::min<std::int64_t>(
+      std::int64_t{p.nx} * p.ny, std::numeric_limits<int>::max()));
   // h = max(h_x, h_y) with h_x = beta L / N_x, h_y = beta h_l / N_y (seed section 2.1)
   p.h = numerics.beta * std::max(p.dx, p.dy);
   p.mass = fluid.density * p.dx * p.dy;

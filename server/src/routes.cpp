@@ -1,6 +1,7 @@
 #include "slosh/server/routes.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -271,6 +272,17 @@ std::optional<Body> read_body(const Request& req, Response& res, const ContentRe
   return std::nullopt;
 }
 
+// The media types a job document may come as: JSON (also +json types), multipart, and the
+// types curl and simple clients send for a raw body (none, text/plain, form-urlencoded).
+bool job_content_type(const std::string& header) {
+  std::string type = header.substr(0, header.find(';'));
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return type.empty() || type == "application/json" || type == "text/plain" ||
+         type == "application/x-www-form-urlencoded" || type == "multipart/form-data" ||
+         (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0);
+}
+
 // Runs a handler body, turning the errors of the layers below into JSON answers.
 void answer(Service& service, Response& res, const std::function<void()>& handler) {
   try {
@@ -387,6 +399,11 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   http.Post("/v1/jobs", [&, max_body_bytes](const Request& req, Response& res,
                                             const ContentReader& reader) {
     answer(service, res, [&] {
+      if (!job_content_type(req.get_header_value("Content-Type")))
+        return send_error(res, 415, "unsupported_media_type",
+                          "a job is application/json or multipart/form-data, got \"" +
+                              req.get_header_value("Content-Type").substr(0, 100) + "\"",
+                          "Content-Type");
       const std::optional<Body> body = read_body(req, res, reader, max_body_bytes);
       if (!body) return;
       const MultipartFormData* record_part = nullptr;

@@ -1368,3 +1368,112 @@ TEST(ServerRestart, JobsOverTighterLimitsFailWithTheReason) {
 }
 
 }  // namespace
+
+// ---- hostile and broken input, table-driven (issue 5)
+
+namespace {
+
+struct Hostile {
+  const char* name;
+  const char* method;  // POST or GET or DELETE
+  std::string path;
+  std::string content_type;
+  std::string body;
+  int status;
+  const char* code;
+  std::string field;  // empty: not checked
+};
+
+// A job document with one value replaced (path of keys; the last may be new).
+std::string job_with(const std::vector<std::string>& keys, const json& value) {
+  json doc = short_job(synthetic(1.0));
+  json* at = &doc;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) at = &(*at)[keys[k]];
+  (*at)[keys.back()] = value;
+  return doc.dump();
+}
+
+std::string nested(int depth) {
+  return std::string(static_cast<std::size_t>(depth), '[') +
+         std::string(static_cast<std::size_t>(depth), ']');
+}
+
+std::string csv_record(const std::string& rows) { return "time,accel\n" + rows; }
+
+}  // namespace
+
+TEST_F(ServerTest, HostileInputsGetTheRight4xxAndChangeNothing) {
+  auto c = client();
+  // something stored beforehand, which must survive unchanged
+  const json record = body_of(c.Post("/v1/records?format=csv", pulse_csv(), "text/plain"));
+  const std::string before_records = c.Get("/v1/records")->body;
+  const std::string before_jobs = c.Get("/v1/jobs")->body;
+  const std::string j = "application/json", t = "text/plain";
+  const std::vector<Hostile> table = {
+      // malformed and deeply nested JSON
+      {"truncated json", "POST", "/v1/jobs", j, R"({"tank": {"length": 0.4)", 400, "invalid_json", ""},
+      {"trailing garbage", "POST", "/v1/jobs", j, short_job(synthetic(1.0)).dump() + "}}", 400, "invalid_json", ""},
+      {"nested 10000 deep", "POST", "/v1/jobs", j, nested(10000), 422, "invalid_field", "(document)"},
+      {"not an object", "POST", "/v1/jobs", j, "42", 422, "invalid_field", "(document)"},
+      {"NaN literal", "POST", "/v1/jobs", j, R"({"tank": {"length": NaN}})", 400, "invalid_json", ""},
+      {"Infinity literal", "POST", "/v1/jobs", j, R"({"tank": {"length": Infinity}})", 400, "invalid_json", ""},
+      {"empty body", "POST", "/v1/jobs", j, "", 400, "invalid_json", ""},
+      // wrong types, non-finite and out-of-range numbers
+      {"length as string", "POST", "/v1/jobs", j, job_with({"tank", "length"}, "0.4"), 422, "invalid_field", "tank.length"},
+      {"length null", "POST", "/v1/jobs", j, job_with({"tank", "length"}, nullptr), 422, "invalid_field", "tank.length"},
+      {"tank as array", "POST", "/v1/jobs", j, job_with({"tank"}, json::array({1, 2})), 422, "invalid_field", "tank"},
+      {"huge number", "POST", "/v1/jobs", j, job_with({"tank", "length"}, 1e308), 422, "invalid_field", "tank.length"},
+      {"negative length", "POST", "/v1/jobs", j, job_with({"tank", "length"}, -0.4), 422, "invalid_field", "tank.length"},
+      {"zero height", "POST", "/v1/jobs", j, job_with({"tank", "height"}, 0), 422, "invalid_field", "tank.height"},
+      {"zero fill", "POST", "/v1/jobs", j, job_with({"tank", "fill_height"}, 0), 422, "invalid_field", "tank.fill_height"},
+      {"fill at the height", "POST", "/v1/jobs", j, job_with({"tank", "fill_height"}, 0.4), 422, "invalid_field", "tank.fill_height"},
+      {"fill above the height", "POST", "/v1/jobs", j, job_with({"tank", "fill_height"}, 0.45), 422, "invalid_field", "tank.fill_height"},
+      {"negative density", "POST", "/v1/jobs", j, job_with({"fluid", "density"}, -1000), 422, "invalid_field", "fluid.density"},
+      {"absurd particles", "POST", "/v1/jobs", j, job_with({"numerics", "particles_x"}, 100000), 422, "invalid_field", "numerics.particles_x"},
+      {"fractional particles", "POST", "/v1/jobs", j, job_with({"numerics", "particles_x"}, 24.5), 422, "invalid_field", "numerics.particles_x"},
+      {"zero dt", "POST", "/v1/jobs", j, job_with({"numerics", "dt"}, 0), 422, "invalid_field", "numerics.dt"},
+      {"absurd duration", "POST", "/v1/jobs", j, job_with({"excitation", "record"}, synthetic(1e9)), 422, "invalid_field", "excitation.record.synthetic.duration"},
+      {"end before start", "POST", "/v1/jobs", j, job_with({"excitation", "end"}, -1), 422, "invalid_field", "excitation.end"},
+      {"unknown top-level field", "POST", "/v1/jobs", j, job_with({"tnak"}, 1), 422, "invalid_field", "tnak"},
+      {"unknown numerics field", "POST", "/v1/jobs", j, job_with({"numerics", "warp_drive"}, true), 422, "invalid_field", "numerics.warp_drive"},
+      {"unknown model", "POST", "/v1/jobs", j, job_with({"model"}, "cfd"), 422, "invalid_field", "model"},
+      {"probe outside", "POST", "/v1/jobs", j, job_with({"output", "probes"}, json::array({{{"name", "p"}, {"x", 9}}})), 422, "invalid_field", "output.probes[0].x"},
+      {"probe name with slash", "POST", "/v1/jobs", j, job_with({"output", "probes"}, json::array({{{"name", "../x"}, {"x", 0.1}}})), 422, "invalid_field", "output.probes[0].name"},
+      {"server path record", "POST", "/v1/jobs", j, job_with({"excitation", "record"}, {{"format", "at2"}, {"path", "../../etc/passwd"}}), 422, "invalid_field", "excitation.record.path"},
+      {"path-like record id", "POST", "/v1/jobs", j, job_with({"excitation", "record"}, {{"id", "../../etc/passwd"}}), 422, "invalid_field", "excitation.record.id"},
+      // records with NaN, text, too few points, a non-monotonic time, a zero DT, a giant header
+      {"record with NaN", "POST", "/v1/records?format=csv", t, csv_record("0,0\n0.01,nan\n0.02,0\n"), 422, "invalid_record", ""},
+      {"record with text", "POST", "/v1/records?format=csv", t, csv_record("0,0\n0.01,abc\n"), 422, "invalid_record", ""},
+      {"record of one point", "POST", "/v1/records?format=csv", t, csv_record("0,0\n"), 422, "invalid_record", ""},
+      {"non-monotonic time", "POST", "/v1/records?format=csv", t, csv_record("0,0\n0.02,0.1\n0.01,0\n"), 422, "invalid_record", ""},
+      {"AT2 with DT zero", "POST", "/v1/records?format=at2", t, "a\nb\nc\nNPTS=  3, DT= 0.0 SEC\n 0 0.1 0\n", 422, "invalid_record", ""},
+      {"AT2 giant header", "POST", "/v1/records?format=at2", t, std::string(100000, 'x') + "\nb\nc\nNPTS=  3, DT= .01 SEC\n 0 0.1 0\n", 422, "invalid_record", ""},
+      {"empty record", "POST", "/v1/records?format=csv", t, "", 422, "invalid_record", ""},
+      {"unknown record format", "POST", "/v1/records?format=xls", t, pulse_csv(), 400, "invalid_parameter", "format"},
+      // truncated multipart, wrong content types
+      {"truncated multipart", "POST", "/v1/jobs", "multipart/form-data; boundary=B", "--B\r\nContent-Disposition: form-data; name=\"job\"\r\n\r\n{", 400, "invalid_multipart", ""},
+      {"multipart without boundary", "POST", "/v1/records", "multipart/form-data", "--B\r\n", 400, "invalid_multipart", ""},
+      {"xml job", "POST", "/v1/jobs", "application/xml", "<job/>", 415, "unsupported_media_type", "Content-Type"},
+      {"image job", "POST", "/v1/jobs", "image/png", "\x89PNG", 415, "unsupported_media_type", "Content-Type"},
+      // path-like and malformed ids, bad query parameters
+      {"path-like job id", "GET", "/v1/jobs/..%2F..%2Fetc%2Fpasswd", "", "", 404, "not_found", ""},
+      {"path-like record id", "GET", "/v1/records/..%2F..%2Fetc%2Fpasswd", "", "", 404, "not_found", ""},
+      {"delete path-like id", "DELETE", "/v1/jobs/..%2Fvar", "", "", 404, "not_found", ""},
+      {"upper-case hex id", "GET", "/v1/jobs/" + std::string(32, 'A'), "", "", 404, "not_found", ""},
+      {"bad status filter", "GET", "/v1/jobs?status=exploded", "", "", 400, "invalid_parameter", "status"},
+  };
+  ASSERT_GE(table.size(), 40u);
+  for (const Hostile& h : table) {
+    SCOPED_TRACE(h.name);
+    httplib::Result r = std::string(h.method) == "POST"   ? c.Post(h.path, h.body, h.content_type)
+                        : std::string(h.method) == "GET" ? c.Get(h.path)
+                                                         : c.Delete(h.path);
+    expect_error(r, h.status, h.code, h.field.empty() ? std::string() : h.field);
+    // the server is still healthy after every one of them
+    ASSERT_EQ(c.Get("/healthz")->status, 200);
+  }
+  // nothing stored changed
+  EXPECT_EQ(c.Get("/v1/records")->body, before_records);
+  EXPECT_EQ(c.Get("/v1/jobs")->body, before_jobs);
+  EXPECT_EQ(body_of(c.Get("/v1/records/" + record["id"].get<std::string>()))["npts"], record["npts"]);
+}
