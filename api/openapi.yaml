@@ -235,6 +235,13 @@ paths:
               schema: {$ref: "#/components/schemas/JobAccepted"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "413": {$ref: "#/components/responses/TooLarge"}
+        "415":
+          description: >-
+            The body is neither JSON nor multipart (`unsupported_media_type`, field
+            Content-Type); text/plain and application/x-www-form-urlencoded are read as JSON.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
         "422": {$ref: "#/components/responses/Unprocessable"}
         "429":
           description: The queue is full (code `queue_full`).
