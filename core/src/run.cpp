@@ -77,8 +77,10 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   }
   s.time = t0;
 
+  std::int64_t refreshed_at = -1;  // step at which the output sample last rebuilt the lists
   auto sample = [&](double force) {
     refresh_neighbours(p, s);
+    refreshed_at = s.step;
     result.time.push_back(s.time);
     for (ProbeSeries& series : result.probes)
       series.elevation.push_back(probe_elevation(p, s, series.probe.x));
@@ -89,7 +91,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   };
   auto snapshots_due = [&](std::int64_t k) {
     while (next_snap < snap_steps.size() && snap_steps[next_snap] == k) {
-      refresh_neighbours(p, s);
+      // the lists are already current when an output sample rebuilt them at this step
+      if (refreshed_at != s.step) refresh_neighbours(p, s);
       result.snapshots.push_back(take_snapshot(p, s));
       ++next_snap;
     }
