@@ -132,7 +132,7 @@ std::string basename(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
-core::Accelerogram parse_text_record(const std::string& text, const std::string& format_field,
+core::Accelerogram parse_text_record(const std::string& text,
                                      const std::optional<io::RecordFormat>& format,
                                      std::optional<double> dt, double to_mps2,
                                      const std::string& name, const std::string& where) {
@@ -141,7 +141,6 @@ core::Accelerogram parse_text_record(const std::string& text, const std::string&
     if (fmt_used == io::RecordFormat::kAt2) return io::parse_at2(text, name);
     return io::parse_csv(text, dt, to_mps2, name);
   } catch (const io::RecordParseError& e) {
-    (void)format_field;
     throw ValidationError(where, std::string(io::to_string(fmt_used)) + " record, " + e.what());
   }
 }
@@ -199,13 +198,13 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
       throw ValidationError(f.at("path"), e.what());
     }
     name = basename(path);
-    rec = parse_text_record(text, f.at("format"), format, dt, units_factor(f, "g"), name,
+    rec = parse_text_record(text, format, dt, units_factor(f, "g"), name,
                             f.at("path"));
   } else if (f.has("data")) {
     const json& data = f.raw("data");
     if (!data.is_string()) throw ValidationError(f.at("data"), "must be a string of file text");
     name = f.string("name", "inline");
-    rec = parse_text_record(data.get<std::string>(), f.at("format"), format, dt,
+    rec = parse_text_record(data.get<std::string>(), format, dt,
                             units_factor(f, "g"), name, f.at("data"));
   } else {
     const json& accel = f.raw("accel");

@@ -24,13 +24,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-TankSpec paper_tank() {
-  TankSpec tank;
-  tank.length = 0.4;
-  tank.fill_height = 0.1;
-  return tank;
-}
-
 // Probes at the left wall, a quarter length, the centre, the right wall and x = 0.3 m.
 OutputSpec output_every(double interval) {
   OutputSpec out;
@@ -107,6 +100,17 @@ ReferenceRun run_reference(const std::string& args) {
   return run;
 }
 
+// Runs linear_ref.py on the record (t, a) written to a temporary CSV named after `name`, with
+// the model arguments `args` (--accel is added), and removes the file.
+ReferenceRun run_reference_on(const std::string& name, const std::vector<double>& t,
+                              const std::vector<double>& a, const std::string& args) {
+  const std::string csv = temp_path(name + ".csv");
+  write_accel_csv(csv, t, a);
+  ReferenceRun ref = run_reference(args + " --accel '" + csv + "'");
+  std::filesystem::remove(csv);
+  return ref;
+}
+
 // Largest differences between a run and the reference at their common output times.
 struct Agreement {
   std::size_t common = 0;
@@ -166,7 +170,7 @@ TEST(LinearStatic, HeavilyDampedConstantAccelerationTiltsTheSurface) {
   const double a = 0.1, dt = 0.01;
   const Accelerogram record = Accelerogram::uniform(dt, std::vector<double>(4001, a));
   const LinearSpec spec{0.7, 200};
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, spec, record, output_every(0.1));
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, spec, record, output_every(0.1));
   ASSERT_EQ(r.status, RunStatus::kSucceeded);
   const double target = a * 0.4 / (2.0 * kGravity);
   const double left = r.probes[0].elevation.back();
@@ -189,7 +193,7 @@ TEST_P(LinearHarmonic, SteadyStateAmplitudeMatchesFormula) {
   const double big_omega = ratio * mode.omega;
   std::vector<double> a(static_cast<std::size_t>(std::lround(duration / dt)) + 1);
   for (std::size_t k = 0; k < a.size(); ++k) a[k] = amp * std::sin(big_omega * double(k) * dt);
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{zeta, 1},
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{zeta, 1},
                                  Accelerogram::uniform(dt, a), output_every(dt));
   const double w2 = mode.omega * mode.omega;
   const double expected =
@@ -209,7 +213,7 @@ TEST(LinearOutput, TimesFollowTheRecordAndInterval) {
   std::vector<double> a(101);
   for (std::size_t k = 0; k < a.size(); ++k) a[k] = std::sin(0.3 * double(k));
   const Accelerogram record = Accelerogram::uniform(0.01, a, 2.0);
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{}, record,
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{}, record,
                                  output_every(0.025));
   EXPECT_EQ(r.model, "linear");
   EXPECT_EQ(r.status, RunStatus::kSucceeded);
@@ -229,7 +233,7 @@ TEST(LinearOutput, TimesFollowTheRecordAndInterval) {
     EXPECT_NEAR(r.probes[3].elevation[i], -r.probes[0].elevation[i], 1e-15);
   }
 
-  const RunResult coarse = run_linear(paper_tank(), FluidSpec{}, LinearSpec{}, record,
+  const RunResult coarse = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{}, record,
                                       output_every(0.03));
   ASSERT_EQ(coarse.time.size(), 34u);
   EXPECT_NEAR(coarse.end_time, 2.99, 1e-12);
@@ -245,9 +249,9 @@ TEST(LinearOutput, ExtraBreakpointsDoNotChangeTheSolution) {
     a[k] = 0.8 * std::sin(2.0 * kPi * 1.1 * t) + 0.3 * std::cos(2.0 * kPi * 3.7 * t);
   }
   const Accelerogram record = Accelerogram::uniform(0.01, a);
-  const RunResult fine = run_linear(paper_tank(), FluidSpec{}, LinearSpec{}, record,
+  const RunResult fine = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{}, record,
                                     output_every(0.01));
-  const RunResult split = run_linear(paper_tank(), FluidSpec{}, LinearSpec{}, record,
+  const RunResult split = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{}, record,
                                      output_every(0.025));
   const double peak = max_abs(fine.probes[0].elevation);
   ASSERT_GT(peak, 1e-3);
@@ -260,7 +264,7 @@ TEST(LinearOutput, ExtraBreakpointsDoNotChangeTheSolution) {
 
 TEST(LinearOutput, TankAtRestStaysAtRest) {
   const Accelerogram record = Accelerogram::uniform(0.01, std::vector<double>(500, 0.0));
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{}, record,
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{}, record,
                                  output_every(0.01));
   ASSERT_EQ(r.status, RunStatus::kSucceeded);
   for (const ProbeSeries& p : r.probes) EXPECT_EQ(max_abs(p.elevation), 0.0);
@@ -274,7 +278,7 @@ TEST(LinearEnergy, UndampedModeConservesEnergyAfterPulse) {
   const double dt = 0.005;
   std::vector<double> a(2001, 0.0);
   for (std::size_t k = 0; k <= 100; ++k) a[k] = 0.5 * std::sin(kPi * double(k) / 100.0);
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{0.0, 1},
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{0.0, 1},
                                  Accelerogram::uniform(dt, a), output_every(dt));
   std::vector<double> total;
   for (std::size_t i = 0; i < r.time.size(); ++i) {
@@ -348,17 +352,14 @@ TEST_P(LinearReference, SyntheticRecordMatchesLinearRef) {
     a[k] = 1.2 * std::sin(2.0 * kPi * 1.1 * t[k]) * std::exp(-0.3 * t[k]) +
            0.4 * std::sin(2.0 * kPi * 3.7 * t[k]) + (k % 50 == 7 ? 0.6 : 0.0);
   }
-  const std::string csv = temp_path(std::string(c.name) + ".csv");
-  write_accel_csv(csv, t, a);
-  const ReferenceRun ref = run_reference("--L 0.4 --h 0.1 --zeta 0.01 --modes 12 --force "
-                                         "--probe 0.1 --accel '" + csv + "'");
-  std::filesystem::remove(csv);
+  const ReferenceRun ref = run_reference_on(
+      c.name, t, a, "--L 0.4 --h 0.1 --zeta 0.01 --modes 12 --force --probe 0.1");
   ASSERT_EQ(ref.status, 0);
   ASSERT_EQ(ref.rows.size(), t.size());
 
   const Accelerogram record = c.nonuniform ? Accelerogram::sampled(t, a)
                                            : Accelerogram::uniform(0.01, a);
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{zeta, modes}, record,
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{zeta, modes}, record,
                                  output_every(c.interval));
   ASSERT_EQ(r.status, RunStatus::kSucceeded);
   const Agreement agr = compare(r, ref);
@@ -403,15 +404,12 @@ TEST(LinearReferenceElCentro, MatchesLinearRef) {
     a.push_back(value * kGravity);
   }
   ASSERT_EQ(a.size(), 4000u);
-  const std::string csv = temp_path("elcentro.csv");
-  write_accel_csv(csv, t, a);
-  const ReferenceRun ref = run_reference("--L 0.4 --h 0.1 --zeta 0.005 --modes 25 --force "
-                                         "--probe 0.1 --accel '" + csv + "'");
-  std::filesystem::remove(csv);
+  const ReferenceRun ref = run_reference_on(
+      "elcentro", t, a, "--L 0.4 --h 0.1 --zeta 0.005 --modes 25 --force --probe 0.1");
   ASSERT_EQ(ref.status, 0);
   ASSERT_EQ(ref.rows.size(), a.size());
 
-  const RunResult r = run_linear(paper_tank(), FluidSpec{}, LinearSpec{0.005, 25},
+  const RunResult r = run_linear(TankSpec{}, FluidSpec{}, LinearSpec{0.005, 25},
                                  Accelerogram::uniform(0.01, a), output_every(0.01));
   ASSERT_EQ(r.status, RunStatus::kSucceeded);
   const Agreement agr = compare(r, ref);

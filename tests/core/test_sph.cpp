@@ -29,15 +29,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The seed paper's tank: L = 0.4 m, H = 0.4 m, h_l = 0.1 m; f1 = 1.13131 Hz.
-TankSpec paper_tank() {
-  TankSpec tank;
-  tank.length = 0.4;
-  tank.height = 0.4;
-  tank.fill_height = 0.1;
-  return tank;
-}
-
 // Paper numerics with particles_x across the length and the time step scaled with dx from the
 // paper's 5e-5 s at 60 across.
 NumericsSpec numerics_at(int particles_x, KernelType kernel = KernelType::kSpiky,
@@ -50,7 +41,7 @@ NumericsSpec numerics_at(int particles_x, KernelType kernel = KernelType::kSpiky
   return n;
 }
 
-SimParams params_for(const NumericsSpec& numerics, const TankSpec& tank = paper_tank()) {
+SimParams params_for(const NumericsSpec& numerics, const TankSpec& tank = TankSpec{}) {
   return derive_params(tank, FluidSpec{}, numerics);
 }
 
