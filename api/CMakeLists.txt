@@ -2,6 +2,7 @@
 add_library(slosh_api
   src/job.cpp
   src/runner.cpp
+  src/resolution.cpp
   src/default_job.cpp
 )
 target_include_directories(slosh_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -27,7 +27,42 @@ const char* to_string(Model model) {
 
 std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
   if (name == "paper") return core::NumericsSpec{};  // the defaults are the seed paper's
+  // Both: Wendland C2 (stable at rest once settled, SphRest), the symplectic integrator with
+  // the automatic step (4-5 times AB4's stable step), settled 0.5 s. Measured peak-elevation
+  // errors against linear theory (harmonic forcing, api/src/resolution.cpp; docs/accuracy.md).
+  if (name == "accurate") {
+    // beta 4 at 80 across: 0.15 % (0.52 % at 120); the best measured
+    core::NumericsSpec n;
+    n.kernel = core::KernelType::kWendlandC2;
+    n.integrator = core::Integrator::kSymplectic;
+    n.time_step = core::TimeStepMode::kAuto;
+    n.particles_x = 80;
+    n.beta = 4.0;
+    n.settle_time = 0.5;
+    return n;
+  }
+  if (name == "fast") {
+    // beta 3 at 30 across: 3.3 % (at most 4.6 % at any finer measured resolution); the
+    // cheapest measured within 5 %
+    core::NumericsSpec n;
+    n.kernel = core::KernelType::kWendlandC2;
+    n.integrator = core::Integrator::kSymplectic;
+    n.time_step = core::TimeStepMode::kAuto;
+    n.particles_x = 30;
+    n.beta = 3.0;
+    n.settle_time = 0.5;
+    return n;
+  }
   return std::nullopt;
+}
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> names = {"paper", "accurate", "fast"};
+  return names;
+}
+
+core::SimParams sim_params(const JobSpec& job) {
+  return core::derive_params(job.tank, job.fluid, job.numerics, job.record.info().pga);
 }
 
 namespace {
@@ -219,7 +254,8 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
     std::vector<double> values;
     values.reserve(accel.size());
     for (std::size_t k = 0; k < accel.size(); ++k) {
-      if (!accel[k].is_number() || !std::isfinite(accel[k].get<double>()))
+      // finite also once converted to m/s^2 (1e308 g is not)
+      if (!accel[k].is_number() || !std::isfinite(accel[k].get<double>() * factor))
         throw ValidationError(f.at("accel") + "[" + std::to_string(k) + "]",
                               "must be a finite number, got " + accel[k].dump());
       values.push_back(accel[k].get<double>() * factor);
@@ -236,25 +272,53 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   return rec;
 }
 
-core::NumericsSpec parse_numerics(const json* j, std::string& preset) {
+// The numerics block. A "resolution": "auto" request is returned in tolerance (the particle
+// spacing is chosen once the tank is known).
+core::NumericsSpec parse_numerics(const json* j, std::string& preset,
+                                  std::optional<double>& tolerance) {
   preset = "paper";
   if (!j) return core::NumericsSpec{};
   Fields f(*j, "numerics");
   preset = f.string("preset", "paper");
   auto base = preset_numerics(preset);
-  if (!base) throw ValidationError(f.at("preset"), "unknown preset \"" + preset + "\" (known: paper)");
+  if (!base) {
+    std::string known;
+    for (const std::string& name : preset_names()) known += (known.empty() ? "" : ", ") + name;
+    throw ValidationError(f.at("preset"), "unknown preset \"" + preset + "\" (known: " + known + ")");
+  }
   core::NumericsSpec n = *base;
   const std::string kernel = f.string("kernel", core::to_string(n.kernel));
   if (kernel == "spiky") n.kernel = core::KernelType::kSpiky;
   else if (kernel == "wendland_c2") n.kernel = core::KernelType::kWendlandC2;
   else throw ValidationError(f.at("kernel"), "must be \"spiky\" or \"wendland_c2\", got \"" + kernel + "\"");
   const std::string integrator = f.string("integrator", core::to_string(n.integrator));
-  if (integrator != "ab4")
-    throw ValidationError(f.at("integrator"), "must be \"ab4\", got \"" + integrator + "\"");
+  if (integrator == "ab4") n.integrator = core::Integrator::kAdamsBashforth4;
+  else if (integrator == "symplectic") n.integrator = core::Integrator::kSymplectic;
+  else
+    throw ValidationError(f.at("integrator"),
+                          "must be \"ab4\" or \"symplectic\", got \"" + integrator + "\"");
+  if (f.has("resolution")) {
+    const json& r = f.raw("resolution");
+    if (!r.is_string() || r.get<std::string>() != "auto")
+      throw ValidationError(f.at("resolution"), "must be \"auto\" (or absent, for particles_x)");
+    if (f.has("particles_x"))
+      throw ValidationError(f.at("particles_x"), "give either particles_x or resolution \"auto\", not both");
+    tolerance = f.bounded("tolerance", 0.05, 0.0, 1.0, true);
+  } else if (f.has("tolerance")) {
+    throw ValidationError(f.at("tolerance"), "applies only with \"resolution\": \"auto\"");
+  }
   n.particles_x = int(f.integer("particles_x", n.particles_x, 4, 100000));
   n.particles_y = int(f.integer("particles_y", n.particles_y, 0, 100000));
   n.beta = f.bounded("beta", n.beta, 1.0, 6.0, false);
-  n.dt = f.bounded("dt", n.dt, 0.0, 0.01, true);
+  if (f.has("dt") && f.raw("dt").is_string()) {
+    if (f.raw("dt").get<std::string>() != "auto")
+      throw ValidationError(f.at("dt"), "must be a number of seconds or \"auto\"");
+    n.time_step = core::TimeStepMode::kAuto;
+  } else if (f.has("dt")) {
+    n.dt = f.bounded("dt", n.dt, 0.0, 0.01, true);
+    n.time_step = core::TimeStepMode::kFixed;
+  }
+  n.dt_safety = f.bounded("dt_safety", n.dt_safety, 0.0, 1.0, true);
   n.gamma = f.bounded("gamma", n.gamma, 1.0, 10.0, false);
   n.b_coefficient = f.bounded("b_coefficient", n.b_coefficient, 0.0, 1e6, true);
   n.restitution = f.bounded("restitution", n.restitution, 0.0, 1.0, false);
@@ -344,7 +408,14 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   }
 
   // numerics and the linear model's settings
-  job.numerics = parse_numerics(top.has("numerics") ? &top.raw("numerics") : nullptr, job.preset);
+  std::optional<double> tolerance;
+  job.numerics =
+      parse_numerics(top.has("numerics") ? &top.raw("numerics") : nullptr, job.preset, tolerance);
+  if (tolerance) {
+    ResolutionChoice choice;
+    job.numerics.particles_x = resolution_for(*tolerance, job.tank, job.numerics, choice);
+    job.resolution = choice;
+  }
   if (top.has("linear")) {
     Fields f(top.raw("linear"), "linear");
     job.linear.damping_ratio = f.bounded("damping_ratio", job.linear.damping_ratio, 0.0, 0.99, false);
@@ -370,6 +441,12 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     } else if (f.has("scale")) {
       job.scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
     }
+    // the scaled peak bounds every scaled sample: finite peak, finite record (a denormal PGA
+    // scaled to 1 g needs an infinite factor)
+    if (!std::isfinite(job.record_source.pga * job.scale))
+      throw ValidationError(f.has("scale_to_pga") ? "excitation.scale_to_pga" : "excitation.scale",
+                            "the scaled record's peak is out of range (scale " + fmt(job.scale) +
+                                ", record PGA " + fmt(job.record_source.pga) + " m/s^2)");
     const double rec_start = rec.start_time(), rec_end = rec.end_time();
     job.start = f.number("start", rec_start);
     job.end = f.number("end", rec_end);
@@ -388,7 +465,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   }
 
   // output
-  const core::SimParams derived = core::derive_params(job.tank, job.fluid, job.numerics);
+  const core::SimParams derived = sim_params(job);
   job.output.probes = {{"left", 0.025 * job.tank.length},
                        {"centre", 0.5 * job.tank.length},
                        {"right", 0.975 * job.tank.length}};
@@ -424,10 +501,16 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       job.output.snapshot_times = parse_snapshots(f.raw("snapshots"), job.start, job.end, ctx.limits);
     f.finish();
   }
-  if (job.model != Model::kLinear && job.output.interval < job.numerics.dt)
-    throw ValidationError("output.interval", "must be at least numerics.dt (" +
-                                                 fmt(job.numerics.dt) + " s), got " +
-                                                 fmt(job.output.interval));
+  if (job.model != Model::kLinear && job.output.interval < derived.dt)
+    throw ValidationError("output.interval", "must be at least the time step (" + fmt(derived.dt) +
+                                                 " s), got " + fmt(job.output.interval));
+  // the output samples, bounded like time steps: the linear model steps from sample to sample,
+  // and an interval of 1e-9 s would otherwise ask it for 1e9 samples of every series
+  const double samples = std::floor((job.end - job.start) / job.output.interval) + 1.0;
+  if (samples > double(ctx.limits.max_steps))
+    throw ValidationError("output.interval", fmt(samples) +
+                                                 " output samples exceed the limit max_steps = " +
+                                                 std::to_string(ctx.limits.max_steps));
   top.finish();
 
   // limits on the cost of an SPH run
@@ -447,7 +530,9 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     if (derived.h * 2.0 > job.tank.length || derived.h * 2.0 > job.tank.height)
       throw ValidationError("numerics.particles_x", "too few particles: the smoothing length " +
                                                         fmt(derived.h) + " m exceeds half the tank");
-    const double steps = std::ceil((job.end - job.start + job.numerics.settle_time) / job.numerics.dt);
+    // with the symplectic integrator's variable step, the count at its largest step: a lower
+    // bound (run_sph ends a run whose step collapses)
+    const double steps = std::ceil((job.end - job.start + job.numerics.settle_time) / derived.dt);
     if (steps > double(ctx.limits.max_steps))
       throw ValidationError("numerics.dt", fmt(steps) + " time steps exceed the limit max_steps = " +
                                                std::to_string(ctx.limits.max_steps));
@@ -456,7 +541,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
 }
 
 json effective_parameters(const JobSpec& job) {
-  const core::SimParams p = core::derive_params(job.tank, job.fluid, job.numerics);
+  const core::SimParams p = sim_params(job);
   const core::NumericsSpec& n = job.numerics;
   json probes = json::array();
   for (const core::Probe& probe : job.output.probes) probes.push_back({{"name", probe.name}, {"x", probe.x}});
@@ -504,7 +589,8 @@ json effective_parameters(const JobSpec& job) {
                      {"particles_x", n.particles_x},
                      {"particles_y", p.ny},
                      {"beta", n.beta},
-                     {"dt", n.dt},
+                     {"dt", n.time_step == core::TimeStepMode::kAuto ? json("auto") : json(n.dt)},
+                     {"dt_safety", n.dt_safety},
                      {"gamma", n.gamma},
                      {"b_coefficient", n.b_coefficient},
                      {"restitution", n.restitution},
@@ -524,6 +610,19 @@ json effective_parameters(const JobSpec& job) {
     e["c0"] = p.c0;
     e["B"] = p.b_tait;
     e["dt"] = p.dt;
+    e["time_step"] = core::to_string(n.time_step);
+    if (n.time_step == core::TimeStepMode::kAuto) {
+      // the criteria for the liquid at rest (flow speed 0.1 c0) under the record's peak
+      const core::TimeStepLimits l = core::time_step_limits(
+          n.integrator, p.h, p.c0, p.nu, 0.1 * p.c0, std::hypot(core::kGravity, job.record.info().pga));
+      e["dt_limits"] = {{"acoustic", l.acoustic}, {"body_force", l.body_force},
+                        {"viscous", l.viscous}, {"safety", n.dt_safety}};
+    }
+    if (job.resolution)
+      e["resolution"] = {{"tolerance", job.resolution->tolerance},
+                         {"expected_error", job.resolution->expected_error},
+                         {"reason", job.resolution->reason}};
+    // with a variable step, the count at the largest step (a lower bound)
     e["steps"] = static_cast<std::int64_t>(std::ceil((job.end - job.start) / p.dt - 1e-9));
     e["gravity"] = core::kGravity;
   }

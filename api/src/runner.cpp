@@ -78,7 +78,7 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
   core::RunResult result =
       model == Model::kLinear
           ? core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output)
-          : core::run_sph(core::derive_params(job.tank, job.fluid, job.numerics), job.record,
+          : core::run_sph(sim_params(job), job.record,
                           job.output, control);
   result.model_choice = why;
   return result;

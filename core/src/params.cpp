@@ -9,7 +9,23 @@
 
 namespace slosh::core {
 
-SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics) {
+double TimeStepLimits::dt() const { return std::min({acoustic, body_force, viscous}); }
+
+TimeStepLimits time_step_limits(Integrator integrator, double h, double c0, double nu,
+                                double max_speed, double max_acceleration) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double courant = integrator == Integrator::kSymplectic ? TimeStepLimits::kCourantSymplectic
+                                                               : TimeStepLimits::kCourantAb4;
+  TimeStepLimits l;
+  l.acoustic = courant * h / (c0 + max_speed);
+  l.body_force = max_acceleration > 0.0 ? TimeStepLimits::kForce * std::sqrt(h / max_acceleration)
+                                        : inf;
+  l.viscous = nu > 0.0 ? TimeStepLimits::kViscous * h * h / nu : inf;
+  return l;
+}
+
+SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics,
+                        double peak_ground_acceleration) {
   SimParams p;
   p.tank = tank;
   p.fluid = fluid;
@@ -30,8 +46,14 @@ SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const Nume
   // Tait stiffness B = 200 rho0 g h_l / gamma (seed eq. 13); c0^2 = gamma B / rho0
   p.b_tait = numerics.b_coefficient * fluid.density * kGravity * tank.fill_height / numerics.gamma;
   p.c0 = std::sqrt(numerics.gamma * p.b_tait / fluid.density);
-  p.dt = numerics.dt;
   p.nu = fluid.viscosity / fluid.density;
+  p.dt = numerics.dt;
+  if (numerics.time_step == TimeStepMode::kAuto) {
+    // the liquid at rest under gravity and the record's peak acceleration, with flow speeds up to
+    // the 0.1 c0 that weak compressibility assumes (Monaghan 1994)
+    const double f = std::hypot(kGravity, peak_ground_acceleration);
+    p.dt = numerics.dt_safety * time_step_limits(numerics.integrator, p.h, p.c0, p.nu, 0.1 * p.c0, f).dt();
+  }
   p.bounce_range = numerics.bounce_distance * p.dx;
   return p;
 }
@@ -47,6 +69,15 @@ const char* to_string(KernelType kernel) {
 const char* to_string(Integrator integrator) {
   switch (integrator) {
     case Integrator::kAdamsBashforth4: return "ab4";
+    case Integrator::kSymplectic: return "symplectic";
+  }
+  return "?";
+}
+
+const char* to_string(TimeStepMode mode) {
+  switch (mode) {
+    case TimeStepMode::kFixed: return "fixed";
+    case TimeStepMode::kAuto: return "auto";
   }
   return "?";
 }

@@ -40,16 +40,30 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   RunResult result;
   result.model = "sph";
   const double t0 = record.start_time(), t1 = record.end_time();
+  // With a fixed step the run takes n_steps of p.dt, samples every out_every steps and takes each
+  // snapshot at the step nearest its time. With the variable step of the symplectic integrator
+  // (TimeStepMode::kAuto), each step is the smallest of the stability limit, p.dt and what is
+  // left to the next sample or snapshot time, split evenly so that the steps land on it.
+  const bool variable = p.numerics.integrator == Integrator::kSymplectic &&
+                        p.numerics.time_step == TimeStepMode::kAuto;
   const std::int64_t n_steps =
       std::max<std::int64_t>(0, std::llround(std::ceil((t1 - t0) / p.dt - 1e-9)));
   const std::int64_t out_every = std::max<std::int64_t>(1, std::llround(output.interval / p.dt));
-  const std::size_t n_out = static_cast<std::size_t>(n_steps / out_every + 1);
+  const double out_interval = variable ? output.interval : double(out_every) * p.dt;
+  const std::size_t n_out = static_cast<std::size_t>((t1 - t0) / out_interval + 1e-9) + 1;
+  // a step below this ends the run: the flow has become too violent for the criteria
+  const double dt_floor = 1e-3 * p.dt;
 
-  // snapshot steps: the steps nearest the requested times
+  // snapshot steps (fixed step): the steps nearest the requested times; snapshot times
+  // (variable step): the requested times within the record
   std::vector<std::int64_t> snap_steps;
-  for (double ts : output.snapshot_times)
+  std::vector<double> snap_times;
+  for (double ts : output.snapshot_times) {
     snap_steps.push_back(std::clamp<std::int64_t>(std::llround((ts - t0) / p.dt), 0, n_steps));
+    snap_times.push_back(std::clamp(ts, t0, t1));
+  }
   std::sort(snap_steps.begin(), snap_steps.end());
+  std::sort(snap_times.begin(), snap_times.end());
   std::size_t next_snap = 0;
 
   result.time.reserve(n_out);
@@ -90,7 +104,12 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       diag.max_speed = std::max(diag.max_speed, std::hypot(s.u[i], s.v[i]));
   };
   auto snapshots_due = [&](std::int64_t k) {
-    while (next_snap < snap_steps.size() && snap_steps[next_snap] == k) {
+    auto due = [&] {
+      if (next_snap >= snap_steps.size()) return false;
+      return variable ? snap_times[next_snap] <= s.time + 1e-9 * out_interval
+                      : snap_steps[next_snap] == k;
+    };
+    while (due()) {
       // the lists are already current when an output sample rebuilt them at this step
       if (refreshed_at != s.step) refresh_neighbours(p, s);
       result.snapshots.push_back(take_snapshot(p, s));
@@ -107,8 +126,40 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   double force_sum = 0.0;
   std::int64_t force_count = 0;
   Clock::time_point last_report = start;
-  for (std::int64_t k = 1; k <= n_steps; ++k) {
-    const StepStatus status = step(p, s, record.at(s.time));
+  std::int64_t next_sample = 1;  // index of the next output sample
+  // the next step of the variable-step run: the stability limit, at most p.dt, split evenly
+  // over what is left to the next sample, snapshot or the end of the record
+  auto next_dt = [&] {
+    double target = std::min(t1, t0 + double(next_sample) * out_interval);
+    if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
+    const double left = target - s.time;
+    const double limit =
+        std::min(p.dt, p.numerics.dt_safety *
+                           time_step_limits(p.numerics.integrator, p.h, p.c0, p.nu, s.max_speed,
+                                                            s.max_acceleration).dt());
+    if (limit < dt_floor) return limit;
+    return left / std::ceil(left / limit - 1e-9);
+  };
+  for (std::int64_t k = 1;; ++k) {
+    StepStatus status;
+    if (variable) {
+      if (s.time >= t1 - 1e-9 * out_interval) break;
+      const double dt = next_dt();
+      if (dt < dt_floor) {
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "time step %.3g s below %.3g s (speed %.3g m/s, acceleration %.3g m/s^2) "
+                      "at t = %.5f s",
+                      dt, dt_floor, s.max_speed, s.max_acceleration, s.time);
+        result.status = RunStatus::kDiverged;
+        result.reason = why;
+        break;
+      }
+      status = step_symplectic(p, s, dt, record.at(s.time), record.at(s.time + dt));
+    } else {
+      if (k > n_steps) break;
+      status = step(p, s, record.at(s.time));
+    }
     force_sum += s.wall_force;
     ++force_count;
     if (!status.ok) {
@@ -116,10 +167,14 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       result.reason = status.reason;
       break;
     }
-    if (k % out_every == 0) {
+    const bool sample_due =
+        variable ? s.time >= t0 + double(next_sample) * out_interval - 1e-9 * out_interval
+                 : k % out_every == 0;
+    if (sample_due) {
       sample(force_sum / double(force_count));
       force_sum = 0.0;
       force_count = 0;
+      ++next_sample;
     }
     snapshots_due(k);
     if ((k & 255) == 0) {
@@ -133,12 +188,11 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
         const double elapsed = seconds_since(start);
         Progress progress;
         progress.steps = k;
-        progress.fraction = double(k) / double(n_steps);
+        progress.fraction = t1 > t0 ? (s.time - t0) / (t1 - t0) : 1.0;
         progress.sim_time = s.time;
         progress.steps_per_second = elapsed > 0.0 ? double(k) / elapsed : 0.0;
-        progress.eta_seconds = progress.steps_per_second > 0.0
-                                   ? double(n_steps - k) / progress.steps_per_second
-                                   : 0.0;
+        progress.eta_seconds =
+            progress.fraction > 0.0 ? elapsed * (1.0 - progress.fraction) / progress.fraction : 0.0;
         control.on_progress(progress);
       }
     }

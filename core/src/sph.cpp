@@ -146,7 +146,11 @@ void rebuild(const SimParams& p, SimState& s) {
             const double rx = s.sx[a] - s.sx[b], ry = s.sy[a] - s.sy[b];
             if (rx * rx + ry * ry >= reach2) continue;
             // the list outgrows its reserve only under extreme clustering; it then doubles
-            if (count == static_cast<int>(s.neighbours.size())) s.neighbours.resize(2 * count + 64);
+            if (count == static_cast<int>(s.neighbours.size())) {
+              s.neighbours.resize(2 * count + 64);
+              s.pair_fac.resize(s.neighbours.size());
+              s.pair_w.resize(s.neighbours.size());
+            }
             s.neighbours[count++] = b;
           }
         }
@@ -169,6 +173,7 @@ void rebuild(const SimParams& p, SimState& s) {
   }
   s.max_displacement2 = 0.0;
   s.rebuild_needed = false;
+  s.pair_cache_valid = false;
   ++s.rebuilds;
 }
 
@@ -193,13 +198,23 @@ void gather_pressure(const SimParams& p, SimState& s, double a_g) {
   }
 }
 
+// What one pass of the pair loop computes. kFused is the whole pair interaction at once (AB4).
+// The symplectic integrator splits it: kGradient evaluates the kernel gradients of the list,
+// keeps them per list entry and adds the density rate; kContinuity adds the density rate from
+// the kept gradients (for new velocities at the same positions); kForce adds the accelerations
+// and the wall force from the kept gradients (for new densities at the same positions).
+enum class Pass { kFused, kGradient, kContinuity, kForce };
+
 // The pair interaction of seed eqs. 9, 10 and 12 (spiky kernel, eq. 4, or Wendland C2), with
 // the optional delta-SPH density diffusion of Molteni & Colagrossi (2009) and Monaghan's (1992)
 // artificial viscosity, over the neighbour list. Each pair is visited once and its contributions
 // are added antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the
-// ghosts on the fluid (N per m of breadth).
-template <KernelType kKernel, bool kDiffusion, bool kArtificial>
+// ghosts on the fluid (N per m of breadth; 0 for passes without forces).
+template <KernelType kKernel, bool kDiffusion, bool kArtificial, Pass kPass>
 double pair_loop(const SimParams& p, SimState& s, int chunk) {
+  constexpr bool kDensity = kPass != Pass::kForce;
+  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
+  constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
   const double h = p.h, h2 = h * h, eta2 = 0.01 * h2;
   // (dW/dr)/r = -3 alpha (h - r)^2 / r for the spiky kernel (alpha = 10/(pi h^5)) and
   // -140/(pi h^4) (1 - r/h)^3 for Wendland C2 (see kernel.hpp)
@@ -219,13 +234,17 @@ double pair_loop(const SimParams& p, SimState& s, int chunk) {
   const std::uint8_t* __restrict fluid = s.s_fluid.data();
   const int* __restrict start = s.neighbour_start.data();
   const int* __restrict nb = s.neighbours.data();
+  double* __restrict kept_fac = s.pair_fac.data();  // (dW/dr)/r per list entry, 0 beyond h
+  double* __restrict kept_w = s.pair_w.data();      // (dW/dr) r / (r^2 + eta^2) per entry
   double* __restrict ax = s.sax[chunk].data();
   double* __restrict ay = s.say[chunk].data();
   double* __restrict ar = s.sdrho[chunk].data();
   const int total = p.particles + s.ghosts;
-  std::fill_n(ax, total, 0.0);
-  std::fill_n(ay, total, 0.0);
-  std::fill_n(ar, total, 0.0);
+  if constexpr (kMomentum) {
+    std::fill_n(ax, total, 0.0);
+    std::fill_n(ay, total, 0.0);
+  }
+  if constexpr (kDensity) std::fill_n(ar, total, 0.0);
   double wall_force = 0.0;
 
   for (int a = s.chunk_start[chunk]; a < s.chunk_start[chunk + 1]; ++a) {
@@ -238,72 +257,101 @@ double pair_loop(const SimParams& p, SimState& s, int chunk) {
     for (int k = k0; k < k1; ++k) {
       const int b = nb[k];
       const double rx = xa - sx[b], ry = ya - sy[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 >= h2 || r2 < 1e-24 * h2) continue;
-      // one division gives both 1/r and 1/(r^2 + eta^2)
-      const double r = std::sqrt(r2), e = r2 + eta2;
-      const double inv = 1.0 / (r * e), inv_r = inv * e, inv_e = inv * r;
       double fac;  // (dW/dr) / r
-      if constexpr (kKernel == KernelType::kSpiky) {
-        const double q = h - r;
-        fac = -three_alpha * q * q * inv_r;
+      double w;    // (dW/dr) r / (r^2 + eta^2) = fac r^2 / (r^2 + eta^2)
+      double inv_e = 0.0;  // 1 / (r^2 + eta^2)
+      double r2 = 0.0;
+      if constexpr (kKept) {
+        fac = kept_fac[k];
+        if (fac == 0.0) continue;
+        w = kept_w[k];
+        if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + eta2);
       } else {
-        const double q = 1.0 - r / h;
-        fac = -wendland * q * q * q;
+        r2 = rx * rx + ry * ry;
+        if (r2 >= h2 || r2 < 1e-24 * h2) {
+          if constexpr (kPass == Pass::kGradient) kept_fac[k] = 0.0;
+          continue;
+        }
+        // one division gives both 1/r and 1/(r^2 + eta^2)
+        const double r = std::sqrt(r2), e = r2 + eta2;
+        const double inv = 1.0 / (r * e), inv_r = inv * e;
+        inv_e = inv * r;
+        if constexpr (kKernel == KernelType::kSpiky) {
+          const double q = h - r;
+          fac = -three_alpha * q * q * inv_r;
+        } else {
+          const double q = 1.0 - r / h;
+          fac = -wendland * q * q * q;
+        }
+        w = fac * r2 * inv_e;
+        if constexpr (kPass == Pass::kGradient) {
+          kept_fac[k] = fac;
+          kept_w[k] = w;
+        }
       }
       const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
       const double du = ua - su[b], dv = va - sv[b];
       const double rho_b = srho[b], inv_b = sinv[b];
-      // continuity, seed eq. 9
-      const double dr = mass * (du * gx + dv * gy);
-      double dra = dr, drb = dr;
-      if constexpr (kDiffusion) {
-        const double d = diffusion * (rho_b - rho_a) * (-fac * r2) * inv_e;
-        dra += d * inv_b;
-        drb -= d * inv_a;
+      if constexpr (kDensity) {
+        // continuity, seed eq. 9
+        const double dr = mass * (du * gx + dv * gy);
+        double dra = dr, drb = dr;
+        if constexpr (kDiffusion) {
+          // (kFused keeps the association of its first form, so that AB4 runs are unchanged)
+          const double d = kPass == Pass::kFused ? diffusion * (rho_b - rho_a) * (-fac * r2) * inv_e
+                                                 : diffusion * (rho_b - rho_a) * (-w);
+          dra += d * inv_b;
+          drb -= d * inv_a;
+        }
+        acc_r += dra;
+        ar[b] += drb;
       }
-      // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
-      double pp = mass * (pa + sp[b]);
-      if constexpr (kArtificial) {
-        // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
-        const double ur = du * rx + dv * ry;
-        if (ur < 0.0) pp -= artificial * ur * inv_e / (0.5 * (rho_a + rho_b));
+      if constexpr (kMomentum) {
+        // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
+        double pp = mass * (pa + sp[b]);
+        if constexpr (kArtificial) {
+          // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
+          const double ur = du * rx + dv * ry;
+          if (ur < 0.0) pp -= artificial * ur * inv_e / (0.5 * (rho_a + rho_b));
+        }
+        const double vis = kPass == Pass::kFused ? visc * inv_a * inv_b * fac * r2 * inv_e
+                                                 : visc * inv_a * inv_b * w;
+        const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
+        acc_x += fx;
+        acc_y += fy;
+        ax[b] -= fx;
+        ay[b] -= fy;
+        // the walls' share: ghost-on-fluid x-forces
+        if (!fluid[b]) wall += fx;
+        if (!fa) wall -= fx;
       }
-      const double vis = visc * inv_a * inv_b * fac * r2 * inv_e;
-      const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
-      acc_x += fx;
-      acc_y += fy;
-      acc_r += dra;
-      ax[b] -= fx;
-      ay[b] -= fy;
-      ar[b] += drb;
-      // the walls' share: ghost-on-fluid x-forces
-      if (!fluid[b]) wall += fx;
-      if (!fa) wall -= fx;
     }
-    ax[a] += acc_x;
-    ay[a] += acc_y;
-    ar[a] += acc_r;
-    wall_force += mass * wall;
+    if constexpr (kMomentum) {
+      ax[a] += acc_x;
+      ay[a] += acc_y;
+      wall_force += mass * wall;
+    }
+    if constexpr (kDensity) ar[a] += acc_r;
   }
   return wall_force;
 }
 
 // The pair loop instantiated for the options that are switched on.
-template <KernelType kKernel>
+template <KernelType kKernel, Pass kPass>
 double pair_loop_for(const SimParams& p, SimState& s, int chunk) {
   const bool diffusion = p.numerics.density_diffusion > 0.0;
   const bool artificial = p.numerics.artificial_viscosity > 0.0;
-  if (diffusion && artificial) return pair_loop<kKernel, true, true>(p, s, chunk);
-  if (diffusion) return pair_loop<kKernel, true, false>(p, s, chunk);
-  if (artificial) return pair_loop<kKernel, false, true>(p, s, chunk);
-  return pair_loop<kKernel, false, false>(p, s, chunk);
+  if (diffusion && artificial) return pair_loop<kKernel, true, true, kPass>(p, s, chunk);
+  if (diffusion) return pair_loop<kKernel, true, false, kPass>(p, s, chunk);
+  if (artificial) return pair_loop<kKernel, false, true, kPass>(p, s, chunk);
+  return pair_loop<kKernel, false, false, kPass>(p, s, chunk);
 }
 
+template <Pass kPass>
 double pair_chunk(const SimParams& p, SimState& s, int chunk) {
   return p.numerics.kernel == KernelType::kWendlandC2
-             ? pair_loop_for<KernelType::kWendlandC2>(p, s, chunk)
-             : pair_loop_for<KernelType::kSpiky>(p, s, chunk);
+             ? pair_loop_for<KernelType::kWendlandC2, kPass>(p, s, chunk)
+             : pair_loop_for<KernelType::kSpiky, kPass>(p, s, chunk);
 }
 
 // Adams-Bashforth coefficients of order 1..4 (seed eqs. 16-17 for order 4), newest first.
@@ -319,6 +367,33 @@ std::string describe(const char* what, double t, int i, const SimState& s) {
   std::snprintf(buf, sizeof buf, "%s at t = %.5f s (particle %d at x = %.5g m, y = %.5g m)", what,
                 t, i, s.x[i], s.y[i]);
   return buf;
+}
+
+// What the update loop of a step found: the largest density deviation and its particle, a
+// particle with a non-finite value, and one outside the tank (-1: none).
+struct StepCheck {
+  double max_dev = 0.0;
+  int worst = -1, bad = -1, outside = -1;
+};
+
+// Records the step's density deviation and turns its check into a status.
+StepStatus finish_step(const SimParams& p, SimState& s, const StepCheck& c) {
+  s.max_density_deviation = std::max(s.max_density_deviation, c.max_dev);
+  StepStatus status;
+  if (c.bad >= 0) {
+    status.ok = false;
+    status.reason = describe("non-finite position, velocity or density", s.time, c.bad, s);
+  } else if (c.outside >= 0) {
+    status.ok = false;
+    status.reason = describe("particle left the tank", s.time, c.outside, s);
+  } else if (c.max_dev > p.numerics.max_density_deviation) {
+    char what[128];
+    std::snprintf(what, sizeof what, "density deviation %.3g exceeds the limit %.3g", c.max_dev,
+                  p.numerics.max_density_deviation);
+    status.ok = false;
+    status.reason = describe(what, s.time, c.worst, s);
+  }
+  return status;
 }
 
 }  // namespace
@@ -413,6 +488,10 @@ SimState make_initial_state(const SimParams& p) {
   // beta = 2; 4x that margin covers any weakly compressible state
   const double per_particle = 2.0 * std::numbers::pi * std::pow(s.cell_size, 2) / (p.dx * p.dy);
   s.neighbours.assign(static_cast<std::size_t>(per_particle * total) + 64, 0);
+  if (p.numerics.integrator == Integrator::kSymplectic) {
+    s.pair_fac.assign(s.neighbours.size(), 0.0);
+    s.pair_w.assign(s.neighbours.size(), 0.0);
+  }
   for (auto* f : {&s.sx, &s.sy, &s.su, &s.sv, &s.srho, &s.sinv_rho, &s.sp_rho2}) f->assign(total, 0.0);
   for (int c = 0; c < SimState::kChunks; ++c) {
     s.sax[c].assign(total, 0.0);
@@ -439,11 +518,21 @@ SimState make_initial_state(const SimParams& p) {
 
 void refresh_neighbours(const SimParams& p, SimState& s) { rebuild(p, s); }
 
-void compute_rates(const SimParams& p, SimState& s, double a_g) {
+namespace {
+
+// Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
+// one) and scatters its sums from sorted into fluid order: the accelerations, with the body
+// force per unit mass in the tank frame (inertial -a_g along x, gravity along -y), into
+// du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
+// rate into drho_out when it has one.
+template <Pass kPass>
+void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, double* dv_out,
+              double* drho_out) {
   static_assert(SimState::kChunks == 2);
   const int n = p.particles, total = n + s.ghosts;
-  gather_pressure(p, s, a_g);
-  // pair forces, chunk 1 on the helper thread when there is one
+  constexpr bool kDensity = kPass != Pass::kForce;
+  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
+  if constexpr (kMomentum) gather_pressure(p, s, a_g);
   struct Chunk1 {
     const SimParams& p;
     SimState& s;
@@ -451,34 +540,40 @@ void compute_rates(const SimParams& p, SimState& s, double a_g) {
   } chunk1{p, s};
   auto run_chunk1 = [](void* c) {
     auto* job = static_cast<Chunk1*>(c);
-    job->wall = pair_chunk(job->p, job->s, 1);
+    job->wall = pair_chunk<kPass>(job->p, job->s, 1);
   };
   if (s.worker) s.worker->start(run_chunk1, &chunk1);
-  const double wall0 = pair_chunk(p, s, 0);
+  const double wall0 = pair_chunk<kPass>(p, s, 0);
   if (s.worker) s.worker->wait();
   else run_chunk1(&chunk1);
-  const double wall1 = chunk1.wall;
-  s.wall_force = wall0 + wall1;
-  // body force per unit mass in the tank frame: inertial -a_g along x, gravity along -y
-  double* du = s.du[s.head].data();
-  double* dv = s.dv[s.head].data();
-  double* drho = s.drho[s.head].data();
+  if constexpr (kPass == Pass::kGradient) s.pair_cache_valid = true;
   const double* ax0 = s.sax[0].data();
   const double* ax1 = s.sax[1].data();
   const double* ay0 = s.say[0].data();
   const double* ay1 = s.say[1].data();
   const double* ar0 = s.sdrho[0].data();
   const double* ar1 = s.sdrho[1].data();
+  if constexpr (kMomentum) s.wall_force = wall0 + chunk1.wall;
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k >= n) continue;
-    du[k] = (ax0[a] + ax1[a]) - a_g;
-    dv[k] = (ay0[a] + ay1[a]) - kGravity;
-    drho[k] = ar0[a] + ar1[a];
+    if constexpr (kMomentum) {
+      du_out[k] = (ax0[a] + ax1[a]) - a_g;
+      dv_out[k] = (ay0[a] + ay1[a]) - kGravity;
+    }
+    if constexpr (kDensity) drho_out[k] = ar0[a] + ar1[a];
   }
 }
 
+}  // namespace
+
+void compute_rates(const SimParams& p, SimState& s, double a_g) {
+  run_pass<Pass::kFused>(p, s, a_g, s.du[s.head].data(), s.dv[s.head].data(),
+                         s.drho[s.head].data());
+}
+
 StepStatus step(const SimParams& p, SimState& s, double a_g) {
+  if (p.numerics.integrator == Integrator::kSymplectic) return step_symplectic(p, s, p.dt, a_g, a_g);
   // neighbours: rebuild the list when a particle has moved half the skin, else refresh the
   // gathered state of the fixed list
   if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
@@ -551,23 +646,107 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
   s.max_displacement2 = disp2;
   s.time = t_new;
   ++s.step;
-  s.max_density_deviation = std::max(s.max_density_deviation, max_dev);
+  return finish_step(p, s, {max_dev, worst, bad, outside});
+}
 
-  StepStatus status;
-  if (bad >= 0) {
-    status.ok = false;
-    status.reason = describe("non-finite position, velocity or density", t_new, bad, s);
-  } else if (outside >= 0) {
-    status.ok = false;
-    status.reason = describe("particle left the tank", t_new, outside, s);
-  } else if (max_dev > p.numerics.max_density_deviation) {
-    char what[128];
-    std::snprintf(what, sizeof what, "density deviation %.3g exceeds the limit %.3g", max_dev,
-                  p.numerics.max_density_deviation);
-    status.ok = false;
-    status.reason = describe(what, t_new, worst, s);
+StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_g_start,
+                           double a_g_end) {
+  const int n = p.particles;
+  auto refresh = [&] {
+    if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
+    else gather(p, s);
+  };
+  double* __restrict x = s.x.data();
+  double* __restrict y = s.y.data();
+  double* __restrict u = s.u.data();
+  double* __restrict v = s.v.data();
+  double* __restrict rho = s.rho.data();
+  double* __restrict pres = s.p.data();
+  double* __restrict fu = s.du[0].data();  // acceleration of the current state
+  double* __restrict fv = s.dv[0].data();
+  double* __restrict g0 = s.drho[0].data();  // density rates at x_n and at x_n+1
+  double* __restrict g1 = s.drho[1].data();
+  if (s.history == 0) {  // no rates of the current state yet: the first step, or after settling
+    refresh();
+    run_pass<Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
+    run_pass<Pass::kForce>(p, s, a_g_start, fu, fv, nullptr);
+    s.head = 0;
+    s.history = 1;
+  } else if (!s.pair_cache_valid) {  // the lists were rebuilt since the last step
+    run_pass<Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
   }
-  return status;
+  const double L = p.tank.length, H = p.tank.height, br = p.bounce_range;
+  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density, half = 0.5 * dt;
+  const double* __restrict xb = s.x_build.data();
+  const double* __restrict yb = s.y_build.data();
+
+  // half kick; bounce-back (seed eq. 15) on the half-step velocity
+  for (int i = 0; i < n; ++i) {
+    double un = u[i] + half * fu[i], vn = v[i] + half * fv[i];
+    const double xi = x[i], yi = y[i];
+    bool bounce = false;
+    if (xi < br && un < 0.0) { un = -e * un; bounce = true; }
+    if (xi > L - br && un > 0.0) { un = -e * un; bounce = true; }
+    if (yi < br && vn < 0.0) { vn = -e * vn; bounce = true; }
+    if (yi > H - br && vn > 0.0) { vn = -e * vn; bounce = true; }
+    if (bounce) {
+      ++s.bounce_events;
+      s.bounced[i] = 1;
+    }
+    u[i] = un;
+    v[i] = vn;
+  }
+  // density rate of the half-step velocity at x_n, from the kept gradients
+  gather(p, s);
+  run_pass<Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
+  // drift
+  double disp2 = s.max_displacement2;
+  for (int i = 0; i < n; ++i) {
+    x[i] += dt * u[i];
+    y[i] += dt * v[i];
+    const double mx = x[i] - xb[i], my = y[i] - yb[i];
+    disp2 = std::max(disp2, mx * mx + my * my);
+  }
+  s.max_displacement2 = disp2;
+  // density rate of the half-step velocity at x_n+1 (and the gradients there), then the density
+  // by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) + G(x_n+1)). With the
+  // density as a function of the positions, as continuity makes it, this is the drift of a
+  // Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters: the latter is
+  // unstable for the undamped acoustic modes (its amplification exceeds 1 on the imaginary axis).
+  refresh();
+  run_pass<Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
+  for (int i = 0; i < n; ++i) {
+    rho[i] += half * (g0[i] + g1[i]);
+    pres[i] = tait_pressure(p, rho[i]);
+  }
+  // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
+  gather(p, s);
+  run_pass<Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
+
+  // second half kick
+  StepCheck check;
+  double speed2 = 0.0, accel2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double un = u[i] + half * fu[i], vn = v[i] + half * fv[i], rn = rho[i];
+    u[i] = un;
+    v[i] = vn;
+    speed2 = std::max(speed2, un * un + vn * vn);
+    accel2 = std::max(accel2, fu[i] * fu[i] + fv[i] * fv[i]);
+    const double dev = std::abs(rn * inv_rho0 - 1.0);
+    if (dev > check.max_dev) {
+      check.max_dev = dev;
+      check.worst = i;
+    }
+    const double xn = x[i], yn = y[i];
+    if (!std::isfinite(xn + yn + un + vn + rn)) check.bad = i;
+    else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && check.outside < 0)
+      check.outside = i;
+  }
+  s.max_speed = std::sqrt(speed2);
+  s.max_acceleration = std::sqrt(accel2);
+  s.time += dt;
+  ++s.step;
+  return finish_step(p, s, check);
 }
 
 StepStatus settle(const SimParams& p, SimState& s, const std::atomic<bool>* cancel) {

@@ -157,6 +157,91 @@ TEST(JobDocument, ErrorsNameTheField) {
   expect_error(json::array(), "(document)", "must be an object");
 }
 
+TEST(JobDocument, IntegratorTimeStepAndPresets) {
+  json doc = base_job();
+  doc["numerics"] = {{"integrator", "symplectic"}, {"dt", "auto"}, {"dt_safety", 0.5}};
+  JobSpec job = parse_job(doc);
+  EXPECT_EQ(job.numerics.integrator, core::Integrator::kSymplectic);
+  EXPECT_EQ(job.numerics.time_step, core::TimeStepMode::kAuto);
+  json e = effective_parameters(job);
+  EXPECT_EQ(e["numerics"]["integrator"], "symplectic");
+  EXPECT_EQ(e["numerics"]["dt"], "auto");
+  EXPECT_EQ(e["time_step"], "auto");
+  // 0.5 x the acoustic limit 0.4 h / (c0 + 0.1 c0), the smallest of the three here
+  const double h = e["h"].get<double>(), c0 = e["c0"].get<double>();
+  EXPECT_NEAR(e["dt"].get<double>(), 0.5 * 0.4 * h / (1.1 * c0), 1e-12);
+  EXPECT_NEAR(e["dt_limits"]["acoustic"].get<double>(), 0.4 * h / (1.1 * c0), 1e-12);
+  EXPECT_GT(e["dt_limits"]["body_force"].get<double>(), e["dt_limits"]["acoustic"].get<double>());
+
+  for (const std::string name : {"accurate", "fast"}) {
+    doc = base_job();
+    doc["numerics"] = {{"preset", name}};
+    job = parse_job(doc);
+    EXPECT_EQ(job.preset, name);
+    EXPECT_EQ(job.numerics.integrator, core::Integrator::kSymplectic) << name;
+    EXPECT_EQ(job.numerics.time_step, core::TimeStepMode::kAuto) << name;
+    EXPECT_EQ(effective_parameters(job)["preset"], name);
+  }
+  // the numerics whose errors tests/core (SphHarmonic.FastPresetNumericsWithinFivePercent) and
+  // docs/accuracy.md measure
+  const core::NumericsSpec fast = *preset_numerics("fast"), accurate = *preset_numerics("accurate");
+  EXPECT_EQ(fast.kernel, core::KernelType::kWendlandC2);
+  EXPECT_EQ(fast.beta, 3.0);
+  EXPECT_EQ(fast.particles_x, 30);
+  EXPECT_EQ(fast.settle_time, 0.5);
+  EXPECT_EQ(accurate.kernel, core::KernelType::kWendlandC2);
+  EXPECT_EQ(accurate.beta, 4.0);
+  EXPECT_EQ(accurate.particles_x, 80);
+
+  doc = base_job();
+  doc["numerics"] = {{"integrator", "rk4"}};
+  expect_error(doc, "numerics.integrator", "must be \"ab4\" or \"symplectic\"");
+  doc["numerics"] = {{"dt", "fast"}};
+  expect_error(doc, "numerics.dt", "a number of seconds or \"auto\"");
+  doc["numerics"] = {{"dt_safety", 2}};
+  expect_error(doc, "numerics.dt_safety", "must be in (0");
+  doc["numerics"] = {{"preset", "fastest"}};
+  expect_error(doc, "numerics.preset", "known: paper, accurate, fast");
+}
+
+// "resolution": "auto" takes the coarsest measured spacing whose expected error on the peak
+// elevation meets the tolerance (api/src/resolution.cpp), refines it for shallow fills, and says
+// so in the effective parameters.
+TEST(JobDocument, ResolutionAutoMeetsTheTolerance) {
+  json doc = base_job();
+  doc["numerics"] = {{"preset", "fast"}, {"resolution", "auto"}, {"tolerance", 0.05}};
+  JobSpec job = parse_job(doc);
+  ASSERT_TRUE(job.resolution.has_value());
+  EXPECT_LE(job.resolution->expected_error, 0.05);
+  const int coarse = job.numerics.particles_x;
+  doc["numerics"]["tolerance"] = 0.03;
+  job = parse_job(doc);
+  EXPECT_LE(job.resolution->expected_error, 0.03);
+  EXPECT_GT(job.numerics.particles_x, coarse);  // a tighter tolerance needs finer particles
+  const json e = effective_parameters(job);
+  EXPECT_EQ(e["numerics"]["particles_x"], job.numerics.particles_x);
+  EXPECT_NE(e["resolution"]["reason"].get<std::string>().find("expected error"), std::string::npos);
+  // a shallow fill (h_l/L = 0.125) takes twice the particles along the length, for the same
+  // particles across the depth
+  doc["tank"]["fill_height"] = 0.05;
+  EXPECT_EQ(parse_job(doc).numerics.particles_x, 2 * job.numerics.particles_x);
+  // the default tolerance is 0.05
+  doc = base_job();
+  doc["numerics"] = {{"preset", "fast"}, {"resolution", "auto"}};
+  EXPECT_EQ(parse_job(doc).resolution->tolerance, 0.05);
+
+  doc["numerics"]["tolerance"] = 0.001;
+  expect_error(doc, "numerics.tolerance", "below every measured error");
+  doc["numerics"] = {{"resolution", "auto"}, {"particles_x", 30}};
+  expect_error(doc, "numerics.particles_x", "not both");
+  doc["numerics"] = {{"resolution", "fine"}};
+  expect_error(doc, "numerics.resolution", "must be \"auto\"");
+  doc["numerics"] = {{"tolerance", 0.1}};
+  expect_error(doc, "numerics.tolerance", "only with");
+  doc["numerics"] = {{"resolution", "auto"}, {"beta", 2.5}};
+  expect_error(doc, "numerics.resolution", "no convergence measurements");
+}
+
 TEST(JobDocument, LimitsAreEnforcedAndNamed) {
   ParseContext ctx;
   ctx.limits.max_particles = 1000;

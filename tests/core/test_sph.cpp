@@ -528,33 +528,62 @@ INSTANTIATE_TEST_SUITE_P(
 // t = 0.3 s). At A = 0.25 it measured SPH 7.86 mm against 9.36 mm (ratio 0.84), SPH leading by
 // 0.075 rad; over the last two periods of 5 s, 0.88. The ~15% deficit beyond the frequency bias
 // is a disagreement of the paper numerics with linear theory, reported rather than hidden.
-TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
-  const SimParams p = params_for(numerics_at(60));
+// The off-resonance harmonic case for given numerics: the SPH and linear components at f.
+struct HarmonicResponse {
+  Harmonic sph, linear;
+  double dx = 0.0;
+};
+HarmonicResponse harmonic_response(const NumericsSpec& numerics) {
   const double f = 0.7 * f1_paper(), period = 1.0 / f, amp = 0.25, duration = 7.0;
   const double cycles = 4.0;
   const Accelerogram rec = record_of(duration, [&](double t) {
     const double ramp = t < 2.0 * period ? std::pow(std::sin(0.25 * kPi * t / period), 2) : 1.0;
     return amp * ramp * std::sin(2 * kPi * f * t);
   });
+  const SimParams p = derive_params(TankSpec{}, FluidSpec{}, numerics, amp);
   OutputSpec out;
   out.interval = 0.005;
   out.probes = {{"left", 0.5 * p.dx}};
   const RunResult sph = run_sph(p, rec, out);
-  ASSERT_EQ(sph.status, RunStatus::kSucceeded) << sph.reason;
+  EXPECT_EQ(sph.status, RunStatus::kSucceeded) << sph.reason;
   LinearSpec lin;
   lin.damping_ratio = 0.01;
   const RunResult linear = run_linear(p.tank, p.fluid, lin, rec, out);
   const double t0 = duration - cycles * period;
-  const Harmonic hs = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration);
-  const Harmonic hl = fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration);
-  const double dphase = wrap_angle(hs.phase - hl.phase);
+  HarmonicResponse r;
+  r.sph = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration);
+  r.linear = fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration);
+  r.dx = p.dx;
   std::printf(
-      "[ measured ] harmonic f = %.4f Hz: SPH %.3f mm, linear %.3f mm (ratio %.3f), "
+      "[ measured ] harmonic f = %.4f Hz: SPH %.3f mm, linear %.3f mm (ratio %.4f), "
       "phase difference %+.3f rad\n",
-      f, 1e3 * hs.amplitude, 1e3 * hl.amplitude, hs.amplitude / hl.amplitude, dphase);
-  EXPECT_GT(hl.amplitude, 0.5 * p.dx);  // resolvable: more than half a particle spacing
-  EXPECT_NEAR(hs.amplitude / hl.amplitude, 1.0, 0.20);
-  EXPECT_LT(std::abs(dphase), 0.25);
+      f, 1e3 * r.sph.amplitude, 1e3 * r.linear.amplitude, r.sph.amplitude / r.linear.amplitude,
+      wrap_angle(r.sph.phase - r.linear.phase));
+  return r;
+}
+
+TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
+  const HarmonicResponse r = harmonic_response(numerics_at(60));
+  EXPECT_GT(r.linear.amplitude, 0.5 * r.dx);  // resolvable: more than half a particle spacing
+  EXPECT_NEAR(r.sph.amplitude / r.linear.amplitude, 1.0, 0.20);
+  EXPECT_LT(std::abs(wrap_angle(r.sph.phase - r.linear.phase)), 0.25);
+}
+
+// The same case with the numerics of the "fast" preset (api/src/job.cpp): Wendland C2 at
+// beta 3, 30 across, settled 0.5 s, the symplectic integrator with the automatic step. Measured
+// ratio 0.9668 (3.3 %), phase within 0.05 rad, in 1 s of wall time where the paper numerics take
+// 30 s for 16 %. Asserted: the preset's documented 5 %.
+TEST(SphHarmonic, FastPresetNumericsWithinFivePercent) {
+  NumericsSpec n;
+  n.kernel = KernelType::kWendlandC2;
+  n.integrator = Integrator::kSymplectic;
+  n.time_step = TimeStepMode::kAuto;
+  n.particles_x = 30;
+  n.beta = 3.0;
+  n.settle_time = 0.5;
+  const HarmonicResponse r = harmonic_response(n);
+  EXPECT_NEAR(r.sph.amplitude / r.linear.amplitude, 1.0, 0.05);
+  EXPECT_LT(std::abs(wrap_angle(r.sph.phase - r.linear.phase)), 0.1);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -9,6 +9,19 @@
 // So the limit is 0.16 < C < 0.21 at both resolutions: AB4's stability interval on the
 // imaginary axis is |omega dt| < 0.43, and the fastest acoustic mode of the spiky kernel has
 // omega ~ 2 c0 / h. The paper's dt = 5e-5 s is C = 0.053, a factor 3-4 inside.
+//
+// The symplectic integrator (Stormer-Verlet with the density drifted with the positions), the
+// same record, fixed dt:
+//   30 across: C 0.8 succeeds, max density deviation 0.012; C 1.0 ends at t = 0.36 s (a particle
+//              left the tank), C 1.2 diverges at t = 0.02 s
+//   60 across: C 0.8 succeeds, 0.013; C 1.0 diverges at t = 0.29 s, C 1.2 at t = 0.015 s
+// So its limit is 0.8 < C < 1.0 at both resolutions, 4-5 times AB4's (Stormer-Verlet is stable
+// for omega dt < 2 on an undamped oscillator). The first form of it, which kicked the density
+// with the rates at both ends of the step (a Heun stage for the acoustic modes), diverged at
+// C = 0.12 at 60 across: the density must be drifted with the positions.
+//
+// The automatic step (TimeStepLimits) is C = 0.1/1.1 = 0.091 for AB4 and 0.4/1.1 = 0.36 for the
+// symplectic integrator, 0.43 and 0.36 of the diverging C; the runs at it are asserted below.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,23 +40,34 @@ namespace {
 struct StabilityCase {
   const char* name;
   int particles_x;
-  double courant;  // c0 dt / h
+  double courant;  // c0 dt / h; 0 = the automatic time step
   bool stable;
+  Integrator integrator = Integrator::kAdamsBashforth4;
 };
 void PrintTo(const StabilityCase& c, std::ostream* os) { *os << c.name; }
 
 class SphStability : public ::testing::TestWithParam<StabilityCase> {};
 
-TEST_P(SphStability, Ab4AcrossItsTimeStepLimit) {
+TEST_P(SphStability, AcrossTheTimeStepLimit) {
   const StabilityCase& c = GetParam();
   TankSpec tank;
   FluidSpec fluid;
   NumericsSpec numerics;
   numerics.particles_x = c.particles_x;
-  SimParams p = derive_params(tank, fluid, numerics);
-  numerics.dt = c.courant * p.h / p.c0;
-  p = derive_params(tank, fluid, numerics);
+  numerics.integrator = c.integrator;
   const Accelerogram rec = synthetic_accelerogram(2.0, 0.01, 0.1 * kGravity);
+  SimParams p = derive_params(tank, fluid, numerics);
+  if (c.courant > 0.0) {
+    numerics.dt = c.courant * p.h / p.c0;
+  } else {
+    numerics.time_step = TimeStepMode::kAuto;
+    // the automatic step is well inside the measured limit (C = 0.21 for AB4, 1.0 symplectic)
+    const double limit = c.integrator == Integrator::kSymplectic ? 1.0 : 0.21;
+    const double auto_c = derive_params(tank, fluid, numerics, rec.info().pga).dt * p.c0 / p.h;
+    EXPECT_LT(auto_c, 0.5 * limit);
+    EXPECT_GT(auto_c, 0.3 * limit);  // and not needlessly small
+  }
+  p = derive_params(tank, fluid, numerics, rec.info().pga);
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.01}};
@@ -67,7 +91,15 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(StabilityCase{"nx30_C0.10", 30, 0.10, true},
                       StabilityCase{"nx30_C0.30", 30, 0.30, false},
                       StabilityCase{"nx60_C0.10", 60, 0.10, true},
-                      StabilityCase{"nx60_C0.30", 60, 0.30, false}),
+                      StabilityCase{"nx60_C0.30", 60, 0.30, false},
+                      StabilityCase{"nx30_auto", 30, 0.0, true},
+                      StabilityCase{"nx60_auto", 60, 0.0, true},
+                      StabilityCase{"symplectic_nx30_C0.6", 30, 0.6, true, Integrator::kSymplectic},
+                      StabilityCase{"symplectic_nx30_C1.2", 30, 1.2, false, Integrator::kSymplectic},
+                      StabilityCase{"symplectic_nx60_C0.6", 60, 0.6, true, Integrator::kSymplectic},
+                      StabilityCase{"symplectic_nx60_C1.2", 60, 1.2, false, Integrator::kSymplectic},
+                      StabilityCase{"symplectic_nx30_auto", 30, 0.0, true, Integrator::kSymplectic},
+                      StabilityCase{"symplectic_nx60_auto", 60, 0.0, true, Integrator::kSymplectic}),
     [](const ::testing::TestParamInfo<StabilityCase>& info) {
       std::string name = info.param.name;
       for (char& ch : name) if (ch == '.') ch = '_';
@@ -86,6 +118,7 @@ struct ViolentCase {
   double height;      // m
   double resonance;   // m/s^2 amplitude of a sine at f1 (0 = none)
   double pga_g;       // synthetic record peak (0 = none)
+  bool symplectic_auto = false;  // the symplectic integrator with its variable automatic step
 };
 void PrintTo(const ViolentCase& c, std::ostream* os) { *os << c.name; }
 
@@ -103,7 +136,10 @@ TEST_P(SphViolent, CompletesOrDivergesCleanly) {
   NumericsSpec numerics;
   numerics.particles_x = 30;
   numerics.dt = 1e-4;
-  const SimParams p = derive_params(tank, fluid, numerics);
+  if (c.symplectic_auto) {
+    numerics.integrator = Integrator::kSymplectic;
+    numerics.time_step = TimeStepMode::kAuto;
+  }
   const double duration = 2.0, dt = 0.001;
   const double omega = sloshing_omega(tank.length, tank.fill_height, 1);
   std::vector<double> a(static_cast<std::size_t>(duration / dt) + 1, 0.0);
@@ -111,6 +147,7 @@ TEST_P(SphViolent, CompletesOrDivergesCleanly) {
     for (std::size_t k = 0; k < a.size(); ++k) a[k] = c.resonance * std::sin(omega * dt * double(k));
   Accelerogram rec = Accelerogram::uniform(dt, a);
   if (c.pga_g > 0.0) rec = synthetic_accelerogram(duration, 0.01, c.pga_g * kGravity);
+  const SimParams p = derive_params(tank, fluid, numerics, rec.info().pga);
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.01}, {"right", 0.39}};
@@ -149,7 +186,10 @@ INSTANTIATE_TEST_SUITE_P(
     SphScenes, SphViolent,
     ::testing::Values(ViolentCase{"roof_impact", 0.1, 0.15, 2.0, 0.0},
                       ViolentCase{"shallow_fill", 0.02, 0.4, 0.0, 0.3},
-                      ViolentCase{"pga_1g", 0.1, 0.4, 0.0, 1.0}),
+                      ViolentCase{"pga_1g", 0.1, 0.4, 0.0, 1.0},
+                      ViolentCase{"symplectic_roof_impact", 0.1, 0.15, 2.0, 0.0, true},
+                      ViolentCase{"symplectic_shallow_fill", 0.02, 0.4, 0.0, 0.3, true},
+                      ViolentCase{"symplectic_pga_1g", 0.1, 0.4, 0.0, 1.0, true}),
     [](const ::testing::TestParamInfo<ViolentCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -86,5 +86,61 @@ TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   EXPECT_GT(r1.probes[0].peak.max, 0.001);  // the liquid moved: the comparison means something
 }
 
+// The symplectic integrator's three passes and its kept gradients allocate nothing either.
+TEST(SphStep, SymplecticAllocatesNothing) {
+  TankSpec tank;
+  FluidSpec fluid;
+  NumericsSpec numerics;
+  numerics.integrator = Integrator::kSymplectic;
+  numerics.dt = 2e-4;
+  const SimParams p = derive_params(tank, fluid, numerics);
+  SimState s = make_initial_state(p);
+  auto shake = [&](std::int64_t k) { return 3.0 * std::sin(2.0 * M_PI * 1.13 * double(k) * p.dt); };
+  for (std::int64_t k = 0; k < 500; ++k) ASSERT_TRUE(step(p, s, shake(k)).ok);
+  const std::int64_t rebuilds_before = s.rebuilds;
+  g_allocations = 0;
+  g_counting = true;
+  bool ok = true;
+  for (std::int64_t k = 500; k < 1500; ++k) ok = ok && step(p, s, shake(k)).ok;
+  g_counting = false;
+  ASSERT_TRUE(ok);
+  EXPECT_GT(s.rebuilds, rebuilds_before);
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 1000 symplectic steps";
+}
+
+// The variable step of the symplectic integrator with the automatic time step: deterministic
+// for any thread count, and its steps land on every output time and snapshot time.
+TEST(SphStep, VariableStepIsDeterministicAndLandsOnOutputTimes) {
+  TankSpec tank;
+  FluidSpec fluid;
+  NumericsSpec numerics;
+  numerics.integrator = Integrator::kSymplectic;
+  numerics.time_step = TimeStepMode::kAuto;
+  std::vector<double> a(501);
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 2.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
+  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  const SimParams p = derive_params(tank, fluid, numerics, 2.0);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}};
+  out.snapshot_times = {0.1234, 0.4};
+  RunControl one, two;
+  two.threads = 2;
+  const RunResult r1 = run_sph(p, rec, out, one);
+  const RunResult r2 = run_sph(p, rec, out, two);
+  ASSERT_EQ(r1.status, RunStatus::kSucceeded) << r1.reason;
+  EXPECT_EQ(r2.probes[0].elevation, r1.probes[0].elevation);
+  EXPECT_EQ(r2.force, r1.force);
+  ASSERT_EQ(r1.time.size(), 51u);  // 0, 0.01, ..., 0.5
+  for (std::size_t k = 0; k < r1.time.size(); ++k) EXPECT_NEAR(r1.time[k], 0.01 * double(k), 1e-12);
+  ASSERT_EQ(r1.snapshots.size(), 2u);
+  EXPECT_NEAR(r1.snapshots[0].t, 0.1234, 1e-12);
+  EXPECT_NEAR(r1.snapshots[1].t, 0.4, 1e-12);
+  EXPECT_NEAR(r1.end_time, 0.5, 1e-12);
+  // about 0.36 c0 dt / h: far fewer steps than the paper's fixed 5e-5 s (10 000)
+  EXPECT_LT(r1.diagnostics.steps, 2000);
+  EXPECT_GT(r1.probes[0].peak.max, 0.001);
+}
+
 }  // namespace
 }  // namespace slosh::core

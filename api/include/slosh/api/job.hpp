@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -44,6 +45,13 @@ struct Limits {
 enum class Model { kSph, kLinear, kAuto };
 const char* to_string(Model model);
 
+/// How "numerics": {"resolution": "auto", "tolerance": e} chose the particle spacing.
+struct ResolutionChoice {
+  double tolerance = 0.05;      // asked relative error on the peak elevation
+  double expected_error = 0.0;  // expected relative error of the chosen spacing
+  std::string reason;           // the measured figure it rests on
+};
+
 /// A validated job: the engine's specifications, the prepared record (scaled and windowed) and
 /// what to output.
 struct JobSpec {
@@ -59,7 +67,12 @@ struct JobSpec {
   std::string record_name;
   double scale = 1.0;              // factor applied to the record
   double start = 0.0, end = 0.0;   // s, the window in the record's time base
+  std::optional<ResolutionChoice> resolution;  // set when the resolution was chosen by "auto"
 };
+
+/// The run parameters of a job's SPH model (core::derive_params with the record's peak
+/// acceleration, which an automatic time step needs).
+core::SimParams sim_params(const JobSpec& job);
 
 /// Looks up a stored record by id (the service's records); nullopt when unknown.
 using RecordResolver = std::function<std::optional<core::Accelerogram>(const std::string& id)>;
@@ -93,7 +106,21 @@ struct ModelChoice {
 };
 ModelChoice choose_model(const JobSpec& job);
 
-/// The numerics of a named preset ("paper"), or nullopt for an unknown name.
+/// The numerics of a named preset, or nullopt for an unknown name:
+///   "paper"     the seed paper's method and numbers (the NumericsSpec defaults);
+///   "accurate"  the most accurate configuration measured (docs/accuracy.md);
+///   "fast"      the cheapest configuration whose measured error stays within 5 %.
 std::optional<core::NumericsSpec> preset_numerics(const std::string& name);
+
+/// The names preset_numerics() knows, for error messages and documentation.
+const std::vector<std::string>& preset_names();
+
+/// The coarsest particles_x (of the measured ladder 20, 30, 40, 60, 80, 120, 160, 240 across the
+/// tank length) whose expected relative error on the peak elevation, for the given numerics,
+/// meets the tolerance; throws ValidationError at "numerics.tolerance" when none does. The
+/// expected error is the measured convergence law of docs/accuracy.md, e(n) = max(a (n0/n)^k,
+/// floor), also requiring at least 8 particles across the fill depth.
+int resolution_for(double tolerance, const core::TankSpec& tank, const core::NumericsSpec& numerics,
+                   ResolutionChoice& choice);
 
 }  // namespace slosh::api

@@ -22,6 +22,22 @@ enum class KernelType {
 /// Time integrator of the SPH equations.
 enum class Integrator {
   kAdamsBashforth4,  // AB4 for velocity and density, Crank-Nicolson for position (seed eqs. 16-18)
+  // Kick-drift-kick velocity Verlet (Verlet 1967; Swope et al. 1982), not in the paper: a half
+  // kick of velocity and density with the rates at t_n, a drift of the positions over dt with the
+  // half-step velocity, the rates at t_n+1 (from the predicted velocity and density), and the
+  // second half kick. Second order, one rate evaluation per step, symplectic for the conservative
+  // part of the forces, and self-starting, so the step may change from one step to the next.
+  kSymplectic,
+};
+
+/// How the time step is chosen.
+enum class TimeStepMode {
+  kFixed,  // numerics.dt throughout (the paper's 5e-5 s)
+  // From the stability criteria (see time_step_limit() in sph.hpp): acoustic CFL, body force
+  // and viscous diffusion, each with its own constant, times numerics.dt_safety. With AB4 (a
+  // fixed-step multistep method) it is evaluated once, before the run, for the liquid at rest
+  // and the record's peak acceleration; with kSymplectic at every step, for the current state.
+  kAuto,
 };
 
 /// The rigid rectangular tank and its still liquid. The 2-D model uses length and heights; the
@@ -47,6 +63,8 @@ struct NumericsSpec {
   int particles_y = 0;            // particles across the fill depth; 0 = round(fill / dx)
   double beta = 2.0;              // h = beta * max(dx, dy) (seed section 2.1)
   double dt = 5e-5;               // s, fixed time step (seed section 3.3)
+  TimeStepMode time_step = TimeStepMode::kFixed;
+  double dt_safety = 1.0;         // factor applied to the kAuto step (<= 1 is more cautious)
   double gamma = 7.0;             // Tait exponent (seed eq. 13)
   double b_coefficient = 200.0;   // B = b_coefficient * rho0 * g * h_l / gamma (seed eq. 13)
   double restitution = 0.5;       // e of the bounce-back (seed eq. 15)
@@ -86,16 +104,44 @@ struct SimParams {
   double mass = 0.0;     // kg per metre of breadth, particle mass rho0 dx dy
   double b_tait = 0.0;   // Pa, Tait stiffness B
   double c0 = 0.0;       // m/s, reference sound speed sqrt(gamma B / rho0)
-  double dt = 0.0;       // s, time step
+  double dt = 0.0;       // s, time step: numerics.dt, or the kAuto step at rest (with AB4 the
+                         // step of the whole run, with kSymplectic the largest allowed)
   double nu = 0.0;       // m^2/s, kinematic viscosity mu / rho0
   double bounce_range = 0.0;  // m, distance from a wall within which bounce-back acts
 };
 
 /// Derives the run parameters. Preconditions (checked by the API layer): positive dimensions,
 /// 0 < fill_height < height, particles_x >= 4, dt > 0, beta > 0.
-SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics);
+/// The time-step limits of the stability criteria, in s, with h the kernel support radius
+/// (twice the smoothing length l of the classical forms):
+///   acoustic (CFL)  dt_c = C h / (c0 + v_max)    C = kCourantAb4 or kCourantSymplectic
+///   body force      dt_f = kForce sqrt(h / f_max)  (Monaghan 1992: 0.25 sqrt(l / f))
+///   viscous         dt_v = kViscous h^2 / nu       (Morris et al. 1997: 0.125 l^2 / nu)
+/// v_max is the largest particle speed and f_max the largest acceleration magnitude per unit
+/// mass. The acoustic constants come from the measured limits (docs/stability.md; synthetic
+/// record, 30 and 60 particles across): AB4 diverges at c0 dt / h = 0.21 and is stable at 0.16,
+/// so C = 0.1 stays a factor 1.6 inside; the symplectic integrator diverges at 1.0 and is stable
+/// at 0.8, so C = 0.4 stays a factor 2 inside.
+struct TimeStepLimits {
+  static constexpr double kCourantAb4 = 0.1;
+  static constexpr double kCourantSymplectic = 0.4;
+  static constexpr double kForce = 0.17677669529663687;  // 0.25 / sqrt(2)
+  static constexpr double kViscous = 0.03125;             // 0.125 / 4
+  double acoustic = 0.0;
+  double body_force = 0.0;
+  double viscous = 0.0;
+  double dt() const;  // the smallest of the three
+};
+TimeStepLimits time_step_limits(Integrator integrator, double h, double c0, double nu,
+                                double max_speed, double max_acceleration);
+
+/// With TimeStepMode::kAuto, peak_ground_acceleration (m/s^2, the record's largest |a_g|) enters
+/// the body-force criterion of the step chosen before the run.
+SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const NumericsSpec& numerics,
+                        double peak_ground_acceleration = 0.0);
 
 const char* to_string(KernelType kernel);
 const char* to_string(Integrator integrator);
+const char* to_string(TimeStepMode mode);
 
 }  // namespace slosh::core

@@ -30,10 +30,12 @@ struct SimState {
   std::vector<double> rho;    // kg/m^3, density (integrated by continuity, seed eq. 9)
   std::vector<double> p;      // Pa, pressure from the Tait equation (seed eq. 13)
 
-  // Adams-Bashforth history of the rates, a ring of four slots (seed eqs. 16-17)
+  // Adams-Bashforth history of the rates, a ring of four slots (seed eqs. 16-17). The
+  // symplectic integrator keeps the rates of the current state in slot 0 and its half-step
+  // velocity and density in slot 1.
   std::array<std::vector<double>, 4> du, dv;  // m/s^2, acceleration F
   std::array<std::vector<double>, 4> drho;    // kg/m^3/s, density rate G
-  int history = 0;  // valid slots, 0..4
+  int history = 0;  // valid slots, 0..4 (symplectic: 1 once slot 0 holds the current rates)
   int head = 0;     // slot holding the most recent rates
 
   // ghost particles (seed eq. 14): mirror images of the fluid particles near a wall. The set
@@ -62,6 +64,10 @@ struct SimState {
   std::int64_t rebuilds = 0;
   std::vector<double> sx, sy, su, sv, srho, sinv_rho, sp_rho2;  // gathered in sorted order
   std::vector<std::uint8_t> s_fluid;                  // 1 for fluid, 0 for ghost
+  // kernel gradients kept per list entry by the symplectic integrator's passes: (dW/dr)/r (0
+  // beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
+  std::vector<double> pair_fac, pair_w;
+  bool pair_cache_valid = false;
 
   // The pair loop runs in kChunks fixed ranges of sorted positions (split at the rebuild so
   // that each holds about the same number of list entries), each into its own accumulators,
@@ -78,6 +84,8 @@ struct SimState {
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
+  double max_speed = 0.0;                // m/s, largest |u| after the last symplectic step
+  double max_acceleration = 0.0;         // m/s^2, largest |F| after the last symplectic step
   std::int64_t bounce_events = 0;
   std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
 };
@@ -94,11 +102,27 @@ struct StepStatus {
 };
 
 /// Advances the state by params.dt under the ground acceleration a_g (m/s^2, the record's value
-/// at state.time). Rates are evaluated at the current state and the AB4 history (lower order
-/// for the first three steps) advances velocity and density, Crank-Nicolson the positions;
-/// bounce-back is applied to the new velocities. Checks for non-finite values, particles outside
-/// the tank and density deviations beyond params.numerics.max_density_deviation.
+/// at state.time), with the integrator of params.numerics. AB4: rates are evaluated at the
+/// current state and the AB4 history (lower order for the first three steps) advances velocity
+/// and density, Crank-Nicolson the positions; bounce-back is applied to the new velocities.
+/// kSymplectic: step_symplectic() with a_g held over the step. Checks for non-finite values,
+/// particles outside the tank and density deviations beyond
+/// params.numerics.max_density_deviation.
 StepStatus step(const SimParams& params, SimState& state, double a_g);
+
+/// One kick-drift-kick Stormer-Verlet step of length dt (Integrator::kSymplectic), with the
+/// density drifted with the positions, as continuity makes it a function of them:
+///   u* = u_n + dt/2 F(x_n, rho_n)                         (half kick; bounce-back on u*)
+///   x_n+1 = x_n + dt u*                                   (drift)
+///   rho_n+1 = rho_n + dt/2 (G(x_n, u*) + G(x_n+1, u*))    (trapezoidal along the drift)
+///   u_n+1 = u* + dt/2 F(x_n+1, rho_n+1)                   (second half kick, under a_g_end)
+/// G is the continuity rate (seed eq. 9, with the optional diffusion at rho_n); the viscous part
+/// of F takes u*. F_n is kept from the previous step (evaluated under a_g_start on the first
+/// step). Three passes over the pairs, the kernel gradients computed once per position. dt may
+/// differ from step to step. Sets state.max_speed and state.max_acceleration for the next
+/// step's time_step_limits(). Checks as step().
+StepStatus step_symplectic(const SimParams& params, SimState& state, double dt, double a_g_start,
+                           double a_g_end);
 
 /// Settles a fresh state at rest (params.numerics.settle_time; nothing when 0): steps it with
 /// a_g = 0 while multiplying the velocities by exp(-dt / settle_damping_time) after each step,
