@@ -19,10 +19,11 @@ info:
     carries `X-Content-Type-Options: nosniff`.
 
     Authentication: when the server is started with a token (`SLOSH_TOKEN` or `--token-file`),
-    every endpoint except `GET /healthz` requires `Authorization: Bearer <token>` (the
-    `bearerAuth` scheme); a request without it, with another scheme or with a wrong token is
-    answered 401 `unauthorized` with `WWW-Authenticate: Bearer`, whatever its path. Without a
-    token the server is open; it listens on 127.0.0.1 unless told otherwise.
+    every endpoint except `GET /healthz` and the web page (`GET /` and its files under `/web/`)
+    requires `Authorization: Bearer <token>` (the `bearerAuth` scheme); a request without it,
+    with another scheme or with a wrong token is answered 401 `unauthorized` with
+    `WWW-Authenticate: Bearer`, whatever its path. Without a token the server is open; it
+    listens on 127.0.0.1 unless told otherwise.
 
     Limits (request body size, record samples, particles, simulated duration, time steps) are set
     when the server starts; a request over one is answered 413 (the body) or 422 (the others)
@@ -38,6 +39,7 @@ tags:
   - name: jobs
   - name: results
   - name: service
+  - name: web
 
 paths:
   /healthz:
@@ -53,6 +55,55 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Health"}
+
+  /:
+    get:
+      tags: [web]
+      summary: The web page
+      description: |
+        A single page (HTML; its script and style sheet are under `/web/`) to upload or pick a
+        record, describe the tank, run a job, watch its progress and look at the result: the
+        gauges' elevation chart, the peaks, the freeboard check and an animation of the
+        particles (from `/v1/jobs/{id}/frames`), with the download links. It is embedded in the
+        server, loads nothing from elsewhere (`Content-Security-Policy: default-src 'self'`)
+        and is served without a token; the API calls it makes carry the token the user pastes.
+      operationId: webPage
+      security: []
+      responses:
+        "200":
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+
+  /web/{name}:
+    parameters:
+      - name: name
+        in: path
+        required: true
+        description: A file of the page (`app.js`, `app.css`).
+        schema: {type: string}
+    get:
+      tags: [web]
+      summary: A file of the web page
+      operationId: webFile
+      security: []
+      responses:
+        "200":
+          description: The file (text/javascript or text/css).
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "401":
+          description: >-
+            A name that is not one of the page's files, asked without a token on a server
+            that requires one (`unauthorized`), like any other path.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
 
   /v1/version:
     get:
@@ -184,6 +235,34 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+
+  /v1/records/{id}/samples:
+    parameters:
+      - $ref: "#/components/parameters/RecordId"
+    get:
+      tags: [records]
+      summary: A record's samples for plotting, thinned
+      description: |
+        The record as stored (before any job's scaling or window), in g. With more than
+        `max_points` samples the record is cut into `max_points / 2` runs of consecutive samples
+        and the smallest and the largest of each run are kept, in time order, so that a plot
+        keeps every peak (the PGA among them). Accelerations are rounded to 4 significant digits
+        of the PGA, times to 4 of the sample spacing.
+      operationId: getRecordSamples
+      parameters:
+        - name: max_points
+          in: query
+          description: The most samples to return.
+          schema: {type: integer, minimum: 2, maximum: 200000, default: 2000}
+      responses:
+        "200":
+          description: The samples.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/RecordSamples"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
         "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/jobs:
@@ -440,6 +519,40 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Snapshot"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/NotReady"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+
+  /v1/jobs/{id}/frames:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [results]
+      summary: The snapshots as light animation frames
+      description: |
+        At most `max_frames` of the job's snapshots, evenly spread over them (the first and the
+        last always among them; snapshot `round(k (n - 1) / (max_frames - 1))` for k = 0, 1,
+        ...), each as flat arrays: `position` and `surface` as `[x0, y0, x1, y1, ...]` (m),
+        `pressure` (Pa) and `speed` (m/s, the magnitude of the velocity relative to the tank)
+        per particle, in the particle order of `/snapshots/{index}`. Values are rounded to a
+        power of ten (`quantum`): positions to 4 significant digits of the tank's larger side,
+        pressure and speed to 3 of the largest value among the frames served. `range` gives the
+        smallest and largest pressure and speed served, for a colour scale. Ask for the frames
+        when the job is submitted with `"output": {"snapshots": {"every": s}}`. A job without
+        snapshots (the linear model) has no frames (`count` 0).
+      operationId: getFrames
+      parameters:
+        - name: max_frames
+          in: query
+          description: The most frames to return.
+          schema: {type: integer, minimum: 1, maximum: 2000, default: 100}
+      responses:
+        "200":
+          description: The frames.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Frames"}
+        "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/NotReady"}
         "401": {$ref: "#/components/responses/Unauthorized"}
@@ -851,3 +964,97 @@ components:
           type: array
           description: m, the free-surface polyline from the left wall to the right.
           items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+
+    RecordSamples:
+      type: object
+      required: [id, npts, count, units, time, accel]
+      properties:
+        id: {type: string}
+        npts: {type: integer, description: "Samples in the record."}
+        count: {type: integer, description: "Samples returned."}
+        units: {type: string, enum: [g]}
+        pga_g: {type: number, description: "g, the record's peak absolute acceleration."}
+        pga_time: {type: number, description: "s, its time."}
+        time:
+          type: array
+          items: {type: number}
+          description: s, increasing.
+        accel:
+          type: array
+          items: {type: number}
+          description: g, one per time.
+
+    Frames:
+      type: object
+      required: [job, snapshot_count, count, particles, tank, quantum, range, frames]
+      properties:
+        job: {type: string}
+        snapshot_count: {type: integer, description: "Snapshots the job has."}
+        count: {type: integer, description: "Frames returned."}
+        particles: {type: integer}
+        tank:
+          type: object
+          nullable: true
+          properties:
+            length: {type: number, description: m}
+            height: {type: number, description: m}
+            fill_height: {type: number, description: m}
+        quantum:
+          type: object
+          description: The rounding step of each kind of value (a power of ten).
+          properties:
+            position: {type: number, description: m}
+            pressure: {type: number, description: Pa}
+            speed: {type: number, description: m/s}
+        range:
+          type: object
+          properties:
+            pressure:
+              type: array
+              items: {type: number}
+              minItems: 2
+              maxItems: 2
+              description: Pa, [smallest (at most 0), largest (at least 0)] over the frames.
+            speed:
+              type: array
+              items: {type: number}
+              minItems: 2
+              maxItems: 2
+              description: m/s, [0, largest] over the frames.
+        frames:
+          type: array
+          items:
+            type: object
+            required: [index, t, position, pressure, speed, surface]
+            properties:
+              index: {type: integer, description: "The snapshot's index (/snapshots/{index})."}
+              t: {type: number, description: s}
+              position:
+                type: array
+                items: {type: number, nullable: true}
+                description: m, x0, y0, x1, y1, ... (2 per particle).
+              pressure:
+                type: array
+                items: {type: number, nullable: true}
+                description: Pa (gauge), one per particle.
+              speed:
+                type: array
+                items: {type: number, nullable: true}
+                description: m/s, one per particle.
+              surface:
+                type: array
+                items: {type: number}
+                description: m, the free-surface polyline as x0, y0, x1, y1, ...
+      example:
+        job: 0123456789abcdef0123456789abcdef
+        snapshot_count: 41
+        count: 2
+        particles: 2
+        tank: {length: 0.4, height: 0.4, fill_height: 0.1}
+        quantum: {position: 0.0001, pressure: 10, speed: 0.001}
+        range: {pressure: [-450, 2270], speed: [0, 0.401]}
+        frames:
+          - {index: 0, t: 0.0, position: [0.0083, 0.0083, 0.025, 0.0083], pressure: [820, 810],
+             speed: [0.0, 0.001], surface: [0.0, 0.1, 0.4, 0.1]}
+          - {index: 40, t: 2.0, position: [0.0091, 0.0079, 0.0262, 0.0085], pressure: [900, 870],
+             speed: [0.21, 0.19], surface: [0.0, 0.145, 0.4, 0.075]}

@@ -12,6 +12,20 @@ add_custom_command(
   COMMENT "Embedding api/openapi.yaml"
   VERBATIM)
 
+# server/web/ (the page served at GET /: plain HTML, CSS and JavaScript, no build step) is compiled
+# in the same way, regenerated whenever one of its files changes
+set(web_files ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/web/app.css
+              ${CMAKE_CURRENT_SOURCE_DIR}/web/app.js)
+set(web_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/web_assets.cpp)
+string(REPLACE ";" "|" web_list "${web_files}")
+add_custom_command(
+  OUTPUT ${web_cpp}
+  COMMAND ${CMAKE_COMMAND} -DFILES=${web_list} -DOUTPUT=${web_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web.cmake
+  DEPENDS ${web_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_web.cmake
+  COMMENT "Embedding server/web"
+  VERBATIM)
+
 add_library(slosh_server
   src/auth.cpp
   src/config.cpp
@@ -23,6 +37,7 @@ add_library(slosh_server
   src/routes.cpp
   src/service.cpp
   ${openapi_cpp}
+  ${web_cpp}
 )
 target_include_directories(slosh_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slosh_server PUBLIC slosh_api httplib::httplib nlohmann_json::nlohmann_json

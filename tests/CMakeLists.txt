@@ -39,3 +39,13 @@ add_test(NAME slosh_long_free_decay
          COMMAND slosh_core_tests --gtest_filter=*SphFreeDecay*nx120_beta4*)
 set_tests_properties(slosh_long_free_decay PROPERTIES LABELS long ENVIRONMENT SLOSH_LONG_TESTS=1
                      TIMEOUT 1800)
+
+# The web page (server/web, GET /) end to end in Debian's headless chromium through chromedriver
+# (tests/web, Python standard library only): uploads El Centro, runs a short job from the form,
+# checks the drawn canvases and the shown peaks against the API; screenshots go to
+# tests/web_artifacts in the build tree. Skips (77) without the record, chromium or chromedriver.
+add_test(NAME slosh_web_page
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/test_web_page.py
+                 --sloshd $<TARGET_FILE:sloshd> --shared ${CMAKE_SOURCE_DIR}/../shared
+                 --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
+set_tests_properties(slosh_web_page PROPERTIES LABELS web TIMEOUT 120 SKIP_RETURN_CODE 77)

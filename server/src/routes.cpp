@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "slosh/api/job.hpp"
@@ -20,6 +21,7 @@
 #include "slosh/server/auth.hpp"
 #include "slosh/server/ids.hpp"
 #include "slosh/server/openapi.hpp"
+#include "slosh/server/web_assets.hpp"
 
 namespace slosh::server {
 
@@ -315,6 +317,197 @@ void answer(Service& service, Response& res, const std::function<void()>& handle
   }
 }
 
+// ---- the web page and the compact views it draws from
+
+// The embedded file of server/web/ with that name, nullptr if none.
+const WebAsset* find_asset(std::string_view name) {
+  for (const WebAsset& asset : web_assets())
+    if (asset.name == name) return &asset;
+  return nullptr;
+}
+
+// Requests that are served without a token: the page and its files (they hold no data; every
+// API call the page makes carries the token).
+bool is_page_request(const Request& req) {
+  if (req.method != "GET" && req.method != "HEAD") return false;
+  if (req.path == "/") return true;
+  constexpr std::string_view kPrefix = "/web/";
+  const std::string_view path = req.path;
+  return path.substr(0, kPrefix.size()) == kPrefix && find_asset(path.substr(kPrefix.size()));
+}
+
+void send_asset(Response& res, const WebAsset& asset) {
+  res.status = 200;
+  res.set_header("Cache-Control", "no-cache");
+  // the page loads nothing from elsewhere and talks only to this server
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' blob: data:; object-src 'none'; "
+                 "base-uri 'none'; frame-ancestors 'none'");
+  res.set_content(asset.body.data(), asset.body.size(), std::string(asset.content_type).c_str());
+}
+
+// Rounds values to a power of ten chosen from their scale, so that JSON stays short: digits
+// decimal places (negative: tens, hundreds, ...). Dividing by an exact power of ten gives the
+// double nearest the short decimal, which the JSON writer prints as such.
+class Rounder {
+ public:
+  // The rounding that keeps the given number of significant digits of scale (> 0; else 1).
+  static Rounder for_scale(double scale, int significant) {
+    if (!(scale > 0.0) || !std::isfinite(scale)) return Rounder(0);
+    return Rounder(significant - 1 - int(std::floor(std::log10(scale))));
+  }
+  explicit Rounder(int digits) : digits_(std::clamp(digits, -20, 20)) {
+    power_ = std::pow(10.0, std::abs(digits_));
+  }
+  double operator()(double v) const {
+    if (!std::isfinite(v)) return v;  // written as null
+    return digits_ >= 0 ? std::round(v * power_) / power_ : std::round(v / power_) * power_;
+  }
+  // the step between rounded values
+  double quantum() const { return digits_ >= 0 ? 1.0 / power_ : power_; }
+
+ private:
+  int digits_;
+  double power_;
+};
+
+constexpr long kDefaultFrames = 100;    // frames of GET /frames without max_frames
+constexpr long kMaxFrames = 2000;       // the most it serves (the limit on snapshots)
+constexpr long kDefaultPoints = 2000;   // samples of GET /samples without max_points
+constexpr long kMaxPoints = 200000;
+
+// At most max of the indices 0..count-1, evenly spread, with the first and the last.
+std::vector<std::size_t> spread_indices(std::size_t count, std::size_t max) {
+  std::vector<std::size_t> out;
+  if (count == 0 || max == 0) return out;
+  if (count <= max) {
+    for (std::size_t i = 0; i < count; ++i) out.push_back(i);
+  } else if (max == 1) {
+    out.push_back(0);
+  } else {
+    for (std::size_t k = 0; k < max; ++k)
+      out.push_back(static_cast<std::size_t>(
+          std::llround(double(k) * double(count - 1) / double(max - 1))));
+  }
+  return out;
+}
+
+// GET /v1/jobs/{id}/frames: the snapshots thinned to at most max_frames, each as flat arrays
+// (position and surface [x0, y0, x1, y1, ...] in m, pressure in Pa, speed in m/s), rounded to
+// 4 significant digits of the tank's size and 3 of the largest pressure and speed served.
+json frames_view(const core::RunResult& result, const json& effective, std::size_t max_frames) {
+  const std::vector<std::size_t> picked = spread_indices(result.snapshots.size(), max_frames);
+  json tank = nullptr;
+  double extent = 0.0;  // m, the largest side of the tank
+  if (effective.is_object() && effective.contains("tank") && effective["tank"].is_object()) {
+    const json& t = effective["tank"];
+    tank = {{"length", t.value("length", 0.0)},
+            {"height", t.value("height", 0.0)},
+            {"fill_height", t.value("fill_height", 0.0)}};
+    extent = std::max(t.value("length", 0.0), t.value("height", 0.0));
+  }
+  double p_min = 0.0, p_max = 0.0, speed_max = 0.0;
+  for (const std::size_t i : picked) {
+    const core::Snapshot& s = result.snapshots[i];
+    for (const double p : s.pressure)
+      if (std::isfinite(p)) {
+        p_min = std::min(p_min, p);
+        p_max = std::max(p_max, p);
+      }
+    for (const core::Vec2& v : s.velocity) {
+      const double speed = std::hypot(v.x, v.y);
+      if (std::isfinite(speed)) speed_max = std::max(speed_max, speed);
+    }
+    if (extent <= 0.0)
+      for (const core::Vec2& r : s.position)
+        if (std::isfinite(r.x) && std::isfinite(r.y))
+          extent = std::max({extent, std::abs(r.x), std::abs(r.y)});
+  }
+  const Rounder position = Rounder::for_scale(extent, 4);
+  const Rounder pressure = Rounder::for_scale(std::max(-p_min, p_max), 3);
+  const Rounder speed = Rounder::for_scale(speed_max, 3);
+
+  json frames = json::array();
+  for (const std::size_t i : picked) {
+    const core::Snapshot& s = result.snapshots[i];
+    std::vector<double> xy, p, u, surface;
+    xy.reserve(2 * s.position.size());
+    for (const core::Vec2& r : s.position) {
+      xy.push_back(position(r.x));
+      xy.push_back(position(r.y));
+    }
+    p.reserve(s.pressure.size());
+    for (const double v : s.pressure) p.push_back(pressure(v));
+    u.reserve(s.velocity.size());
+    for (const core::Vec2& v : s.velocity) u.push_back(speed(std::hypot(v.x, v.y)));
+    surface.reserve(2 * s.surface.size());
+    for (const core::Vec2& r : s.surface) {
+      surface.push_back(position(r.x));
+      surface.push_back(position(r.y));
+    }
+    frames.push_back({{"index", i},
+                      {"t", s.t},
+                      {"position", xy},
+                      {"pressure", p},
+                      {"speed", u},
+                      {"surface", surface}});
+  }
+  return {{"snapshot_count", result.snapshots.size()},
+          {"count", frames.size()},
+          {"particles", picked.empty() ? 0 : result.snapshots[picked.front()].position.size()},
+          {"tank", tank},
+          {"quantum",
+           {{"position", position.quantum()},
+            {"pressure", pressure.quantum()},
+            {"speed", speed.quantum()}}},
+          {"range",
+           {{"pressure", {pressure(p_min), pressure(p_max)}}, {"speed", {0.0, speed(speed_max)}}}},
+          {"frames", frames}};
+}
+
+// GET /v1/records/{id}/samples: the record in g, thinned to at most max_points samples by
+// keeping the smallest and the largest of each run of consecutive samples (so the trace keeps
+// its peaks, the PGA among them), in time order.
+json samples_view(const core::Accelerogram& record, std::size_t max_points) {
+  const std::vector<double>& t = record.time();
+  const std::vector<double>& a = record.accel();
+  const std::size_t n = a.size();
+  std::vector<std::size_t> kept;
+  if (n <= max_points) {
+    for (std::size_t i = 0; i < n; ++i) kept.push_back(i);
+  } else {
+    const std::size_t buckets = std::max<std::size_t>(1, max_points / 2);
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const std::size_t lo = b * n / buckets, hi = (b + 1) * n / buckets;
+      if (lo >= hi) continue;
+      std::size_t i_min = lo, i_max = lo;
+      for (std::size_t i = lo; i < hi; ++i) {
+        if (a[i] < a[i_min]) i_min = i;
+        if (a[i] > a[i_max]) i_max = i;
+      }
+      kept.push_back(std::min(i_min, i_max));
+      if (i_max != i_min) kept.push_back(std::max(i_min, i_max));
+    }
+  }
+  const core::RecordInfo info = record.info();
+  const Rounder accel = Rounder::for_scale(info.pga_g, 4);
+  const Rounder time = Rounder::for_scale(info.dt, 4);
+  std::vector<double> time_out, accel_out;
+  time_out.reserve(kept.size());
+  accel_out.reserve(kept.size());
+  for (const std::size_t i : kept) {
+    time_out.push_back(time(t[i]));
+    accel_out.push_back(accel(a[i] / core::kGravity));
+  }
+  return {{"npts", n},
+          {"count", kept.size()},
+          {"units", "g"},
+          {"pga_g", info.pga_g},
+          {"pga_time", info.pga_time},
+          {"time", time_out},
+          {"accel", accel_out}};
+}
+
 // ---- request log timing: the pre-routing handler and the logger run on the request's thread
 
 thread_local std::chrono::steady_clock::time_point request_start{};
@@ -351,6 +544,15 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
     res.set_content(yaml.data(), yaml.size(), "application/yaml");
   });
 
+  // ---- the web page (open without a token; see is_page_request)
+
+  http.Get("/", [](const Request&, Response& res) { send_asset(res, *find_asset("index.html")); });
+  http.Get(R"(/web/([^/]+))", [](const Request& req, Response& res) {
+    const WebAsset* asset = find_asset(std::string(req.matches[1]));
+    if (!asset) return send_error(res, 404, "not_found", "no such file of the web page");
+    send_asset(res, *asset);
+  });
+
   // ---- records
 
   http.Post("/v1/records", [&, max_body_bytes](const Request& req, Response& res,
@@ -385,6 +587,19 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       const std::optional<RecordMeta> meta = service.record(id);
       if (!meta) throw ServiceError(ServiceError::Kind::kNotFound, "no record with id " + id);
       send_json(res, 200, record_view(*meta));
+    });
+  });
+  http.Get(R"(/v1/records/([^/]+)/samples)", [&](const Request& req, Response& res) {
+    answer(service, res, [&] {
+      const std::string id = id_param(req, "record");
+      std::size_t max_points = kDefaultPoints;
+      if (const auto m = param(req, "max_points"))
+        max_points = std::size_t(integer_param("max_points", *m, 2, kMaxPoints));
+      const std::optional<core::Accelerogram> record = service.parse_context().resolver(id);
+      if (!record) throw ServiceError(ServiceError::Kind::kNotFound, "no record with id " + id);
+      json doc = samples_view(*record, max_points);
+      doc["id"] = id;
+      send_json(res, 200, doc);
     });
   });
   http.Delete(R"(/v1/records/([^/]+))", [&](const Request& req, Response& res) {
@@ -556,6 +771,20 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
     });
   });
 
+  http.Get(R"(/v1/jobs/([^/]+)/frames)", [&](const Request& req, Response& res) {
+    answer(service, res, [&] {
+      const std::string id = id_param(req, "job");
+      std::size_t max_frames = kDefaultFrames;
+      if (const auto m = param(req, "max_frames"))
+        max_frames = std::size_t(integer_param("max_frames", *m, 1, kMaxFrames));
+      const std::shared_ptr<const core::RunResult> result = service.result(id);
+      const std::optional<JobState> state = service.job(id);
+      json doc = frames_view(*result, state ? state->effective : json(nullptr), max_frames);
+      doc["job"] = id;
+      send_json(res, 200, doc);
+    });
+  });
+
   // ---- what httplib answers by itself (unknown route, bad request, body too large) as JSON
 
   http.set_error_handler(
@@ -603,6 +832,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
     if (token.empty()) return httplib::Server::HandlerResponse::Unhandled;
     if (req.path == "/healthz" && (req.method == "GET" || req.method == "HEAD"))
       return httplib::Server::HandlerResponse::Unhandled;
+    if (is_page_request(req)) return httplib::Server::HandlerResponse::Unhandled;
     const std::optional<std::string> refused =
         check_bearer(req.get_header_value("Authorization"), token);
     if (!refused) return httplib::Server::HandlerResponse::Unhandled;

@@ -378,7 +378,7 @@ TEST_F(ServerTest, HealthVersionOpenApiAndUnknownRoutes) {
     EXPECT_NE(r->body.find(path), std::string::npos) << path;
 
   expect_error(c.Get("/v1/nothing"), 404, "not_found");
-  expect_error(c.Get("/"), 404, "not_found");
+  expect_error(c.Get("/v1"), 404, "not_found");
   expect_error(c.Post("/v1/version", "{}", "application/json"), 404, "not_found");
 }
 

@@ -13,9 +13,10 @@ namespace slosh::server {
 
 /// Registers the routes, the JSON error answers (unknown routes, bad requests, bodies over
 /// max_body_bytes, exceptions), the default headers and a request logger that writes one line
-/// per request (method, path, status, milliseconds; never a header) to log. With a non-empty
-/// token every request but GET (or HEAD) /healthz must carry "Authorization: Bearer <token>";
-/// the others are answered 401 unauthorized with WWW-Authenticate: Bearer before any route runs.
+/// per request (method, path, status, milliseconds; never a header) to log, and the embedded web
+/// page (GET / and GET /web/{name}). With a non-empty token every request but GET (or HEAD)
+/// /healthz and the page's own files must carry "Authorization: Bearer <token>"; the others are
+/// answered 401 unauthorized with WWW-Authenticate: Bearer before any route runs.
 void install_routes(httplib::Server& http, Service& service, std::size_t max_body_bytes,
                     LogSink log, std::string token = {});
 
