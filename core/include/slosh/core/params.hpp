@@ -22,11 +22,13 @@ enum class KernelType {
 /// Time integrator of the SPH equations.
 enum class Integrator {
   kAdamsBashforth4,  // AB4 for velocity and density, Crank-Nicolson for position (seed eqs. 16-18)
-  // Kick-drift-kick velocity Verlet (Verlet 1967; Swope et al. 1982), not in the paper: a half
-  // kick of velocity and density with the rates at t_n, a drift of the positions over dt with the
-  // half-step velocity, the rates at t_n+1 (from the predicted velocity and density), and the
-  // second half kick. Second order, one rate evaluation per step, symplectic for the conservative
-  // part of the forces, and self-starting, so the step may change from one step to the next.
+  // Kick-drift-kick Stormer-Verlet (Verlet 1967; Hairer, Lubich & Wanner 2003), not in the
+  // paper: a half kick of the velocity with the rates at t_n, a drift of the positions and of
+  // the density (continuity makes it a function of the positions: the trapezoidal rule of the
+  // continuity rate along the drift, with the half-step velocity), then the second half kick with
+  // the rates at t_n+1. Second order, symplectic for the conservative part of the forces, stable
+  // to 4-5 times AB4's step (docs/stability.md), and self-starting, so the step may change from
+  // one step to the next (step_symplectic() in sph.hpp).
   kSymplectic,
 };
 
