@@ -15,6 +15,7 @@
 #include "slosh/api/default_job.hpp"
 #include "slosh/api/job.hpp"
 #include "slosh/api/runner.hpp"
+#include "campaign.hpp"
 #include "slosh/io/record_reader.hpp"
 #include "slosh/io/result_writer.hpp"
 
@@ -30,17 +31,22 @@ void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: slosh run JOB.json|--default [-o RESULT.h5] [--json RESULT.json]\n"
                "                 [--csv RESULT.csv] [--max-particles N] [--max-duration S]\n"
-               "                 [--max-steps N] [--threads N] [--quiet]\n"
+               "                 [--max-steps N] [--max-record-points N] [--threads N]\n"
+               "                 [--progress FILE] [--quiet]\n"
                "       slosh default-job            print the embedded default job document\n"
                "       slosh validate JOB.json      check a job document, print its parameters\n"
+               "       slosh campaign plan|slurm|run|collect ...   a grid of jobs (slosh campaign\n"
+               "                                    --help)\n"
                "\n"
                "Runs a sloshing job document (see README.md, 'The job document'). Progress goes\n"
-               "to stderr. Exit status: 0 succeeded, 1 invalid input, 2 usage, 3 diverged,\n"
-               "4 results could not be written.\n");
+               "to stderr; --progress FILE also keeps FILE (JSON: fraction, sim_time,\n"
+               "steps_per_second, eta_seconds, written atomically) up to date, which is how\n"
+               "sloshd --executor slurm follows a run on a cluster node. Exit status:\n"
+               "0 succeeded, 1 invalid input, 2 usage, 3 diverged, 4 results could not be written.\n");
 }
 
 struct Options {
-  std::string command, job_path, h5, json, csv;
+  std::string command, job_path, h5, json, csv, progress;
   bool use_default = false, quiet = false;
   int threads = 1;
   slosh::api::Limits limits;
@@ -71,7 +77,10 @@ bool parse_args(int argc, char** argv, Options& o) {
       const char* v = value("--json"); if (!v) return false; o.json = v;
     } else if (a == "--csv") {
       const char* v = value("--csv"); if (!v) return false; o.csv = v;
-    } else if (a == "--max-particles" || a == "--max-duration" || a == "--max-steps") {
+    } else if (a == "--progress") {
+      const char* v = value("--progress"); if (!v) return false; o.progress = v;
+    } else if (a == "--max-particles" || a == "--max-duration" || a == "--max-steps" ||
+               a == "--max-record-points") {
       const char* v = value(a.c_str());
       if (!v) return false;
       if (!parse_number(v, num) || num <= 0) {
@@ -80,6 +89,7 @@ bool parse_args(int argc, char** argv, Options& o) {
       }
       if (a == "--max-particles") o.limits.max_particles = static_cast<std::int64_t>(num);
       else if (a == "--max-duration") o.limits.max_duration = num;
+      else if (a == "--max-record-points") o.limits.max_record_points = std::size_t(num);
       else o.limits.max_steps = static_cast<std::int64_t>(num);
     } else if (a == "--threads") {
       const char* v = value("--threads");
@@ -109,6 +119,21 @@ bool parse_args(int argc, char** argv, Options& o) {
   return true;
 }
 
+// the --progress file: the latest report as one JSON object, replaced atomically
+void write_progress(const std::string& path, const slosh::core::Progress& p) {
+  try {
+    slosh::io::write_file_atomic(path, nlohmann::json{{"fraction", p.fraction},
+                                                      {"sim_time", p.sim_time},
+                                                      {"steps_per_second", p.steps_per_second},
+                                                      {"eta_seconds", p.eta_seconds},
+                                                      {"steps", p.steps}}
+                                               .dump() +
+                                           "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slosh: warning: %s\n", e.what());  // progress is advisory
+  }
+}
+
 std::string format_seconds(double s) {
   char buf[32];
   if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
@@ -119,6 +144,12 @@ std::string format_seconds(double s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "campaign") == 0)
+    return slosh::cli::campaign_main(argc - 2, argv + 2);
+  if (argc >= 2 && (std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "--help") == 0)) {
+    usage(stdout);
+    return kExitOk;
+  }
   Options o;
   if (!parse_args(argc, argv, o)) {
     usage(stderr);
@@ -172,14 +203,18 @@ int main(int argc, char** argv) {
   // run with progress on stderr
   const bool tty = isatty(STDERR_FILENO);
   slosh::core::RunControl control;
-  control.progress_interval = tty ? 0.5 : 5.0;
+  control.progress_interval = tty ? 0.5 : (o.progress.empty() ? 5.0 : 1.0);
   control.threads = o.threads;
-  if (!o.quiet) {
-    control.on_progress = [tty](const slosh::core::Progress& p) {
+  if (!o.quiet || !o.progress.empty()) {
+    control.on_progress = [tty, &o](const slosh::core::Progress& p) {
+      if (!o.progress.empty()) write_progress(o.progress, p);
+      if (o.quiet) return;
       std::fprintf(stderr, "%s%5.1f%%  t = %7.3f s  %8.0f steps/s  ETA %s%s", tty ? "\r" : "",
                    100.0 * p.fraction, p.sim_time, p.steps_per_second,
                    format_seconds(p.eta_seconds).c_str(), tty ? "   " : "\n");
     };
+  }
+  if (!o.quiet) {
     std::fprintf(stderr, "slosh: %s model, %s, %s s to %s s\n",
                  slosh::api::to_string(job.model), effective.value("particles", 0) > 0
                      ? (std::to_string(effective["particles"].get<int>()) + " particles").c_str()

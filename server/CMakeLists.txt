@@ -29,6 +29,8 @@ add_custom_command(
 add_library(slosh_server
   src/auth.cpp
   src/config.cpp
+  src/executor.cpp
+  src/executor_slurm.cpp
   src/ids.cpp
   src/jobs.cpp
   src/job_files.cpp

@@ -1,15 +1,22 @@
 // sloshd: the sloshing simulation service. Parses the configuration, starts the Service (which
-// recovers the data directory), serves the v1 HTTP API until SIGINT or SIGTERM, then stops the
-// workers so that interrupted jobs are queued again for the next start.
+// recovers the data directory), serves the v1 HTTP API until SIGINT or SIGTERM, then drains
+// (new jobs are answered 503, running ones get --drain-seconds to finish) and stops the workers
+// so that interrupted jobs are queued again for the next start.
 
 #include <httplib.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,6 +35,39 @@ constexpr int kExitUsage = 2;
 void log_line(const std::string& line) {
   // one write per line, so lines from different threads do not interleave
   std::fprintf(stderr, "sloshd: %s\n", line.c_str());
+}
+
+// A graceful stop, while the HTTP server goes on answering: new jobs are refused (503), the
+// running ones get up to `seconds` to finish (a second signal of `signals` ends the wait), then
+// the service stops and the jobs still running are queued again for the next start.
+void drain(slosh::server::Service& service, const sigset_t& signals, double seconds) {
+  service.stop_accepting();
+  const int running = service.health().running;
+  if (running > 0 && seconds > 0.0)
+    log_line("draining: waiting up to " + std::to_string(int(std::ceil(seconds))) + " s for " +
+             std::to_string(running) + " running job(s)");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (service.health().running > 0 && std::chrono::steady_clock::now() < deadline) {
+    const timespec poll_interval{0, 50'000'000};
+    const int received = sigtimedwait(&signals, nullptr, &poll_interval);
+    if (received == SIGINT || received == SIGTERM) {
+      log_line("second signal: not waiting for the running jobs");
+      break;
+    }
+  }
+  service.shutdown();
+}
+
+// The slosh program for --executor slurm without --slosh: the one installed beside sloshd, or
+// in the build tree's cli/ beside its server/, else slosh on the PATH.
+std::string sibling_slosh() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "slosh";
+  for (const std::filesystem::path& candidate :
+       {self.parent_path() / "slosh", self.parent_path().parent_path() / "cli" / "slosh"})
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+  return "slosh";
 }
 
 }  // namespace
@@ -74,6 +114,27 @@ int main(int argc, char** argv) {
   options.workers = config->workers;
   options.queue_size = config->queue_size;
   options.limits = config->limits;
+  if (config->executor == "slurm") {
+    slosh::server::SlurmOptions slurm = config->slurm;
+    slurm.limits = config->limits;
+    if (!config->slurm_setup_file.empty()) {
+      std::ifstream in(config->slurm_setup_file);
+      std::ostringstream text;
+      text << in.rdbuf();
+      if (!in) {
+        std::fprintf(stderr, "sloshd: --slurm-setup: cannot read %s\n",
+                     config->slurm_setup_file.c_str());
+        return kExitUsage;
+      }
+      slurm.setup = text.str();
+    }
+    if (slurm.slosh == "slosh") slurm.slosh = sibling_slosh();
+    log_line("executor slurm: " + slurm.slosh + " run on the nodes" +
+             (slurm.partition.empty() ? "" : ", partition " + slurm.partition) +
+             (slurm.account.empty() ? "" : ", account " + slurm.account) +
+             (slurm.time.empty() ? "" : ", time limit " + slurm.time));
+    options.executor = std::make_shared<slosh::server::SlurmExecutor>(slurm, log_line);
+  }
   slosh::server::Service service(options, log_line);
   try {
     service.start();
@@ -84,6 +145,14 @@ int main(int argc, char** argv) {
 
   httplib::Server http;
   http.set_keep_alive_timeout(2);
+  // httplib 0.11 listens with a backlog of 5, so a burst of new connections overflows it and the
+  // kernel drops SYNs that clients resend only after a second; the listening socket is kept
+  // here and its backlog raised once bound (listen() on a listening socket sets the backlog)
+  socket_t listener = INVALID_SOCKET;
+  http.set_socket_options([&listener](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listener = sock;
+  });
   slosh::server::install_routes(http, service, config->max_body_bytes, log_line, config->token);
   int port = config->port;
   if (port == 0) {
@@ -96,6 +165,7 @@ int main(int argc, char** argv) {
     service.shutdown();
     return kExitFailure;
   }
+  if (listener != INVALID_SOCKET) ::listen(listener, SOMAXCONN);
   std::printf("sloshd: listening on http://%s:%d\n", config->host.c_str(), port);
   std::fflush(stdout);
   log_line(std::to_string(config->workers) + " workers, queue of " +
@@ -113,6 +183,7 @@ int main(int argc, char** argv) {
       signalled = true;
       log_line(std::string("received ") + (received == SIGINT ? "SIGINT" : "SIGTERM") +
                ", stopping");
+      drain(service, signals, config->drain_seconds);
     }
     while (!listening_done) {
       http.stop();
@@ -125,7 +196,8 @@ int main(int argc, char** argv) {
   pthread_kill(signal_thread.native_handle(), SIGUSR1);
   signal_thread.join();
 
-  // running jobs are cancelled and marked queued again for the next start
+  // after a signal drain() has stopped the service already; otherwise running jobs are
+  // cancelled and marked queued again for the next start here
   service.shutdown();
   if (!signalled) {
     log_line("the server stopped listening unexpectedly");

@@ -49,3 +49,35 @@ add_test(NAME slosh_web_page
                  --sloshd $<TARGET_FILE:sloshd> --shared ${CMAKE_SOURCE_DIR}/../shared
                  --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
 set_tests_properties(slosh_web_page PROPERTIES LABELS web TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Reliability (docs/reliability.md), in the default run: a bounded load test of a real sloshd
+# (tests/reliability/load_test.cpp; 20 s of load here, the documented figures come from
+# --duration 60) and the fault tests (kill -9 during a run and during the result write, restart,
+# SIGTERM drain) in tests/reliability/test_faults.cpp.
+add_executable(slosh_load_test ${CMAKE_CURRENT_SOURCE_DIR}/reliability/load_test.cpp)
+target_link_libraries(slosh_load_test PRIVATE httplib::httplib nlohmann_json::nlohmann_json
+                      Threads::Threads)
+slosh_warnings(slosh_load_test)
+add_dependencies(slosh_load_test sloshd)
+add_test(NAME slosh_reliability_load
+         COMMAND slosh_load_test --sloshd $<TARGET_FILE:sloshd> --duration 20 --clients 200)
+set_tests_properties(slosh_reliability_load PROPERTIES LABELS reliability TIMEOUT 120)
+add_executable(slosh_reliability_tests ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_faults.cpp)
+target_link_libraries(slosh_reliability_tests PRIVATE httplib::httplib
+                      nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} GTest::gtest
+                      GTest::gtest_main)
+target_include_directories(slosh_reliability_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(slosh_reliability_tests PRIVATE SLOSHD_PATH="$<TARGET_FILE:sloshd>")
+slosh_warnings(slosh_reliability_tests)
+add_dependencies(slosh_reliability_tests sloshd)
+gtest_discover_tests(slosh_reliability_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS reliability)
+
+# Slurm (docs/slurm.md): a single-node Slurm started by the test itself (MUNGE, slurmctld and
+# slurmd from tests/slurm/slurm.conf.in, under a temporary directory, on free ports), a 4-task
+# campaign through slosh campaign run / slurm and sloshd --executor slurm / local, results
+# compared bit for bit; skipped (77) without slurm-wlm and munge or without root. About 30 s.
+add_test(NAME slosh_slurm_routes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:slosh>
+                 $<TARGET_FILE:sloshd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -34,7 +34,10 @@ double parse_positive(const std::string& flag, const std::string& text) {
 constexpr const char* kFlags[] = {"--host",          "--port",         "--data-dir",
                                   "--workers",       "--queue-size",   "--max-body-bytes",
                                   "--max-particles", "--max-duration", "--max-record-points",
-                                  "--max-steps",     "--token-file"};
+                                  "--max-steps",     "--token-file",   "--drain-seconds",
+                                  "--executor",      "--slurm-partition", "--slurm-account",
+                                  "--slurm-time",    "--slurm-option", "--slurm-setup",
+                                  "--slurm-poll",    "--slosh"};
 
 bool is_flag(const std::string& name) {
   return std::find(std::begin(kFlags), std::end(kFlags), name) != std::end(kFlags);
@@ -68,6 +71,33 @@ void apply(ServerConfig& c, const std::string& flag, const std::string& value) {
   } else if (flag == "--token-file") {
     if (value.empty()) throw ConfigError("--token-file must not be empty");
     c.token_file = value;
+  } else if (flag == "--executor") {
+    if (value != "local" && value != "slurm")
+      throw ConfigError("--executor must be local or slurm, got '" + value + "'");
+    c.executor = value;
+  } else if (flag == "--slurm-partition" || flag == "--slurm-account" ||
+             flag == "--slurm-time") {
+    // each becomes one #SBATCH line of the batch script
+    if (value.find_first_of(" \t\n") != std::string::npos)
+      throw ConfigError(flag + " must not hold spaces, got '" + value + "'");
+    (flag == "--slurm-partition" ? c.slurm.partition
+                                 : flag == "--slurm-account" ? c.slurm.account : c.slurm.time) =
+        value;
+  } else if (flag == "--slurm-option") {
+    if (value.rfind("-", 0) != 0 || value.find('\n') != std::string::npos)
+      throw ConfigError("--slurm-option must be one sbatch option such as --qos=short, got '" +
+                        value + "'");
+    c.slurm.sbatch_options.push_back(value);
+  } else if (flag == "--slurm-setup") {
+    if (value.empty()) throw ConfigError("--slurm-setup must not be empty");
+    c.slurm_setup_file = value;
+  } else if (flag == "--slurm-poll") {
+    c.slurm.poll_seconds = parse_positive(flag, value);
+  } else if (flag == "--slosh") {
+    if (value.empty()) throw ConfigError("--slosh must not be empty");
+    c.slurm.slosh = value;
+  } else if (flag == "--drain-seconds") {
+    c.drain_seconds = value == "0" ? 0.0 : parse_positive(flag, value);
   } else {
     throw ConfigError("unknown option " + flag);
   }
@@ -81,7 +111,10 @@ std::string usage_text() {
   return "usage: sloshd [--host HOST] [--port PORT] [--data-dir DIR] [--workers N]\n"
          "              [--queue-size N] [--max-body-bytes N] [--max-particles N]\n"
          "              [--max-duration S] [--max-record-points N] [--max-steps N]\n"
-         "              [--token-file PATH]\n"
+         "              [--token-file PATH] [--drain-seconds S]\n"
+         "              [--executor local|slurm] [--slurm-partition P] [--slurm-account A]\n"
+         "              [--slurm-time T] [--slurm-option ARG]... [--slurm-setup FILE]\n"
+         "              [--slurm-poll S] [--slosh PATH]\n"
          "\n"
          "The sloshing simulation service (HTTP API v1, see GET /v1/openapi.yaml).\n"
          "\n"
@@ -100,12 +133,31 @@ std::string usage_text() {
          "                           but GET /healthz, TOKEN being the first line of PATH\n"
          "                           (none; env SLOSH_TOKEN gives the token itself, and\n"
          "                           --token-file wins over it)\n"
+         "  --drain-seconds S        on SIGINT or SIGTERM, answer new jobs 503 and wait up to\n"
+         "                           S seconds for the running ones to finish (0)\n"
+         "  --executor local|slurm   where jobs run (local; env SLOSH_EXECUTOR): local runs\n"
+         "                           each in a worker thread; slurm hands each to Slurm with\n"
+         "                           sbatch (one batch job running `slosh run`), follows it\n"
+         "                           with squeue/sacct (pending = queued), cancels it with\n"
+         "                           scancel and reads its results from the data directory,\n"
+         "                           which must be on a filesystem the nodes share; --workers\n"
+         "                           is then the number of jobs handed to Slurm at once\n"
+         "  --slurm-partition P      sbatch --partition (the cluster's default)\n"
+         "  --slurm-account A        sbatch --account (the user's default)\n"
+         "  --slurm-time T           sbatch --time limit per job, e.g. 2:00:00 (the partition's)\n"
+         "  --slurm-option ARG       one more #SBATCH line, e.g. --qos=short (repeatable)\n"
+         "  --slurm-setup FILE       shell lines the batch script runs first (module loads)\n"
+         "  --slurm-poll S           seconds between squeue calls per job (2)\n"
+         "  --slosh PATH             the slosh program as the nodes see it (the slosh beside\n"
+         "                           sloshd, else slosh on the PATH)\n"
          "\n"
          "Without a token anyone who can reach the port may use the API: keep the default\n"
          "--host 127.0.0.1 unless a token is set. The token is never logged.\n"
          "\n"
          "The first line on stdout is \"sloshd: listening on http://HOST:PORT\". SIGINT or\n"
-         "SIGTERM stops the server; running jobs are queued again and finish after a restart.\n";
+         "SIGTERM stops the server: new jobs are answered 503, running jobs get\n"
+         "--drain-seconds to finish, then those still running are queued again and finish\n"
+         "after a restart. A second signal ends the wait.\n";
 }
 
 std::optional<ServerConfig> parse_config(
@@ -116,7 +168,8 @@ std::optional<ServerConfig> parse_config(
   const std::pair<const char*, const char*> kEnv[] = {{"SLOSH_HOST", "--host"},
                                                       {"SLOSH_PORT", "--port"},
                                                       {"SLOSH_DATA_DIR", "--data-dir"},
-                                                      {"SLOSH_WORKERS", "--workers"}};
+                                                      {"SLOSH_WORKERS", "--workers"},
+                                                      {"SLOSH_EXECUTOR", "--executor"}};
   for (const auto& [variable, flag] : kEnv) {
     if (const auto value = getenv(variable)) {
       try {

@@ -29,6 +29,15 @@ void sync_directory(const fs::path& dir) {
 
 }  // namespace
 
+void remove_temporary_files(const fs::path& dir) {
+  std::vector<fs::path> stale;
+  std::error_code ec;
+  for (const fs::directory_entry& file : fs::directory_iterator(dir, ec))
+    if (file.path().filename().string().find(".tmp.") != std::string::npos)
+      stale.push_back(file.path());
+  for (const fs::path& path : stale) fs::remove(path, ec);
+}
+
 JobFiles::JobFiles(fs::path dir) : dir_(std::move(dir)) {}
 
 fs::path JobFiles::path(const std::string& id, const std::string& file) const {
@@ -68,6 +77,9 @@ std::vector<JobState> JobFiles::load(std::vector<std::string>& warnings) {
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_)) {
     const std::string id = entry.path().filename().string();
     if (!entry.is_directory() || !is_valid_id(id)) continue;
+    // a job of the Slurm executor (it has a slurm/ folder) may still be writing its results on
+    // a node, which a restart of the service does not stop: its files are left alone
+    if (!fs::exists(entry.path() / "slurm")) remove_temporary_files(entry.path());
     try {
       if (!fs::exists(entry.path() / "status.json"))
         throw std::runtime_error("no status.json (it was never accepted)");

@@ -7,6 +7,7 @@
 #include "slosh/api/job.hpp"
 #include "slosh/io/result_writer.hpp"
 #include "slosh/server/ids.hpp"
+#include "slosh/server/job_files.hpp"
 
 namespace slosh::server {
 
@@ -72,6 +73,7 @@ std::vector<std::string> RecordStore::load() {
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_)) {
     const std::string id = entry.path().filename().string();
     if (!entry.is_directory() || !is_valid_id(id)) continue;
+    remove_temporary_files(entry.path());
     try {
       RecordMeta meta =
           meta_from_json(json::parse(io::read_text_file((entry.path() / "meta.json").string())));

@@ -1,5 +1,9 @@
 #include "slosh/server/service.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +12,7 @@
 
 #include "slosh/api/runner.hpp"
 #include "slosh/core/run.hpp"
+#include "slosh/io/record_reader.hpp"
 #include "slosh/server/ids.hpp"
 
 namespace slosh::server {
@@ -19,7 +24,6 @@ namespace {
 
 constexpr std::size_t kCachedResults = 4;               // results kept in memory
 constexpr auto kCancelWait = std::chrono::seconds(10);  // DELETE waits this long at most
-constexpr double kProgressInterval = 0.5;               // s between progress reports
 
 // the stored record a (validated) job document names by id, empty if none
 std::string referenced_record(const json& document) {
@@ -47,6 +51,7 @@ struct Service::Job {
   JobState state;
   std::atomic<bool> cancel{false};  // read by the engine every few hundred steps
   bool cancel_requested = false;    // by a client; a cancel without it is a shutdown
+  bool executing = false;           // a worker holds it (for Slurm, maybe still queued there)
 };
 
 Service::Service(ServiceOptions options, LogSink log)
@@ -54,9 +59,13 @@ Service::Service(ServiceOptions options, LogSink log)
       log_(std::move(log)),
       records_(options_.data_dir / "records"),
       files_(options_.data_dir / "jobs"),
-      queue_(options_.queue_size) {}
+      queue_(options_.queue_size),
+      executor_(options_.executor ? options_.executor : std::make_shared<LocalExecutor>()) {}
 
-Service::~Service() { shutdown(); }
+Service::~Service() {
+  shutdown();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
 
 void Service::log(const std::string& line) const {
   if (log_) log_(line);
@@ -64,6 +73,13 @@ void Service::log(const std::string& line) const {
 
 void Service::start() {
   fs::create_directories(options_.data_dir);
+  // one process per data directory: a second one would run the same queued jobs again and
+  // remove the other's temporary files; the kernel drops the lock when the process dies
+  const fs::path lock_path = options_.data_dir / ".lock";
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw std::runtime_error(options_.data_dir.string() +
+                             " is in use by another sloshd (it holds " + lock_path.string() + ")");
   for (const std::string& w : records_.load()) log("warning: " + w);
   std::vector<std::string> warnings;
   std::vector<JobState> states = files_.load(warnings);
@@ -105,12 +121,14 @@ void Service::shutdown() {
     std::lock_guard lock(mutex_);
     for (auto& [id, job] : jobs_) {
       std::lock_guard job_lock(job->mutex);
-      if (job->state.status == JobStatus::kRunning) job->cancel = true;
+      if (job->state.status == JobStatus::kRunning || job->executing) job->cancel = true;
     }
   }
   for (std::thread& t : workers_) t.join();
   workers_.clear();
 }
+
+void Service::stop_accepting() { draining_ = true; }
 
 // ---- records
 
@@ -170,7 +188,7 @@ api::ParseContext Service::parse_context(const ParsedRecord* pending) const {
 }
 
 JobState Service::submit(const json& document, const json& effective, const ParsedRecord* pending) {
-  if (stopping_)
+  if (stopping_ || draining_)
     throw ServiceError(ServiceError::Kind::kUnavailable, "the server is shutting down");
   const auto queue_full = [this] {
     return ServiceError(ServiceError::Kind::kQueueFull,
@@ -397,14 +415,26 @@ void Service::run(Job& job) {
     id = job.state.id;
     effective = job.state.effective;
     // cancelled while it waited, or the server is stopping: it stays as it is
-    if (job.state.status != JobStatus::kQueued || stopping_) return;
-    job.state.status = JobStatus::kRunning;
-    job.state.started = utc_now();
-    persist(job.state);
+    if (job.state.status != JobStatus::kQueued || stopping_ || draining_) return;
+    job.executing = true;
   }
-  ++running_;
-  job.changed.notify_all();
-  log("job " + id + " running");
+
+  // queued -> running: at once for the local executor, when Slurm starts it for the slurm one
+  bool started = false;
+  const auto mark_started = [&] {
+    {
+      std::lock_guard lock(job.mutex);
+      if (started || job.state.status != JobStatus::kQueued) return;
+      job.state.status = JobStatus::kRunning;
+      job.state.started = utc_now();
+      persist(job.state);
+      started = true;
+    }
+    ++running_;
+    job.changed.notify_all();
+    log("job " + id + " running");
+  };
+  if (executor_->starts_immediately()) mark_started();
 
   // the document is validated again against the stored records: the same path for new jobs and
   // for jobs recovered after a restart
@@ -415,15 +445,22 @@ void Service::run(Job& job) {
   } catch (const std::exception& e) {
     failure = std::string("the job can no longer be prepared: ") + e.what();
   }
-  core::RunResult result;
+  ExecutionOutcome outcome;
   if (failure.empty()) {
-    core::RunControl control;
-    control.cancel = &job.cancel;
-    control.progress_interval = kProgressInterval;
-    // one thread per job: a second pair-loop thread gained 17% on short runs but lost 30% over
-    // the full paper case on a shared 2-core machine (README, Benchmark); workers scale instead
-    control.threads = 1;
-    control.on_progress = [&job](const core::Progress& p) {
+    ExecutionRequest request;
+    request.id = id;
+    request.spec = &spec;
+    request.effective = effective;
+    request.dir = fs::absolute(options_.data_dir) / "jobs" / id;
+    request.files = &files_;
+    request.standalone_document = [this, &id] { return standalone_document(id); };
+    request.cancel = &job.cancel;
+    request.detach = [this, &job] {
+      std::lock_guard lock(job.mutex);
+      return stopping_.load() && !job.cancel_requested;
+    };
+    request.on_started = mark_started;
+    request.on_progress = [&job](const core::Progress& p) {
       std::lock_guard lock(job.mutex);
       job.state.progress = std::clamp(p.fraction, 0.0, 1.0);
       job.state.sim_time = p.sim_time;
@@ -431,11 +468,13 @@ void Service::run(Job& job) {
       job.state.eta_seconds = p.eta_seconds;
     };
     try {
-      result = api::run_job(spec, control);
+      outcome = executor_->execute(request);
     } catch (const std::exception& e) {
-      failure = e.what();
+      outcome.failure = e.what();
     }
+    failure = outcome.failure;
   }
+  core::RunResult& result = outcome.result;
 
   // a cancellation nobody asked for is a shutdown: the job runs again after the restart
   bool requeue = false;
@@ -445,20 +484,16 @@ void Service::run(Job& job) {
     requeue = !job.cancel_requested;
   }
 
-  // result files first, status last: a job reported succeeded has all its files
-  if (failure.empty() && !cancelled) {
-    try {
-      files_.write_results(id, result, effective, spec.record);
-    } catch (const std::exception& e) {
-      failure = std::string("the results could not be written: ") + e.what();
-    }
-  }
-
+  // the executor wrote the result files; the status comes last
   std::string line;
   {
     std::lock_guard lock(job.mutex);
     JobState& s = job.state;
-    if (requeue) {
+    job.executing = false;
+    if (s.status == JobStatus::kCancelled) {
+      // cancelled by DELETE before it started (it was waiting in Slurm): already final
+      line = "job " + id + " cancelled before it started";
+    } else if (requeue) {
       s.status = JobStatus::kQueued;
       s.started.clear();
       s.progress = s.sim_time = s.steps_per_second = s.eta_seconds = 0.0;
@@ -498,9 +533,30 @@ void Service::run(Job& job) {
                               std::memory_order_relaxed);
     cache_result(id, std::make_shared<const core::RunResult>(std::move(result)));
   }
-  --running_;
+  if (started) --running_;
   job.changed.notify_all();
   log(line);
+}
+
+// job.json as `slosh run` reads it on its own: a stored record ({"id": ...}) becomes its text
+// inline, with the name, format and options it is parsed with here, so that both validate into
+// the same JobSpec
+json Service::standalone_document(const std::string& id) const {
+  json document = files_.read_document(id);
+  const std::string record_id = referenced_record(document);
+  if (record_id.empty()) return document;
+  const std::optional<RecordMeta> meta = records_.find(record_id);
+  if (!meta) throw std::runtime_error("record " + record_id + " is gone");
+  json inline_record = {
+      {"format", io::to_string(meta->format)},
+      {"data", io::read_text_file((options_.data_dir / "records" / record_id / "record.txt").string())},
+      {"name", meta->name}};
+  if (meta->format == io::RecordFormat::kCsv) {
+    inline_record["units"] = meta->units;
+    if (meta->dt) inline_record["dt"] = *meta->dt;
+  }
+  document["excitation"]["record"] = std::move(inline_record);
+  return document;
 }
 
 }  // namespace slosh::server

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "slosh/api/job.hpp"
+#include "slosh/server/executor_slurm.hpp"
 
 namespace slosh::server {
 
@@ -23,6 +24,10 @@ struct ServerConfig {
   api::Limits limits;                                // job limits enforced by api::parse_job
   std::string token;       // from SLOSH_TOKEN; when not empty, requests need "Bearer <token>"
   std::string token_file;  // --token-file: read by sloshd at start-up, wins over token
+  std::string executor = "local";  // --executor: "local" (worker threads) or "slurm"
+  SlurmOptions slurm;              // --slurm-* and --slosh, for --executor slurm
+  std::string slurm_setup_file;    // --slurm-setup: read by sloshd into slurm.setup
+  double drain_seconds = 0.0;  // s that SIGINT/SIGTERM waits for running jobs before re-queueing
 };
 
 /// A command line that cannot be used; what() says why.
@@ -38,7 +43,8 @@ int default_workers();
 std::string usage_text();
 
 /// Reads the flags in args (without the program name) over the defaults; SLOSH_HOST, SLOSH_PORT,
-/// SLOSH_DATA_DIR and SLOSH_WORKERS (looked up with getenv, which returns nullopt when unset)
+/// SLOSH_DATA_DIR, SLOSH_WORKERS and SLOSH_EXECUTOR (looked up with getenv, which returns
+/// nullopt when unset)
 /// apply first, so a flag wins over its variable; SLOSH_TOKEN sets token. The --token-file is
 /// only named here, not read. Returns nullopt when --help was asked for.
 /// Throws ConfigError for an unknown flag, a missing value or a value out of range.

@@ -14,6 +14,12 @@
 
 namespace slosh::server {
 
+/// Removes the files in dir whose names mark them as temporary (io::write_file_atomic and
+/// io::write_hdf5 write <file>.tmp.<pid>.<n> and rename it): what a crash left of interrupted
+/// writes. Only while no other process writes there (the service holds the data directory's
+/// lock). Errors are ignored.
+void remove_temporary_files(const std::filesystem::path& dir);
+
 /// The jobs directory. Ids must have passed is_valid_id(); nothing here checks them again.
 /// Safe to use from several threads for different jobs.
 class JobFiles {
@@ -42,7 +48,9 @@ class JobFiles {
   core::RunResult read_result(const std::string& id) const;
 
   /// The state of every job with a readable status.json, in no particular order; a warning for
-  /// each job directory that could not be read (the job is left out).
+  /// each job directory that could not be read (the job is left out). Removes the temporary
+  /// files of writes a crash interrupted, except in the directories of Slurm jobs (with a
+  /// slurm/ folder), whose results are written on the nodes.
   std::vector<JobState> load(std::vector<std::string>& warnings);
 
   /// Removes the job's directory and everything in it.

@@ -55,7 +55,8 @@ class RecordStore {
   explicit RecordStore(std::filesystem::path dir);
 
   /// Reads the index from disk (every <id>/meta.json). Returns a warning for each directory that
-  /// could not be read; those records are left out.
+  /// could not be read; those records are left out. Removes the temporary files of writes a
+  /// crash interrupted.
   std::vector<std::string> load();
 
   /// Parses an upload and gives it a new id. Throws io::RecordParseError (naming the line) when

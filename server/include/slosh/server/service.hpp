@@ -20,6 +20,7 @@
 
 #include "slosh/api/job.hpp"
 #include "slosh/core/result.hpp"
+#include "slosh/server/executor.hpp"
 #include "slosh/server/job_files.hpp"
 #include "slosh/server/job_queue.hpp"
 #include "slosh/server/jobs.hpp"
@@ -33,6 +34,8 @@ struct ServiceOptions {
   int workers = 1;                 // worker threads
   std::size_t queue_size = 64;     // jobs waiting, at most
   api::Limits limits;              // applied to every job document
+  // runs the jobs the workers take from the queue; nullptr: a LocalExecutor (in this process)
+  std::shared_ptr<Executor> executor;
 };
 
 /// One line of log (no trailing newline); the caller decides where it goes.
@@ -79,12 +82,18 @@ class Service {
 
   /// Loads the records and jobs of the data directory (creating it if needed), queues again the
   /// jobs that were queued or running when the last process stopped (in creation order), and
-  /// starts the workers. Throws std::runtime_error when the data directory is unusable.
+  /// starts the workers. Throws std::runtime_error when the data directory is unusable or
+  /// another process holds its lock (<data>/.lock, an flock kept while the service lives).
   void start();
 
   /// Stops taking jobs, cancels the running ones and marks them queued again (so the next start
   /// runs them), and joins the workers. Idempotent.
   void shutdown();
+
+  /// The first step of a graceful stop: from now on submit() throws ServiceError kUnavailable
+  /// and the workers start no queued job (those stay queued, on disk too, for the next start);
+  /// running jobs go on. Everything else keeps working. Idempotent; shutdown() follows.
+  void stop_accepting();
 
   const ServiceOptions& options() const { return options_; }
 
@@ -151,6 +160,7 @@ class Service {
   void worker_loop();
   void run(Job& job);
   void persist(const JobState& state);
+  nlohmann::json standalone_document(const std::string& id) const;
   void log(const std::string& line) const;
   std::shared_ptr<const core::RunResult> cached_result(const std::string& id);
   void cache_result(const std::string& id, std::shared_ptr<const core::RunResult> result);
@@ -161,6 +171,7 @@ class Service {
   RecordStore records_;
   JobFiles files_;
   JobQueue queue_;
+  std::shared_ptr<Executor> executor_;
 
   // the registry; also serialises record deletion against job submission
   mutable std::mutex mutex_;
@@ -172,6 +183,8 @@ class Service {
 
   std::vector<std::thread> workers_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> draining_{false};  // stop_accepting() was called
+  int lock_fd_ = -1;                   // holds the flock of <data>/.lock while the service lives
   std::atomic<int> running_{0};
   std::atomic<double> recent_job_seconds_{0.0};  // s, moving average of finished runs' wall time
 };

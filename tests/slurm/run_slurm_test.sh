@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# The Slurm routes end to end on a single-node cluster started here: MUNGE with a generated key
+# and slurmctld + slurmd from tests/slurm/slurm.conf.in, everything (key, sockets, state, spool,
+# pid and log files) under one temporary directory, on free ports that are not Slurm's defaults.
+# tests/slurm/check_routes.py then runs a 4-task campaign locally (slosh campaign run), as a
+# Slurm job array (slosh campaign slurm), through sloshd --executor slurm and through sloshd
+# --executor local, and checks the tables and that all four give the same results bit for bit.
+# The daemons started here are stopped by their pid files when the script exits, pass or fail.
+# Registered with ctest by tests/CMakeLists.txt (label slurm).
+#
+#   run_slurm_test.sh SLOSH SLOSHD SOURCE_DIR
+#
+# Exit 0 passed, 1 failed, 77 skipped (a package is not installed, or not root: slurmd needs it).
+set -euo pipefail
+
+slosh="${1:?usage: run_slurm_test.sh SLOSH SLOSHD SOURCE_DIR}"
+sloshd="$2"
+source_dir="$3"
+
+for tool in munged slurmctld slurmd sbatch squeue scancel sinfo python3; do
+  command -v "$tool" > /dev/null ||
+    { echo "SKIP: $tool is not installed (scripts/install-deps.sh --test installs slurm-wlm and munge)"; exit 77; }
+done
+[ "$(id -u)" -eq 0 ] || { echo "SKIP: slurmd must run as root for this test"; exit 77; }
+
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/slosh-slurm-XXXXXX")"
+# munged wants the socket's directories searchable by everyone and the key private
+chmod 755 "$tmp"
+mkdir -m 700 "$tmp/munge"
+mkdir -m 755 "$tmp/run" "$tmp/state" "$tmp/spool" "$tmp/work"
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# stop_daemon NAME PIDFILE: SIGTERM, up to 15 s, then SIGKILL
+stop_daemon() {
+  local name="$1" pidfile="$2" pid waited=0
+  [ -s "$pidfile" ] || return 0
+  pid="$(cat "$pidfile")"
+  kill -0 "$pid" 2> /dev/null || return 0
+  kill -TERM "$pid" 2> /dev/null || true
+  while kill -0 "$pid" 2> /dev/null && [ "$waited" -lt 150 ]; do
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  if kill -0 "$pid" 2> /dev/null; then
+    echo "$name ($pid) did not stop within 15 s of SIGTERM; killing it" >&2
+    kill -KILL "$pid" 2> /dev/null || true
+  fi
+}
+
+cleanup() {
+  local status=$?
+  stop_daemon slurmd "$tmp/slurmd.pid"
+  stop_daemon slurmctld "$tmp/slurmctld.pid"
+  stop_daemon munged "$tmp/munged.pid"
+  if [ "$status" -ne 0 ]; then
+    for log in munged.log slurmctld.log slurmd.log; do
+      [ -f "$tmp/$log" ] && { echo "---- $log (last 25 lines)" >&2; tail -n 25 "$tmp/$log" >&2; }
+    done
+  fi
+  rm -rf "$tmp"
+  exit "$status"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+started=$(date +%s)
+
+# ---- MUNGE
+dd if=/dev/urandom of="$tmp/munge/munge.key" bs=1024 count=1 status=none
+chmod 400 "$tmp/munge/munge.key"
+munged --key-file="$tmp/munge/munge.key" --socket="$tmp/run/munge.socket" \
+  --pid-file="$tmp/munged.pid" --log-file="$tmp/munged.log" --seed-file="$tmp/munge/seed" ||
+  fail "munged did not start"
+
+# ---- Slurm: two free ports, the configuration, the daemons
+read -r ctld_port slurmd_port < <(python3 -c '
+import socket
+socks = [socket.socket() for _ in range(2)]
+for s in socks:
+    s.bind(("127.0.0.1", 0))
+print(*[s.getsockname()[1] for s in socks])')
+host="$(hostname -s)"
+cpus="$(nproc)"
+sed -e "s|@HOST@|$host|g" -e "s|@CTLD_PORT@|$ctld_port|g" -e "s|@SLURMD_PORT@|$slurmd_port|g" \
+  -e "s|@MUNGE_SOCKET@|$tmp/run/munge.socket|g" -e "s|@DIR@|$tmp|g" -e "s|@CPUS@|$cpus|g" \
+  -e "s|@MEMORY@|500|g" "$source_dir/tests/slurm/slurm.conf.in" > "$tmp/slurm.conf"
+export SLURM_CONF="$tmp/slurm.conf"
+slurmctld || fail "slurmctld did not start"
+slurmd || fail "slurmd did not start"
+tries=0
+until [ "$(sinfo -h -o %T 2> /dev/null)" = "idle" ]; do
+  [ "$tries" -lt 300 ] || fail "the node did not become idle within 30 s: $(sinfo 2>&1)"
+  sleep 0.1
+  tries=$((tries + 1))
+done
+echo "Slurm up in $(($(date +%s) - started)) s: node $host, $cpus CPUs, controller port $ctld_port"
+
+# ---- the routes
+python3 "$source_dir/tests/slurm/check_routes.py" --slosh "$slosh" --sloshd "$sloshd" \
+  --work "$tmp/work" || fail "the Slurm routes do not agree (see above)"
+echo "PASS: slurm routes in $(($(date +%s) - started)) s"
