@@ -1,3 +1,3 @@
-add_executable(slosh slosh_main.cpp campaign.cpp process.cpp)
+add_executable(slosh slosh_main.cpp campaign.cpp)
 target_link_libraries(slosh PRIVATE slosh_api Threads::Threads)
 slosh_warnings(slosh)

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "process.hpp"
+#include "slosh/io/process.hpp"
 #include "slosh/api/job.hpp"
 #include "slosh/io/record_reader.hpp"
 #include "slosh/io/result_writer.hpp"
@@ -28,6 +28,11 @@
 namespace slosh::cli {
 
 namespace fs = std::filesystem;
+using io::CommandResult;
+using io::exit_status;
+using io::run_command;
+using io::shell_quote;
+using io::spawn_logged;
 using nlohmann::json;
 
 namespace {

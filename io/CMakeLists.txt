@@ -1,5 +1,6 @@
-# slosh_io: record files in, result files out (JSON, CSV, HDF5 + XDMF).
+# slosh_io: record files in, result files out (JSON, CSV, HDF5 + XDMF), child processes.
 add_library(slosh_io
+  src/process.cpp
   src/record_reader.cpp
   src/result_json.cpp
   src/result_hdf5.cpp

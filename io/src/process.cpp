@@ -1,4 +1,4 @@
-#include "process.hpp"
+#include "slosh/io/process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -11,7 +11,7 @@
 
 extern char** environ;
 
-namespace slosh::cli {
+namespace slosh::io {
 
 namespace {
 
@@ -121,4 +121,4 @@ std::string shell_quote(const std::string& text) {
   return out + "'";
 }
 
-}  // namespace slosh::cli
+}  // namespace slosh::io

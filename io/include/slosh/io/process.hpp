@@ -1,13 +1,14 @@
 #pragma once
-// Child processes for the campaign commands: Slurm's command-line tools (sbatch, squeue) with
-// their output captured, and `slosh run` tasks with their output sent to a log file.
+// Child processes, started with posix_spawn (safe from any thread): Slurm's command-line tools
+// (sbatch, squeue, sacct, scancel) with their output captured, for the campaign commands and the
+// service's Slurm executor, and `slosh run` tasks with their output sent to a log file.
 
 #include <sys/types.h>
 
 #include <string>
 #include <vector>
 
-namespace slosh::cli {
+namespace slosh::io {
 
 /// How a command ended and what it printed.
 struct CommandResult {
@@ -30,4 +31,4 @@ int exit_status(int wait_status);
 /// text quoted for a POSIX shell: in single quotes, any single quote written as '\''.
 std::string shell_quote(const std::string& text);
 
-}  // namespace slosh::cli
+}  // namespace slosh::io
