@@ -720,7 +720,7 @@ components:
         progress: {type: number, minimum: 0, maximum: 1, description: "Fraction of the simulated span."}
         sim_time: {type: number, description: "s, simulated time reached (record time base)."}
         steps_per_second: {type: number}
-        eta_seconds: {type: number, description: "s of wall time left, estimated."}
+        eta_seconds: {type: number, description: "s of wall time left, estimated from the rate so far; 0 while queued and until the first estimate (256 steps into the run)."}
         created: {type: string, format: date-time}
         started: {type: string, format: date-time, nullable: true}
         finished: {type: string, format: date-time, nullable: true}
@@ -807,9 +807,12 @@ components:
             end: {type: number}
         numerics:
           type: object
-          description: "preset (\"paper\"), then any of particles_x, particles_y, beta, dt, gamma,
-            b_coefficient, restitution, bounce_distance, corner_ghosts, hydrostatic_ghosts,
-            density_diffusion, artificial_viscosity, max_density_deviation, kernel, integrator."
+          description: "preset (\"paper\", \"accurate\" or \"fast\"), then any of particles_x,
+            particles_y, beta, dt (s, or \"auto\"), dt_safety, gamma, b_coefficient, restitution,
+            bounce_distance, corner_ghosts, hydrostatic_ghosts, density_diffusion,
+            artificial_viscosity, max_density_deviation, kernel (\"spiky\", \"wendland_c2\"),
+            integrator (\"ab4\", \"symplectic\"), settle_time, settle_damping_time; or
+            resolution \"auto\" with tolerance (default 0.05) instead of particles_x."
           additionalProperties: true
         linear:
           type: object

@@ -125,7 +125,10 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
 
   double force_sum = 0.0;
   std::int64_t force_count = 0;
-  Clock::time_point last_report = start;
+  // the first report comes at the first check (step 256), so that an estimate exists at once
+  Clock::time_point last_report =
+      start - std::chrono::duration_cast<Clock::duration>(
+                  std::chrono::duration<double>(control.progress_interval));
   std::int64_t next_sample = 1;  // index of the next output sample
   // the next step of the variable-step run: the stability limit, at most p.dt, split evenly
   // over what is left to the next sample, snapshot or the end of the record

@@ -86,6 +86,27 @@ TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   EXPECT_GT(r1.probes[0].peak.max, 0.001);  // the liquid moved: the comparison means something
 }
 
+// The first progress report comes at the first check, step 256, with an estimate of the time
+// left; later ones come about every progress_interval of wall time, with rising fractions.
+TEST(SphRun, ReportsProgressWithAnEstimateAtOnce) {
+  const SimParams p = paper_params();
+  const Accelerogram rec = synthetic_accelerogram(0.1, 0.01, 1.0);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}};
+  std::vector<Progress> reports;
+  RunControl control;  // the default interval, 0.5 s
+  control.on_progress = [&](const Progress& progress) { reports.push_back(progress); };
+  const RunResult r = run_sph(p, rec, out, control);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded);
+  ASSERT_GE(reports.size(), 1u);
+  EXPECT_EQ(reports[0].steps, 256);  // of 2000 steps of 5e-5 s
+  EXPECT_NEAR(reports[0].fraction, 256.0 / 2000.0, 1e-9);
+  EXPECT_GT(reports[0].eta_seconds, 0.0);
+  for (std::size_t k = 1; k < reports.size(); ++k)
+    EXPECT_GT(reports[k].fraction, reports[k - 1].fraction);
+}
+
 // The symplectic integrator's three passes and its kept gradients allocate nothing either.
 TEST(SphStep, SymplecticAllocatesNothing) {
   TankSpec tank;
