@@ -1,3 +1,21 @@
 add_executable(bench_paper bench_paper.cpp)
 target_link_libraries(bench_paper PRIVATE slosh_io slosh_core)
 slosh_warnings(bench_paper)
+
+# Validation and speed-against-accuracy benches (issue 4; docs/accuracy.md). Data and record
+# paths are command-line arguments: nothing here depends on ../shared.
+add_library(slosh_bench_support STATIC
+  support/analysis.cpp
+  support/cases.cpp
+  support/pareto.cpp
+  support/svg.cpp
+)
+target_include_directories(slosh_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slosh_bench_support PUBLIC slosh_io slosh_core)
+slosh_warnings(slosh_bench_support)
+add_executable(bench_validate validate.cpp)
+target_link_libraries(bench_validate PRIVATE slosh_bench_support)
+slosh_warnings(bench_validate)
+add_executable(bench_speed_vs_accuracy speed_vs_accuracy.cpp)
+target_link_libraries(bench_speed_vs_accuracy PRIVATE slosh_bench_support)
+slosh_warnings(bench_speed_vs_accuracy)

@@ -81,3 +81,19 @@ add_test(NAME slosh_slurm_routes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:slosh>
                  $<TARGET_FILE:sloshd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# The validation benches (bench/, docs/accuracy.md): unit tests of their helpers (default run),
+# every bench in --smoke mode (a few seconds; label bench) and in --quick mode (minutes; label
+# long, so only with ctest -L long or -L bench).
+slosh_test_binary(slosh_bench_tests bench slosh_bench_support)
+add_test(NAME slosh_bench_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/run_benches.sh
+                 $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>
+                 ${CMAKE_SOURCE_DIR}/../shared --smoke)
+set_tests_properties(slosh_bench_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME slosh_bench_quick
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/run_benches.sh
+                 $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>
+                 ${CMAKE_SOURCE_DIR}/../shared --quick)
+set_tests_properties(slosh_bench_quick PROPERTIES LABELS "bench;long" TIMEOUT 1800
+                     SKIP_RETURN_CODE 77)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Runs every bench_validate case and bench_speed_vs_accuracy in a mode (--smoke: seconds, checks
+# the pipeline; --quick: minutes) into a temporary folder and checks that each exits 0 and writes
+# its CSV and SVG files. Exit 77 (skipped) when the reference data folder is absent.
+#   run_benches.sh BENCH_VALIDATE BENCH_SPEED SHARED_DIR --smoke|--quick
+set -euo pipefail
+validate=$1 speed=$2 shared=$3 mode=$4
+data=$shared/data
+for f in validation/faltinsen2000_fig7_digitized.csv validation/bouscasse2013_series5_fig19_digitized.csv \
+         ground_motions/I-ELC180.AT2; do
+  if [[ ! -f $data/$f ]]; then echo "skipped: $data/$f not available"; exit 77; fi
+done
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$validate" linear "$mode" --out "$out"
+"$validate" faltinsen "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
+"$validate" bouscasse "$mode" --out "$out" --data "$data/validation/bouscasse2013_series5_fig19_digitized.csv"
+"$validate" paper "$mode" --out "$out" --record "$data/ground_motions/I-ELC180.AT2"
+"$speed" all "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
+for f in validate_linear.csv validate_linear.svg validate_faltinsen.csv validate_faltinsen.svg \
+         validate_bouscasse.csv validate_bouscasse.svg validate_paper.csv \
+         validate_paper_snapshots.svg speed_linear.csv speed_linear.svg speed_faltinsen.csv \
+         speed_faltinsen.svg; do
+  [[ -s $out/$f ]] || { echo "missing or empty: $f"; exit 1; }
+done
+for f in "$out"/*.svg; do
+  head -c 5 "$f" | grep -q '<?xml' || { echo "not an SVG: $f"; exit 1; }
+  tail -c 8 "$f" | grep -q '</svg>' || { echo "unterminated SVG: $f"; exit 1; }
+done
+# a missing data file is reported by name with a non-zero exit
+if "$validate" faltinsen --smoke --out "$out" --data "$out/absent.csv" 2> "$out/err.txt"; then
+  echo "an absent data file was accepted"; exit 1
+fi
+grep -q "absent.csv" "$out/err.txt" || { echo "the error does not name the file"; exit 1; }
+echo "benches ran ($mode)"
