@@ -118,6 +118,11 @@ std::vector<Config> sweep(Mode mode) {
       {"wendland_beta4_symplectic_auto", 60, 1, all_of({wendland(), beta(4), symplectic_auto})},
       {"nx40_wendland_beta4_symplectic_auto", 40, 1,
        all_of({wendland(), beta(4), symplectic_auto})},
+      // the presets of api/src/job.cpp, and a neighbour of the fast one
+      {"fast", 30, 1, all_of({wendland(), beta(3), symplectic_auto})},
+      {"nx30_wendland_beta4_symplectic_auto", 30, 1,
+       all_of({wendland(), beta(4), symplectic_auto})},
+      {"accurate", 80, 1, all_of({wendland(), beta(4), symplectic_auto})},
   };
   return c;
 }
@@ -285,7 +290,8 @@ int run_case(const Args& a, const std::string& name) {
         << "," << (on_front[i] ? 1 : 0);
     for (double v : r.extra) csv << "," << v;
     csv << "\n";
-    sp.push_back({cost(r), r.error, r.label, r.label == "paper"});
+    sp.push_back({cost(r), r.error, r.label,
+                  r.label == "paper" || r.label == "fast" || r.label == "accurate"});
     xs.push_back(cost(r));
     ys.push_back(r.error);
   }

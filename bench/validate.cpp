@@ -1,6 +1,6 @@
 // Validation cases with numbers (issue 4, part 1), one command each:
 //
-//   bench_validate linear|faltinsen|bouscasse|paper [--quick|--smoke] [--out DIR]
+//   bench_validate linear|faltinsen|bouscasse|paper|resolution [--quick|--smoke] [--out DIR]
 //                  [--data FILE] [--record FILE.AT2] [--end S] [--repeat N] [--jobs N]
 //                  [--nx N,N,...]
 //
@@ -13,6 +13,10 @@
 //   paper      the seed paper's El Centro case (--record, scaled to 0.2457 g): peak sloshing
 //              heights at the walls and their convergence with resolution against the finest
 //              run, and the free surface at the paper's eight snapshot times as an SVG figure
+//   resolution the error of the peak (forced) elevation against linear theory by kernel, beta
+//              and resolution with the symplectic integrator and the automatic step: the table
+//              behind "numerics": {"resolution": "auto"} (api/src/resolution.cpp), printed also
+//              as its C++ rows
 //
 // Each prints its figures and writes CSV (and SVG) files to --out (default "."). --quick runs
 // coarser and shorter variants (about a minute each), --smoke tiny ones that only check that the
@@ -63,7 +67,8 @@ std::vector<Config> resolutions(const Args& a, std::vector<Config> configs) {
 }
 
 const char* kUsage =
-    "usage: bench_validate linear|faltinsen|bouscasse|paper [--quick|--smoke] [--out DIR]\n"
+    "usage: bench_validate linear|faltinsen|bouscasse|paper|resolution [--quick|--smoke]\n"
+    "                      [--out DIR]\n"
     "                      [--data FILE] [--record FILE.AT2] [--end S] [--repeat N]\n"
     "                      [--jobs N] [--nx N,N,...]\n";
 
@@ -221,6 +226,75 @@ int run_linear_case(const Args& a) {
                       "Free decay in the paper tank: SPH against the linear modal solution"));
   std::printf("# wrote %s, %s\n", path_in(a, "validate_linear.csv").c_str(),
               path_in(a, "validate_linear.svg").c_str());
+  return 0;
+}
+
+// The measurements behind "resolution": "auto": the off-resonance harmonic case of
+// run_linear_case (the amplitude of the forced response is the peak elevation of a steady
+// sloshing), for each kernel and beta the table covers, with the numerics the presets use (the
+// symplectic integrator, the automatic step; Wendland C2 settled 0.5 s).
+int run_resolution_case(const Args& a) {
+  struct Family {
+    const char* kernel;  // as in api/src/resolution.cpp
+    double beta;
+    Options options;
+  };
+  const Options symplectic_auto = all_of({symplectic(), auto_dt()});
+  const std::vector<Family> families = {
+      {"kSpiky", 2.0, symplectic_auto},
+      {"kSpiky", 4.0, all_of({beta(4), symplectic_auto})},
+      {"kWendlandC2", 3.0, all_of({wendland(), beta(3), symplectic_auto})},
+      {"kWendlandC2", 4.0, all_of({wendland(), beta(4), symplectic_auto})},
+  };
+  std::vector<int> ladder = {20, 30, 40, 60, 80, 120};
+  HarmonicSetup harmonic;
+  if (a.mode == Mode::kQuick) ladder = {20, 30, 40};
+  if (a.mode == Mode::kSmoke) {
+    ladder = {12, 16};
+    harmonic.duration = 2.5;
+    harmonic.cycles = 1.0;
+  }
+  if (!a.nx.empty()) ladder = a.nx;
+  std::vector<std::pair<std::size_t, int>> runs;  // (family, particles across)
+  for (std::size_t f = 0; f < families.size(); ++f)
+    for (int n : ladder) runs.emplace_back(f, n);
+  std::vector<HarmonicFigures> results(runs.size());
+  const RepeatPolicy once{a.repeat, 20.0};
+  parallel_for(int(runs.size()), a.jobs, [&](int i) {
+    const auto [f, n] = runs[i];
+    results[i] = run_harmonic(Config("nx" + std::to_string(n), n, 1.0, families[f].options),
+                              harmonic, once);
+  });
+  std::printf(
+      "# peak (forced) elevation against linear theory: a_g = %.2f m/s^2 sin(2 pi %.2f f1 t), "
+      "%.1f s, gauge %.3f m, last %.0f periods; symplectic, dt auto\n",
+      harmonic.amplitude, harmonic.ratio, harmonic.duration, harmonic.gauge, harmonic.cycles);
+  std::printf("%-12s %5s %5s %9s %8s %8s %10s %9s  %s\n", "kernel", "beta", "nx", "dt_s", "cpu_s",
+              "wall_s", "amp_ratio", "error", "status");
+  std::ostringstream csv, rows;
+  csv << "kernel,beta,particles_x,particles,steps,dt_s,cpu_s,wall_s,status,amplitude_ratio,"
+         "error,phase_diff_rad\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Family& fam = families[runs[i].first];
+    const HarmonicFigures& h = results[i];
+    const core::SimParams& p = h.run.params;
+    const double error = std::abs(1.0 - h.amplitude_ratio);
+    std::printf("%-12s %5.1f %5d %9.3g %8.2f %8.2f %10.4f %9.4f  %s\n", fam.kernel, fam.beta, p.nx,
+                p.dt, h.run.cpu, h.run.wall, h.amplitude_ratio, error, status_of(h.run));
+    csv << fam.kernel << "," << fam.beta << "," << p.nx << "," << p.particles << ","
+        << h.run.result.diagnostics.steps << "," << p.dt << "," << h.run.cpu << "," << h.run.wall
+        << "," << status_of(h.run) << "," << h.amplitude_ratio << "," << error << ","
+        << h.phase_difference << "\n";
+    if (h.run.ok()) {
+      char row[128];
+      std::snprintf(row, sizeof row, "    {core::KernelType::%s, %.1f, %d, %.4f},\n", fam.kernel,
+                    fam.beta, p.nx, error);
+      rows << row;
+    }
+  }
+  std::printf("# rows for api/src/resolution.cpp:\n%s", rows.str().c_str());
+  write_file(path_in(a, "validate_resolution.csv"), csv.str());
+  std::printf("# wrote %s\n", path_in(a, "validate_resolution.csv").c_str());
   return 0;
 }
 
@@ -484,6 +558,7 @@ int main(int argc, char** argv) {
     if (a.command == "faltinsen") return run_faltinsen(a);
     if (a.command == "bouscasse") return run_bouscasse(a);
     if (a.command == "paper") return run_paper_case(a);
+    if (a.command == "resolution") return run_resolution_case(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_validate: %s\n", e.what());
     return 1;

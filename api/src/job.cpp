@@ -28,10 +28,11 @@ const char* to_string(Model model) {
 std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
   if (name == "paper") return core::NumericsSpec{};  // the defaults are the seed paper's
   // Both: Wendland C2 (stable at rest once settled, SphRest), the symplectic integrator with
-  // the automatic step (4-5 times AB4's stable step), settled 0.5 s. Measured peak-elevation
-  // errors against linear theory (harmonic forcing, api/src/resolution.cpp; docs/accuracy.md).
+  // the automatic step (4-5 times AB4's stable step), settled 0.5 s. Measured in the paper's tank
+  // (docs/accuracy.md, sections 5-7): first-mode frequency error against linear theory and the
+  // error of the forced (harmonic) peak elevation, and the CPU time of that free decay.
   if (name == "accurate") {
-    // beta 4 at 80 across: 0.15 % (0.52 % at 120); the best measured
+    // beta 4, 80 across: frequency 0.44 %, forced peak 0.67 %, 7.9 s; the most accurate measured
     core::NumericsSpec n;
     n.kernel = core::KernelType::kWendlandC2;
     n.integrator = core::Integrator::kSymplectic;
@@ -42,8 +43,8 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
     return n;
   }
   if (name == "fast") {
-    // beta 3 at 30 across: 3.3 % (at most 4.6 % at any finer measured resolution); the
-    // cheapest measured within 5 %
+    // beta 3, 30 across: frequency 0.51 %, forced peak 3.6 %, 0.30 s (the paper preset: 3.98 %,
+    // 16 %, 5.6 s); the cheapest point of the speed-accuracy front, within 5 %
     core::NumericsSpec n;
     n.kernel = core::KernelType::kWendlandC2;
     n.integrator = core::Integrator::kSymplectic;

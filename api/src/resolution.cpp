@@ -11,11 +11,12 @@ namespace slosh::api {
 namespace {
 
 // Measured relative error of the peak elevation against linear theory, by kernel, beta and
-// particles across the tank length (docs/accuracy.md, "Resolution for a tolerance"): harmonic
-// forcing a_g = 0.25 m/s^2 sin(2 pi 0.7 f1 t) after a two-period ramp, 7 s, in the paper tank
+// particles across the tank length (docs/accuracy.md, section 7): harmonic forcing
+// a_g = 0.25 m/s^2 sin(2 pi 0.7 f1 t) after a two-period ramp, 7 s, in the paper tank
 // (L = 0.4 m, h_l = 0.1 m, k1 eta = 0.07), amplitude of the response at f over the last four
-// periods at x = dx/2 against run_linear (damping 1 %, 25 modes); symplectic integrator with the
-// automatic step; Wendland C2 rows settled 0.5 s. Produced by bench_validate resolution.
+// periods at 0.01 m from the left wall against run_linear (25 modes, laminar damping 0.113 %);
+// the symplectic integrator with the automatic step, Wendland C2 settled 0.5 s. The rows are
+// printed by `bench_validate resolution`.
 struct Measured {
   core::KernelType kernel;
   double beta;
@@ -23,29 +24,30 @@ struct Measured {
   double error;
 };
 constexpr Measured kMeasured[] = {
-    // spiky, beta 2: the paper's kernel and smoothing length (AB4 at the paper's dt, scaled with
-    // dx: 0.195, 0.160, 0.140 at 30, 60, 120 across)
-    {core::KernelType::kSpiky, 2.0, 30, 0.243},
-    {core::KernelType::kSpiky, 2.0, 60, 0.173},
-    {core::KernelType::kSpiky, 2.0, 120, 0.141},
-    // spiky, beta 3
-    {core::KernelType::kSpiky, 3.0, 30, 0.0869},
-    {core::KernelType::kSpiky, 3.0, 60, 0.0602},
-    {core::KernelType::kSpiky, 3.0, 120, 0.0564},
-    // Wendland C2, beta 3
-    {core::KernelType::kWendlandC2, 3.0, 20, 0.0861},
-    {core::KernelType::kWendlandC2, 3.0, 30, 0.0332},
-    {core::KernelType::kWendlandC2, 3.0, 40, 0.0461},
-    {core::KernelType::kWendlandC2, 3.0, 60, 0.0364},
-    {core::KernelType::kWendlandC2, 3.0, 80, 0.0256},
-    {core::KernelType::kWendlandC2, 3.0, 120, 0.0229},
-    // Wendland C2, beta 4
-    {core::KernelType::kWendlandC2, 4.0, 20, 0.1431},
-    {core::KernelType::kWendlandC2, 4.0, 30, 0.0395},
-    {core::KernelType::kWendlandC2, 4.0, 40, 0.0205},
-    {core::KernelType::kWendlandC2, 4.0, 60, 0.0063},
-    {core::KernelType::kWendlandC2, 4.0, 80, 0.0015},
-    {core::KernelType::kWendlandC2, 4.0, 120, 0.0052},
+    {core::KernelType::kSpiky, 2.0, 20, 0.1954},
+    {core::KernelType::kSpiky, 2.0, 30, 0.2138},
+    {core::KernelType::kSpiky, 2.0, 40, 0.2032},
+    {core::KernelType::kSpiky, 2.0, 60, 0.1060},
+    {core::KernelType::kSpiky, 2.0, 80, 0.1372},
+    {core::KernelType::kSpiky, 2.0, 120, 0.1260},
+    {core::KernelType::kSpiky, 4.0, 20, 0.1037},
+    {core::KernelType::kSpiky, 4.0, 30, 0.0524},
+    {core::KernelType::kSpiky, 4.0, 40, 0.0510},
+    {core::KernelType::kSpiky, 4.0, 60, 0.0343},
+    {core::KernelType::kSpiky, 4.0, 80, 0.0320},
+    {core::KernelType::kSpiky, 4.0, 120, 0.0297},
+    {core::KernelType::kWendlandC2, 3.0, 20, 0.0901},
+    {core::KernelType::kWendlandC2, 3.0, 30, 0.0364},
+    {core::KernelType::kWendlandC2, 3.0, 40, 0.0513},
+    {core::KernelType::kWendlandC2, 3.0, 60, 0.0351},
+    {core::KernelType::kWendlandC2, 3.0, 80, 0.0273},
+    {core::KernelType::kWendlandC2, 3.0, 120, 0.0261},
+    {core::KernelType::kWendlandC2, 4.0, 20, 0.1470},
+    {core::KernelType::kWendlandC2, 4.0, 30, 0.0442},
+    {core::KernelType::kWendlandC2, 4.0, 40, 0.0244},
+    {core::KernelType::kWendlandC2, 4.0, 60, 0.0113},
+    {core::KernelType::kWendlandC2, 4.0, 80, 0.0067},
+    {core::KernelType::kWendlandC2, 4.0, 120, 0.0091},
 };
 
 // The still-liquid depth over the tank length of the measurements: their depth resolution is a

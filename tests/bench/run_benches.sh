@@ -16,9 +16,10 @@ trap 'rm -rf "$out"' EXIT
 "$validate" faltinsen "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
 "$validate" bouscasse "$mode" --out "$out" --data "$data/validation/bouscasse2013_series5_fig19_digitized.csv"
 "$validate" paper "$mode" --out "$out" --record "$data/ground_motions/I-ELC180.AT2"
+"$validate" resolution "$mode" --out "$out"
 "$speed" all "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
 for f in validate_linear.csv validate_linear.svg validate_faltinsen.csv validate_faltinsen.svg \
-         validate_bouscasse.csv validate_bouscasse.svg validate_paper.csv \
+         validate_bouscasse.csv validate_bouscasse.svg validate_paper.csv validate_resolution.csv \
          validate_paper_snapshots.svg speed_linear.csv speed_linear.svg speed_faltinsen.csv \
          speed_faltinsen.svg; do
   [[ -s $out/$f ]] || { echo "missing or empty: $f"; exit 1; }
