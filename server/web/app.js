@@ -372,7 +372,7 @@ function jobDocument() {
     if (v !== null) doc.excitation[key] = v;
   }
   if (model !== "linear") {
-    doc.numerics = { particles_x: numberOf("particles-x") || 60 };
+    doc.numerics = { preset: $("preset").value, particles_x: numberOf("particles-x") || 60 };
     doc.output.snapshots = { every: frameEvery() };
   }
   return doc;
@@ -819,6 +819,11 @@ function init() {
   $("record-delete").addEventListener("click", deleteRecord);
   $("job-form").addEventListener("submit", submitJob);
   $("job-form").addEventListener("input", updateFrameNote);
+  // each preset's own resolution (api/src/job.cpp), which the field then overrides
+  $("preset").addEventListener("change", (e) => {
+    $("particles-x").value = { paper: 60, fast: 30, accurate: 80 }[e.target.value];
+    updateFrameNote();
+  });
   $("job-select").addEventListener("change", (e) => showJob(e.target.value).catch(report));
   $("jobs-refresh").addEventListener("click", () => loadJobs().catch(report));
   $("cancel").addEventListener("click", cancelJob);

@@ -191,6 +191,14 @@ def run(args, tmp, started):
         "return false;", 10, "the record's trace")
     check_canvas(session, "record-chart", 0.003, 2, "record trace")
 
+    # picking a preset sets its resolution; the job then runs the paper preset, coarsely
+    pick_preset = ("const s = document.getElementById('preset'); s.value = arguments[0];"
+                   "s.dispatchEvent(new Event('change'));")
+    session.execute(pick_preset, "fast")
+    across = session.execute("return document.getElementById('particles-x').value")
+    check(across == "30", f"the fast preset set {across!r} particles across, not 30")
+    session.execute(pick_preset, "paper")
+
     # the form: the default tank, a coarse resolution, the first END seconds
     session.type("#particles-x", str(PARTICLES_X))
     session.type("#end", str(END))
@@ -229,6 +237,7 @@ def run(args, tmp, started):
     job = server.api(f"/v1/jobs/{job_id}")
     eff = job["effective"]
     check(eff["numerics"]["particles_x"] == PARTICLES_X, f"particles_x {eff['numerics']}")
+    check(eff["preset"] == "paper", f"preset {eff.get('preset')!r}")
     check(abs(eff["excitation"]["end"] - END) < 1e-12, f"end {eff['excitation']}")
     snapshot_times = eff["output"]["snapshots"]
     check(len(snapshot_times) >= 10, f"{len(snapshot_times)} snapshots requested")
