@@ -40,16 +40,6 @@ add_test(NAME slosh_long_free_decay
 set_tests_properties(slosh_long_free_decay PROPERTIES LABELS long ENVIRONMENT SLOSH_LONG_TESTS=1
                      TIMEOUT 1800)
 
-# The web page (server/web, GET /) end to end in Debian's headless chromium through chromedriver
-# (tests/web, Python standard library only): uploads El Centro, runs a short job from the form,
-# checks the drawn canvases and the shown peaks against the API; screenshots go to
-# tests/web_artifacts in the build tree. Skips (77) without the record, chromium or chromedriver.
-add_test(NAME slosh_web_page
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/test_web_page.py
-                 --sloshd $<TARGET_FILE:sloshd> --shared ${CMAKE_SOURCE_DIR}/../shared
-                 --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
-set_tests_properties(slosh_web_page PROPERTIES LABELS web TIMEOUT 120 SKIP_RETURN_CODE 77)
-
 # Reliability (docs/reliability.md), in the default run: a bounded load test of a real sloshd
 # (tests/reliability/load_test.cpp; 20 s of load here, the documented figures come from
 # --duration 60) and the fault tests (kill -9 during a run and during the result write, restart,
@@ -73,14 +63,19 @@ add_dependencies(slosh_reliability_tests sloshd)
 gtest_discover_tests(slosh_reliability_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS reliability)
 
-# Slurm (docs/slurm.md): a single-node Slurm started by the test itself (MUNGE, slurmctld and
-# slurmd from tests/slurm/slurm.conf.in, under a temporary directory, on free ports), a 4-task
-# campaign through slosh campaign run / slurm and sloshd --executor slurm / local, results
-# compared bit for bit; skipped (77) without slurm-wlm and munge or without root. About 30 s.
-add_test(NAME slosh_slurm_routes
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:slosh>
-                 $<TARGET_FILE:sloshd> ${CMAKE_SOURCE_DIR})
-set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
+# The fuzz targets' seed corpora and every input that once made them fail (fuzz/corpus,
+# fuzz/regressions), replayed through the same entry functions without libFuzzer, so they run
+# in every build, the sanitizer builds included (docs/fuzzing-and-sanitizers.md).
+foreach(target record job)
+  add_executable(slosh_fuzz_replay_${target} ${CMAKE_SOURCE_DIR}/fuzz/fuzz_${target}.cpp
+                                             ${CMAKE_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(slosh_fuzz_replay_${target} PRIVATE slosh_api)
+  slosh_warnings(slosh_fuzz_replay_${target})
+  add_test(NAME slosh_fuzz_replay_${target}
+           COMMAND slosh_fuzz_replay_${target} ${CMAKE_SOURCE_DIR}/fuzz/corpus/${target}
+                   ${CMAKE_SOURCE_DIR}/fuzz/regressions/${target})
+  set_tests_properties(slosh_fuzz_replay_${target} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()
 
 # The validation benches (bench/, docs/accuracy.md): unit tests of their helpers (default run),
 # every bench in --smoke mode (a few seconds; label bench) and in --quick mode (minutes; label
@@ -97,3 +92,22 @@ add_test(NAME slosh_bench_quick
                  ${CMAKE_SOURCE_DIR}/../shared --quick)
 set_tests_properties(slosh_bench_quick PROPERTIES LABELS "bench;long" TIMEOUT 1800
                      SKIP_RETURN_CODE 77)
+
+# The web page (server/web, GET /) end to end in Debian's headless chromium through chromedriver
+# (tests/web, Python standard library only): uploads El Centro, runs a short job from the form,
+# checks the drawn canvases and the shown peaks against the API; screenshots go to
+# tests/web_artifacts in the build tree. Skips (77) without the record, chromium or chromedriver.
+add_test(NAME slosh_web_page
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/test_web_page.py
+                 --sloshd $<TARGET_FILE:sloshd> --shared ${CMAKE_SOURCE_DIR}/../shared
+                 --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
+set_tests_properties(slosh_web_page PROPERTIES LABELS web TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Slurm (docs/slurm.md): a single-node Slurm started by the test itself (MUNGE, slurmctld and
+# slurmd from tests/slurm/slurm.conf.in, under a temporary directory, on free ports), a 4-task
+# campaign through slosh campaign run / slurm and sloshd --executor slurm / local, results
+# compared bit for bit; skipped (77) without slurm-wlm and munge or without root. About 30 s.
+add_test(NAME slosh_slurm_routes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:slosh>
+                 $<TARGET_FILE:sloshd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -156,6 +156,24 @@ double parse_value(std::string_view token, int line) {
   return v;
 }
 
+// A value converted to m/s^2; a finite value can overflow there (1e308 g), which is an error.
+double to_mps2_checked(double value, double to_mps2, int line) {
+  const double a = value * to_mps2;
+  if (!std::isfinite(a)) {
+    throw RecordParseError(line, "value " + format_number(value) +
+                                     " is out of range once converted to m/s^2");
+  }
+  return a;
+}
+
+// The times k dt of npts uniform samples must stay finite (a DT of 1e308 would not).
+void check_span(double dt, std::size_t npts, int line) {
+  if (!std::isfinite(dt * static_cast<double>(npts - 1))) {
+    throw RecordParseError(line, "NPTS x DT (" + std::to_string(npts) + " x " + format_number(dt) +
+                                     " s) exceeds the range of a double");
+  }
+}
+
 // Splits on runs of whitespace.
 void split_whitespace(std::string_view line, std::vector<std::string_view>& out) {
   out.clear();
@@ -391,6 +409,7 @@ core::Accelerogram parse_at2(std::string_view text, const std::string& name) {
                                std::to_string(kAt2HeaderScan) + " lines");
   }
   const int header_line = npts_line != 0 ? npts_line : spacing_line;
+  check_span(header.dt, header.npts, header_line);
 
   // values
   std::vector<double> accel;  // m/s^2
@@ -429,7 +448,7 @@ core::Accelerogram parse_at2(std::string_view text, const std::string& name) {
                                     " (at least " + std::to_string(accel.size() + row.size()) +
                                     ")");
     }
-    for (const double v : row) accel.push_back(v * core::kGravity);
+    for (const double v : row) accel.push_back(to_mps2_checked(v, core::kGravity, n));
     last_data_line = n;
   }
   if (accel.size() < header.npts) {
@@ -509,12 +528,19 @@ core::Accelerogram parse_csv(std::string_view text, std::optional<double> dt, do
       }
       time.push_back(t);
     }
-    accel.push_back(parse_value(fields.back(), n) * to_mps2);
+    accel.push_back(to_mps2_checked(parse_value(fields.back(), n), to_mps2, n));
   }
   if (accel.size() < 2) {
     throw RecordParseError(0, "fewer than 2 samples (found " + std::to_string(accel.size()) + ")");
   }
-  if (columns == 1) return core::Accelerogram::uniform(*dt, std::move(accel), 0.0, name);
+  if (columns == 1) {
+    check_span(*dt, accel.size(), 0);
+    return core::Accelerogram::uniform(*dt, std::move(accel), 0.0, name);
+  }
+  if (!std::isfinite(time.back() - time.front())) {
+    throw RecordParseError(0, "the time span " + format_number(time.front()) + " to " +
+                                  format_number(time.back()) + " s exceeds the range of a double");
+  }
 
   // uniform times keep the fast lookup
   const double t0 = time.front();

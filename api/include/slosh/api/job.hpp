@@ -36,7 +36,7 @@ class ValidationError : public std::runtime_error {
 struct Limits {
   std::int64_t max_particles = 200000;      // fluid particles of an SPH run
   double max_duration = 600.0;              // s of simulated time (record window)
-  std::int64_t max_steps = 50'000'000;      // time steps of an SPH run
+  std::int64_t max_steps = 50'000'000;      // time steps of an SPH run; output samples of any run
   std::size_t max_record_points = 2'000'000;
   std::size_t max_snapshots = 2000;
   std::size_t max_probes = 64;

@@ -39,15 +39,17 @@ RecordFormat detect_record_format(std::string_view text);
 /// "NPTS=   2688, DT=   .0100 SEC," and the "1559 points at equal spacing of 0.02 sec" wording
 /// of older files; the values may be fixed-width (8F10.5) or free-format, several per line.
 /// Throws RecordParseError when the header is missing, NPTS or DT are absent, not positive or
-/// not finite, a value is not a number or not finite, or the count differs from NPTS.
+/// not finite, a value is not a number or not finite (also once converted to m/s^2), the
+/// sample times (NPTS - 1) DT overflow, or the count differs from NPTS.
 core::Accelerogram parse_at2(std::string_view text, const std::string& name = {});
 
 /// Parses a CSV record: either two columns (time in s, acceleration) with strictly increasing
 /// times, or one column of accelerations when dt (s) is given. An optional header line of
 /// non-numeric names is skipped; '#' starts a comment. to_mps2 converts the acceleration values
 /// to m/s^2 (core::kGravity for g). Separators: comma, semicolon, tab or spaces. Throws
-/// RecordParseError naming the line for text, NaN or infinite values, a time column that does
-/// not increase, a wrong number of columns, fewer than two samples, or dt missing for one column.
+/// RecordParseError naming the line for text, NaN or infinite values (also once converted with
+/// to_mps2), a time column that does not increase, a time span or (n - 1) dt that overflows, a
+/// wrong number of columns, fewer than two samples, or dt missing for one column.
 core::Accelerogram parse_csv(std::string_view text, std::optional<double> dt, double to_mps2,
                              const std::string& name = {});
 
