@@ -31,29 +31,21 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
   // the automatic step (4-5 times AB4's stable step), settled 0.5 s. Measured in the paper's tank
   // (docs/accuracy.md, sections 5-7): first-mode frequency error against linear theory and the
   // error of the forced (harmonic) peak elevation, and the CPU time of that free decay.
-  if (name == "accurate") {
-    // beta 4, 80 across: frequency 0.44 %, forced peak 0.67 %, 7.9 s; the most accurate measured
+  auto beyond_the_paper = [](int particles_x, double beta) {
     core::NumericsSpec n;
     n.kernel = core::KernelType::kWendlandC2;
     n.integrator = core::Integrator::kSymplectic;
     n.time_step = core::TimeStepMode::kAuto;
-    n.particles_x = 80;
-    n.beta = 4.0;
+    n.particles_x = particles_x;
+    n.beta = beta;
     n.settle_time = 0.5;
     return n;
-  }
-  if (name == "fast") {
-    // beta 3, 30 across: frequency 0.51 %, forced peak 3.6 %, 0.30 s (the paper preset: 3.98 %,
-    // 16 %, 5.6 s); the cheapest point of the speed-accuracy front, within 5 %
-    core::NumericsSpec n;
-    n.kernel = core::KernelType::kWendlandC2;
-    n.integrator = core::Integrator::kSymplectic;
-    n.time_step = core::TimeStepMode::kAuto;
-    n.particles_x = 30;
-    n.beta = 3.0;
-    n.settle_time = 0.5;
-    return n;
-  }
+  };
+  // beta 4, 80 across: frequency 0.44 %, forced peak 0.67 %, 7.9 s; the most accurate measured
+  if (name == "accurate") return beyond_the_paper(80, 4.0);
+  // beta 3, 30 across: frequency 0.51 %, forced peak 3.6 %, 0.30 s (the paper preset: 3.98 %,
+  // 16 %, 5.6 s); the cheapest point of the speed-accuracy front, within 5 %
+  if (name == "fast") return beyond_the_paper(30, 3.0);
   return std::nullopt;
 }
 
