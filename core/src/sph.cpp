@@ -376,15 +376,16 @@ struct StepCheck {
   int worst = -1, bad = -1, outside = -1;
 };
 
-// Bounce-back (seed eq. 15): within bounce_range of a wall, a velocity component toward it is
-// reversed and scaled by the restitution e. Returns whether any component was.
-inline bool bounce_back(const SimParams& p, double x, double y, double& u, double& v) {
-  const double br = p.bounce_range, e = p.numerics.restitution;
+// Bounce-back (seed eq. 15): within br of a wall of the L x H tank, a velocity component toward
+// it is reversed and scaled by the restitution e. Returns whether any component was. The
+// constants come as values, hoisted out of the particle loop by the caller.
+inline bool bounce_back(double br, double e, double L, double H, double x, double y, double& u,
+                        double& v) {
   bool bounce = false;
   if (x < br && u < 0.0) { u = -e * u; bounce = true; }
-  if (x > p.tank.length - br && u > 0.0) { u = -e * u; bounce = true; }
+  if (x > L - br && u > 0.0) { u = -e * u; bounce = true; }
   if (y < br && v < 0.0) { v = -e * v; bounce = true; }
-  if (y > p.tank.height - br && v > 0.0) { v = -e * v; bounce = true; }
+  if (y > H - br && v > 0.0) { v = -e * v; bounce = true; }
   return bounce;
 }
 
@@ -608,8 +609,8 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     dv[k] = s.dv[slot].data();
     dr[k] = s.drho[slot].data();
   }
-  const double dt = p.dt, L = p.tank.length, H = p.tank.height;
-  const double inv_rho0 = 1.0 / p.fluid.density;
+  const double dt = p.dt, L = p.tank.length, H = p.tank.height, br = p.bounce_range;
+  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density;
   const double c0 = dt * c[0], c1 = dt * c[1], c2 = dt * c[2], c3 = dt * c[3];
   const double t_new = s.time + dt;
   double* __restrict x = s.x.data();
@@ -627,7 +628,7 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     double vn = v[i] + c0 * dv[0][i] + c1 * dv[1][i] + c2 * dv[2][i] + c3 * dv[3][i];
     const double rn = rho[i] + c0 * dr[0][i] + c1 * dr[1][i] + c2 * dr[2][i] + c3 * dr[3][i];
     const double xi = x[i], yi = y[i];
-    if (bounce_back(p, xi, yi, un, vn)) {
+    if (bounce_back(br, e, L, H, xi, yi, un, vn)) {
       ++s.bounce_events;
       s.bounced[i] = 1;
     }
@@ -682,8 +683,8 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   } else if (!s.pair_cache_valid) {  // the lists were rebuilt since the last step
     run_pass<Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
   }
-  const double L = p.tank.length, H = p.tank.height;
-  const double inv_rho0 = 1.0 / p.fluid.density, half = 0.5 * dt;
+  const double L = p.tank.length, H = p.tank.height, br = p.bounce_range;
+  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density, half = 0.5 * dt;
   const double* __restrict xb = s.x_build.data();
   const double* __restrict yb = s.y_build.data();
 
@@ -691,7 +692,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   for (int i = 0; i < n; ++i) {
     double un = u[i] + half * fu[i], vn = v[i] + half * fv[i];
     const double xi = x[i], yi = y[i];
-    if (bounce_back(p, xi, yi, un, vn)) {
+    if (bounce_back(br, e, L, H, xi, yi, un, vn)) {
       ++s.bounce_events;
       s.bounced[i] = 1;
     }
