@@ -177,6 +177,13 @@ void rebuild(const SimParams& p, SimState& s) {
   ++s.rebuilds;
 }
 
+// Rebuilds the neighbour list when a particle has moved half the skin since the last rebuild,
+// else refreshes the gathered state of the fixed list.
+void update_neighbours(const SimParams& p, SimState& s) {
+  if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
+  else gather(p, s);
+}
+
 // p / rho^2 in sorted order. Ghosts take the pressure of their source (seed eq. 14) or, with
 // hydrostatic_ghosts, that pressure plus rho f . (x_ghost - x_source) for the body force
 // f = (-a_g, -g), so that a liquid in hydrostatic equilibrium sees the same pressure gradient
@@ -587,10 +594,7 @@ void compute_rates(const SimParams& p, SimState& s, double a_g) {
 
 StepStatus step(const SimParams& p, SimState& s, double a_g) {
   if (p.numerics.integrator == Integrator::kSymplectic) return step_symplectic(p, s, p.dt, a_g, a_g);
-  // neighbours: rebuild the list when a particle has moved half the skin, else refresh the
-  // gathered state of the fixed list
-  if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
-  else gather(p, s);
+  update_neighbours(p, s);
   // rates F (acceleration) and G (density rate) at step k
   s.head = (s.head + 1) & 3;
   compute_rates(p, s, a_g);
@@ -660,10 +664,6 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
 StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_g_start,
                            double a_g_end) {
   const int n = p.particles;
-  auto refresh = [&] {
-    if (s.rebuild_needed || 4.0 * s.max_displacement2 > s.skin * s.skin) rebuild(p, s);
-    else gather(p, s);
-  };
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
   double* __restrict u = s.u.data();
@@ -675,7 +675,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   double* __restrict g0 = s.drho[0].data();  // density rates at x_n and at x_n+1
   double* __restrict g1 = s.drho[1].data();
   if (s.history == 0) {  // no rates of the current state yet: the first step, or after settling
-    refresh();
+    update_neighbours(p, s);
     run_pass<Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
     run_pass<Pass::kForce>(p, s, a_g_start, fu, fv, nullptr);
     s.head = 0;
@@ -716,7 +716,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   // density as a function of the positions, as continuity makes it, this is the drift of a
   // Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters: the latter is
   // unstable for the undamped acoustic modes (its amplification exceeds 1 on the imaginary axis).
-  refresh();
+  update_neighbours(p, s);
   run_pass<Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
   for (int i = 0; i < n; ++i) {
     rho[i] += half * (g0[i] + g1[i]);
