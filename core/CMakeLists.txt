@@ -8,6 +8,7 @@ add_library(slosh_core
   src/run.cpp
   src/linear_model.cpp
   src/code_check.cpp
+  src/series.cpp
 )
 target_include_directories(slosh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slosh_core PUBLIC Eigen3::Eigen)

@@ -6,31 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "slosh/core/series.hpp"
+
 namespace slosh::bench {
 
-/// First-mode frequency and damping of a free oscillation (the method of tests/core/test_sph.cpp):
-/// zero crossings of the series minus its mean after t_start, interpolated linearly, give the half
-/// period by a least-squares line through the crossing times against their index; the largest
-/// |eta| between consecutive crossings gives the decay rate by a least-squares line of log(peak)
-/// against time. Fewer than 3 crossings leave frequency and damping at 0.
-struct FreeOscillation {
-  int crossings = 0;
-  double frequency = 0.0;      // Hz
-  double damping_ratio = 0.0;  // decay rate / (2 pi f)
-  double first_peak = 0.0;     // m
-};
-FreeOscillation analyse_free_oscillation(const std::vector<double>& t,
-                                         const std::vector<double>& eta, double t_start);
-
-/// Amplitude (m) and phase (rad) of the component at f (Hz) of a series over [t0, t1], by least
-/// squares on eta = a cos(2 pi f t) + b sin(2 pi f t) + c: amplitude hypot(a, b), phase atan2(b,
-/// a).
-struct Harmonic {
-  double amplitude = 0.0;
-  double phase = 0.0;
-};
-Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& eta, double f,
-                      double t0, double t1);
+/// The free-oscillation and harmonic measurements live in the engine's library
+/// (slosh/core/series.hpp), shared with the tests.
+using core::analyse_free_oscillation;
+using core::fit_harmonic;
+using core::FreeOscillation;
+using core::Harmonic;
 
 /// The value of a piecewise-linear series (t ascending) at tq, clamped to its end values.
 double interpolate(const std::vector<double>& t, const std::vector<double>& y, double tq);

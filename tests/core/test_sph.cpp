@@ -22,6 +22,7 @@
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
 #include "slosh/core/run.hpp"
+#include "slosh/core/series.hpp"
 #include "slosh/core/sph.hpp"
 
 namespace slosh::core {
@@ -67,97 +68,6 @@ double max_abs(const std::vector<double>& v) {
 }
 
 double f1_paper() { return sloshing_omega(0.4, 0.1, 1) / (2.0 * kPi); }
-
-// First-mode frequency and damping of a free oscillation: zero crossings of the series (minus
-// its mean over the window) after t_start, interpolated linearly, give the half period by a
-// least-squares line through crossing times against their index; the peaks |eta| between
-// consecutive crossings give the decay rate by a least-squares line of log(peak) against time.
-struct FreeOscillation {
-  int crossings = 0;
-  double frequency = 0.0;      // Hz
-  double damping_ratio = 0.0;  // decay rate / omega
-  double first_peak = 0.0;     // m
-};
-
-FreeOscillation analyse_free_oscillation(const std::vector<double>& t,
-                                         const std::vector<double>& eta, double t_start) {
-  double mean = 0.0;
-  int count = 0;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= t_start) {
-      mean += eta[i];
-      ++count;
-    }
-  mean /= std::max(count, 1);
-  std::vector<double> zc;
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i - 1] < t_start) continue;
-    const double a = eta[i - 1] - mean, b = eta[i] - mean;
-    if ((a < 0.0) != (b < 0.0)) zc.push_back(t[i - 1] + (t[i] - t[i - 1]) * a / (a - b));
-  }
-  FreeOscillation out;
-  out.crossings = static_cast<int>(zc.size());
-  if (zc.size() < 3) return out;
-  const auto line_slope = [](const std::vector<double>& x, const std::vector<double>& y) {
-    const double n = double(x.size());
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      sx += x[i];
-      sy += y[i];
-      sxx += x[i] * x[i];
-      sxy += x[i] * y[i];
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  };
-  std::vector<double> index(zc.size());
-  for (std::size_t k = 0; k < zc.size(); ++k) index[k] = double(k);
-  out.frequency = 0.5 / line_slope(index, zc);
-  std::vector<double> tp, lp;
-  for (std::size_t c = 0; c + 1 < zc.size(); ++c) {
-    double peak = 0.0, t_peak = 0.0;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (t[i] > zc[c] && t[i] < zc[c + 1] && std::abs(eta[i] - mean) > peak) {
-        peak = std::abs(eta[i] - mean);
-        t_peak = t[i];
-      }
-    }
-    tp.push_back(t_peak);
-    lp.push_back(std::log(peak));
-  }
-  out.first_peak = std::exp(lp.front());
-  out.damping_ratio = -line_slope(tp, lp) / (2.0 * kPi * out.frequency);
-  return out;
-}
-
-// Amplitude and phase of the component at frequency f (Hz) of a series over [t0, t1], by least
-// squares on eta = a cos(2 pi f t) + b sin(2 pi f t) + c: amplitude hypot(a, b), phase atan2(b, a).
-struct Harmonic {
-  double amplitude = 0.0;  // m
-  double phase = 0.0;      // rad
-};
-
-Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& eta, double f,
-                      double t0, double t1) {
-  double m[3][4] = {};
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < t0 || t[i] > t1) continue;
-    const double basis[3] = {std::cos(2 * kPi * f * t[i]), std::sin(2 * kPi * f * t[i]), 1.0};
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) m[r][c] += basis[r] * basis[c];
-      m[r][3] += basis[r] * eta[i];
-    }
-  }
-  // Gauss-Jordan elimination on the normal equations (symmetric positive definite)
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) {
-      if (k == r) continue;
-      const double q = m[k][r] / m[r][r];
-      for (int c = 0; c < 4; ++c) m[k][c] -= q * m[r][c];
-    }
-  }
-  const double a = m[0][3] / m[0][0], b = m[1][3] / m[1][1];
-  return {std::hypot(a, b), std::atan2(b, a)};
-}
 
 double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 
