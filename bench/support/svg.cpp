@@ -294,7 +294,7 @@ std::string scatter_chart(const std::string& title, const Axis& x_axis, const Ax
   doc.circle(lx, top + 28, 4, "#1f77b4", "#000");
   doc.text(lx + 10, top + 32, "dominated", 10);
   doc.circle(lx, top + 46, 6, "#ff7f0e", "#000");
-  doc.text(lx + 10, top + 50, "the paper's configuration, the presets", 10);
+  doc.text(lx + 10, top + 50, "paper, fast, accurate", 10);
   doc.line(lx - 6, top + 64, lx + 6, top + 64, "#d62728", 1.5, "6,4");
   doc.text(lx + 10, top + 68, "Pareto front", 10);
   if (!note.empty()) {
