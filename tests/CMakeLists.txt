@@ -18,6 +18,8 @@ target_include_directories(slosh_io_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 slosh_test_binary(slosh_server_tests server "slosh_server;httplib::httplib;${HDF5_C_LIBRARIES}")
 target_include_directories(slosh_server_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(slosh_server_tests PRIVATE SLOSHD_PATH="$<TARGET_FILE:sloshd>")
+# tests/support: the helpers of the tests that start a real sloshd (support/sloshd_process.hpp)
+target_include_directories(slosh_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(slosh_server_tests sloshd)
 # the examples (examples/curl, examples/screen_tanks.py, the C++ client) against a real sloshd,
 # which tests/examples/run_examples.sh starts on an ephemeral port and always stops
@@ -47,6 +49,7 @@ set_tests_properties(slosh_long_free_decay PROPERTIES LABELS long ENVIRONMENT SL
 add_executable(slosh_load_test ${CMAKE_CURRENT_SOURCE_DIR}/reliability/load_test.cpp)
 target_link_libraries(slosh_load_test PRIVATE httplib::httplib nlohmann_json::nlohmann_json
                       Threads::Threads)
+target_include_directories(slosh_load_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 slosh_warnings(slosh_load_test)
 add_dependencies(slosh_load_test sloshd)
 add_test(NAME slosh_reliability_load
@@ -57,6 +60,7 @@ target_link_libraries(slosh_reliability_tests PRIVATE httplib::httplib
                       nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} GTest::gtest
                       GTest::gtest_main)
 target_include_directories(slosh_reliability_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(slosh_reliability_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(slosh_reliability_tests PRIVATE SLOSHD_PATH="$<TARGET_FILE:sloshd>")
 slosh_warnings(slosh_reliability_tests)
 add_dependencies(slosh_reliability_tests sloshd)

@@ -35,14 +35,14 @@
 #include <thread>
 #include <vector>
 
-#include "sloshd_process.hpp"
+#include "support/sloshd_process.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using slosh::reliability::Clock;
-using slosh::reliability::SloshdProcess;
+using slosh::test_support::Clock;
+using slosh::test_support::SloshdProcess;
 
 struct Options {
   std::string sloshd;
@@ -255,7 +255,7 @@ int main(int argc, char** argv) {
   if (!(o.duration > 0.0) || o.clients < 1 || o.workers < 1 || o.queue_size < 1 || o.poll_ms < 1)
     return usage("durations and counts must be positive");
 
-  const fs::path root = slosh::reliability::make_temp_dir("slosh-load");
+  const fs::path root = slosh::test_support::make_temp_dir("slosh-load");
   const fs::path data = root / "var";
   std::vector<std::string> failures;
   json report;
@@ -309,8 +309,8 @@ int main(int argc, char** argv) {
     if (all.accepted == 0) failures.push_back("no job was accepted");
 
     // ---- the server after the load
-    const long rss_kib = slosh::reliability::proc_status_kib(server->pid(), "VmRSS");
-    const long hwm_kib = slosh::reliability::proc_status_kib(server->pid(), "VmHWM");
+    const long rss_kib = slosh::test_support::proc_status_kib(server->pid(), "VmRSS");
+    const long hwm_kib = slosh::test_support::proc_status_kib(server->pid(), "VmHWM");
     const std::set<std::string> accepted(all.ids.begin(), all.ids.end());
     if (accepted.size() != all.ids.size()) failures.push_back("an id was handed out twice");
     if (!server->alive()) {
@@ -347,7 +347,7 @@ int main(int argc, char** argv) {
                          " on SIGTERM (expected 0)");
 
     // exactly once: the log's events per job, and the files on disk
-    const auto events = job_events(slosh::reliability::read_file(server->log()));
+    const auto events = job_events(slosh::test_support::read_file(server->log()));
     std::size_t job_dirs = 0;
     for (const fs::directory_entry& e : fs::directory_iterator(data / "jobs"))
       if (e.is_directory()) ++job_dirs;
@@ -372,8 +372,8 @@ int main(int argc, char** argv) {
       }
       const fs::path dir = data / "jobs" / id;
       try {
-        const json status = json::parse(slosh::reliability::read_file(dir / "status.json"));
-        const json result = json::parse(slosh::reliability::read_file(dir / "result.json"));
+        const json status = json::parse(slosh::test_support::read_file(dir / "status.json"));
+        const json result = json::parse(slosh::test_support::read_file(dir / "result.json"));
         if (status.at("status") != "succeeded" || result.at("status") != "succeeded" ||
             !fs::exists(dir / "result.csv") || !fs::exists(dir / "result.h5"))
           throw std::runtime_error("not succeeded with all its result files");
@@ -425,7 +425,7 @@ int main(int argc, char** argv) {
               {"failures", failures}};
     if (!failures.empty()) {
       std::fprintf(stderr, "---- sloshd log (last lines)\n");
-      const std::string log = slosh::reliability::read_file(server->log());
+      const std::string log = slosh::test_support::read_file(server->log());
       std::fprintf(stderr, "%s\n", log.substr(log.size() > 4000 ? log.size() - 4000 : 0).c_str());
     }
   }

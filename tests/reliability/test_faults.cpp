@@ -22,16 +22,16 @@
 #include <thread>
 #include <vector>
 
-#include "sloshd_process.hpp"
+#include "support/sloshd_process.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using slosh::reliability::Clock;
-using slosh::reliability::make_temp_dir;
-using slosh::reliability::read_file;
-using slosh::reliability::SloshdProcess;
+using slosh::test_support::Clock;
+using slosh::test_support::make_temp_dir;
+using slosh::test_support::read_file;
+using slosh::test_support::SloshdProcess;
 
 // ---- jobs
 

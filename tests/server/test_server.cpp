@@ -7,10 +7,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <httplib.h>
-#include <poll.h>
-#include <signal.h>
 #include <spawn.h>
-#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/sloshd_process.hpp"
+
 extern char** environ;
 
 namespace {
@@ -36,120 +35,25 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+using slosh::test_support::read_file;
 
 constexpr double kPi = 3.14159265358979323846;
 
 // ---- the server process
 
-fs::path make_temp_dir() {
-  std::string pattern = (fs::temp_directory_path() / "sloshd-test-XXXXXX").string();
-  if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
+fs::path make_temp_dir() { return slosh::test_support::make_temp_dir("sloshd-test"); }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-// A running sloshd: started by the constructor, which waits for its "listening" line on stdout;
-// stopped (SIGTERM, waitpid) by stop() or the destructor. stderr goes to a log file.
-class Sloshd {
+// The sloshd of these tests (SLOSHD_PATH) on data_dir, its log next to it (data_dir.log): a
+// SloshdProcess that is stopped gracefully (SIGTERM, waitpid) by stop() or, if the test has not,
+// by the destructor.
+class Sloshd : public slosh::test_support::SloshdProcess {
  public:
-  Sloshd(const fs::path& data_dir, const std::vector<std::string>& extra_args = {},
-         const std::vector<std::string>& extra_env = {})
-      : log_(data_dir.string() + ".log") {
-    std::vector<std::string> args = {SLOSHD_PATH, "--host",     "127.0.0.1",      "--port",
-                                     "0",         "--data-dir", data_dir.string()};
-    args.insert(args.end(), extra_args.begin(), extra_args.end());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> env_strings(extra_env);
-    for (char** e = environ; *e; ++e)
-      if (std::string(*e).rfind("SLOSH_", 0) != 0) env_strings.push_back(*e);
-    std::vector<char*> envp;
-    for (std::string& e : env_strings) envp.push_back(e.data());
-    envp.push_back(nullptr);
-
-    int out[2];
-    if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(),
-                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
-    const int rc = posix_spawn(&pid_, SLOSHD_PATH, &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    close(out[1]);
-    if (rc != 0) {
-      close(out[0]);
-      throw std::runtime_error("cannot start " SLOSHD_PATH);
-    }
-    out_ = out[0];
-
-    // "sloshd: listening on http://127.0.0.1:PORT" is the first line
-    std::string line;
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (line.empty() || line.back() != '\n') {
-      pollfd p{out_, POLLIN, 0};
-      if (Clock::now() > deadline || poll(&p, 1, 100) < 0) break;
-      if (!(p.revents & (POLLIN | POLLHUP))) continue;
-      char c;
-      if (read(out_, &c, 1) != 1) break;
-      line.push_back(c);
-    }
-    static const std::regex kListening(R"(sloshd: listening on http://127\.0\.0\.1:(\d+)\n)");
-    std::smatch m;
-    if (!std::regex_match(line, m, kListening)) {
-      stop();
-      throw std::runtime_error("sloshd did not start: '" + line + "'; log:\n" + read_file(log_));
-    }
-    port_ = std::stoi(m[1]);
-  }
+  explicit Sloshd(const fs::path& data_dir, const std::vector<std::string>& extra_args = {},
+                  const std::vector<std::string>& extra_env = {})
+      : SloshdProcess(SLOSHD_PATH, data_dir, extra_args, data_dir.string() + ".log", extra_env) {}
   ~Sloshd() { stop(); }
   Sloshd(const Sloshd&) = delete;
   Sloshd& operator=(const Sloshd&) = delete;
-
-  int port() const { return port_; }
-  const fs::path& log() const { return log_; }
-
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(30, 0);
-    c.set_connection_timeout(5, 0);
-    return c;
-  }
-
-  // SIGTERM, then wait (SIGKILL after 30 s); the exit status, or -1 if it did not exit normally.
-  int stop() {
-    if (pid_ <= 0) return exit_status_;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (Clock::now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    pid_ = -1;
-    if (out_ >= 0) close(out_);
-    out_ = -1;
-    exit_status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return exit_status_;
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  int out_ = -1;
-  int port_ = 0;
-  int exit_status_ = -1;
 };
 
 // Runs sloshd with args to its end (for command lines that make it exit at once); its exit

@@ -5,17 +5,14 @@
 // httplib::Client; every test stops the HTTP server and the workers and joins them.
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <stdlib.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,6 +20,7 @@
 
 #include "slosh/server/routes.hpp"
 #include "slosh/server/service.hpp"
+#include "support/files.hpp"
 
 namespace {
 
@@ -32,21 +30,12 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
 // The service with its routes on 127.0.0.1:<ephemeral>, in this process: started by the
 // constructor, stopped and joined by the destructor.
 class WebServer {
  public:
   explicit WebServer(std::string token = {}) {
-    std::string pattern = (fs::temp_directory_path() / "sloshd-web-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    root_ = pattern;
+    root_ = slosh::test_support::make_temp_dir("sloshd-web");
     slosh::server::ServiceOptions options;
     options.data_dir = root_ / "var";
     options.workers = 1;
@@ -155,7 +144,7 @@ TEST(WebPage, ServesTheEmbeddedPageAndItsFiles) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
-  EXPECT_EQ(r->body, read_file(web / "index.html"));
+  EXPECT_EQ(r->body, slosh::test_support::read_file(web / "index.html"));
   EXPECT_NE(r->body.find("<script src=\"/web/app.js\""), std::string::npos);
   // the page may load nothing from elsewhere
   const std::string csp = r->get_header_value("Content-Security-Policy");
@@ -170,7 +159,7 @@ TEST(WebPage, ServesTheEmbeddedPageAndItsFiles) {
     ASSERT_TRUE(r) << name;
     EXPECT_EQ(r->status, 200) << name;
     EXPECT_EQ(r->get_header_value("Content-Type"), type) << name;
-    EXPECT_EQ(r->body, read_file(web / name)) << name;
+    EXPECT_EQ(r->body, slosh::test_support::read_file(web / name)) << name;
     EXPECT_EQ(r->body.find("https://"), std::string::npos) << name;
   }
 

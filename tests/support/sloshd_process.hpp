@@ -1,15 +1,14 @@
 #pragma once
-// A sloshd child process for the reliability tests (tests/reliability): started on 127.0.0.1
-// with --port 0 on a given data directory, its port read from its first stdout line, its stderr
-// (the log) appended to a file; stopped by whatever signal the test chooses (SIGTERM for a
-// graceful stop, SIGKILL for a crash) and always reaped.
+// A sloshd child process for the tests that drive the real server (tests/server,
+// tests/reliability): started on 127.0.0.1 with --port 0 on a given data directory, its port read
+// from its first stdout line, its stderr (the log) appended to a file; stopped by whatever signal
+// the test chooses (SIGTERM for a graceful stop, SIGKILL for a crash) and always reaped.
 
 #include <fcntl.h>
 #include <httplib.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,33 +16,19 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "support/files.hpp"
+
 extern char** environ;
 
-namespace slosh::reliability {
+namespace slosh::test_support {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-/// A new empty directory under the system's temporary directory, named prefix-XXXXXX.
-inline fs::path make_temp_dir(const std::string& prefix) {
-  std::string pattern = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
-  if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
-/// The whole content of a file, empty when it cannot be read.
-inline std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
 
 /// One field of /proc/PID/status in KiB ("VmRSS", "VmHWM"); -1 when it cannot be read.
 inline long proc_status_kib(pid_t pid, const std::string& field) {
@@ -55,12 +40,15 @@ inline long proc_status_kib(pid_t pid, const std::string& field) {
   return -1;
 }
 
-/// A running sloshd. The constructor returns once it listens (or throws with its log); the
-/// destructor kills (SIGKILL) and reaps it if the test has not stopped it.
+/// A running sloshd. The constructor starts the binary sloshd on data_dir with extra_args after
+/// the host, port and data directory, in this process's environment without its SLOSH_* variables
+/// plus extra_env ("NAME=value", which wins), and returns once it listens (or throws with its
+/// log). The destructor kills (SIGKILL) and reaps it if the test has not stopped it.
 class SloshdProcess {
  public:
   SloshdProcess(const std::string& sloshd, const fs::path& data_dir,
-                const std::vector<std::string>& extra_args, fs::path log)
+                const std::vector<std::string>& extra_args, fs::path log,
+                const std::vector<std::string>& extra_env = {})
       : log_(std::move(log)) {
     std::vector<std::string> args = {sloshd, "--host",     "127.0.0.1",      "--port",
                                      "0",    "--data-dir", data_dir.string()};
@@ -69,7 +57,7 @@ class SloshdProcess {
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     // the SLOSH_* variables sloshd reads must not leak in from the environment
-    std::vector<std::string> env_strings;
+    std::vector<std::string> env_strings(extra_env);
     for (char** e = environ; *e; ++e)
       if (std::string(*e).rfind("SLOSH_", 0) != 0) env_strings.push_back(*e);
     std::vector<char*> envp;
@@ -161,6 +149,12 @@ class SloshdProcess {
     return exit_status_;
   }
 
+  /// SIGTERM, then waits (SIGKILL after timeout_s): a graceful stop; the status as wait() gives it.
+  int stop(double timeout_s = 30.0) {
+    signal(SIGTERM);
+    return wait(timeout_s);
+  }
+
   /// SIGKILL and reap: a crash at this very moment.
   void kill_now() {
     if (pid_ <= 0) return;
@@ -187,4 +181,4 @@ class SloshdProcess {
   int exit_status_ = -1;
 };
 
-}  // namespace slosh::reliability
+}  // namespace slosh::test_support
