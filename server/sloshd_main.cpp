@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "slosh/io/process.hpp"
 #include "slosh/server/auth.hpp"
 #include "slosh/server/config.hpp"
 #include "slosh/server/routes.hpp"
@@ -129,6 +130,18 @@ int main(int argc, char** argv) {
       slurm.setup = text.str();
     }
     if (slurm.slosh == "slosh") slurm.slosh = sibling_slosh();
+    // Slurm's tools must answer before any job is taken, rather than every job failing later
+    const slosh::io::CommandResult probe = slosh::io::run_command({"sbatch", "--version"});
+    if (probe.status != 0) {
+      std::string why = probe.err.empty() ? probe.out : probe.err;
+      while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+      std::fprintf(stderr,
+                   "sloshd: --executor slurm: sbatch --version failed (%s); is Slurm installed "
+                   "and on PATH?\n",
+                   why.empty() ? ("exit status " + std::to_string(probe.status)).c_str()
+                               : why.c_str());
+      return kExitFailure;
+    }
     log_line("executor slurm: " + slurm.slosh + " run on the nodes" +
              (slurm.partition.empty() ? "" : ", partition " + slurm.partition) +
              (slurm.account.empty() ? "" : ", account " + slurm.account) +

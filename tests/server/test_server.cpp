@@ -1060,6 +1060,23 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
   EXPECT_NE(output.find("needs a value"), std::string::npos) << output;
 }
 
+// --executor slurm without Slurm's tools on PATH stops at start, saying why, instead of taking
+// jobs that would all fail.
+TEST(SloshdCommandLine, SlurmExecutorWithoutSbatchStopsAtStart) {
+  const fs::path data = make_temp_dir();
+  const char* path = std::getenv("PATH");
+  const std::string saved = path ? path : "";
+  setenv("PATH", "/nonexistent", 1);
+  std::string output;
+  const int status = run_sloshd(
+      {"--port", "0", "--data-dir", data.string(), "--executor", "slurm"}, output);
+  setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(status, 1) << output;
+  EXPECT_NE(output.find("sbatch --version failed"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(data / "jobs")) << "nothing is written before the check";
+  fs::remove_all(data);
+}
+
 // ---- authentication
 
 // The answer is 401 unauthorized with the JSON error body and a Bearer challenge.
