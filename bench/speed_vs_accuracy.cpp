@@ -136,6 +136,20 @@ struct Row {
   std::vector<double> extra;                                // case-specific figures
 };
 
+// The row of a configuration's run, its error still to be set.
+Row row_of(const Config& c, const Timed& run) {
+  return {c.label,
+          describe(run.params),
+          core::to_string(run.result.status),
+          run.wall,
+          run.cpu,
+          run.repeats,
+          run.params.particles,
+          run.result.diagnostics.steps,
+          std::numeric_limits<double>::quiet_NaN(),
+          {}};
+}
+
 // The rows of a CSV written by run_case (the columns it writes, in order), by label.
 std::vector<Row> read_rows(const std::string& path) {
   std::ifstream in(path);
@@ -210,16 +224,7 @@ int run_case(const Args& a, const std::string& name) {
     parallel_for(int(configs.size()), a.jobs, [&](int i) {
       const Config& c = configs[i];
       const FreeDecayFigures f = run_free_decay(c, setup, policy);
-      Row r{c.label,
-            describe(f.run.params),
-            core::to_string(f.run.result.status),
-            f.run.wall,
-            f.run.cpu,
-            f.run.repeats,
-            f.run.params.particles,
-            f.run.result.diagnostics.steps,
-            std::numeric_limits<double>::quiet_NaN(),
-            {}};
+      Row r = row_of(c, f.run);
       if (f.run.ok() && f.sph.crossings >= 3) r.error = std::abs(f.frequency_error);
       r.extra = {f.sph.frequency, f.frequency_error, f.sph.damping_ratio, f.vs_linear.rms,
                  f.vs_linear.rms_relative};
@@ -243,16 +248,7 @@ int run_case(const Args& a, const std::string& name) {
     parallel_for(int(configs.size()), a.jobs, [&](int i) {
       const Config& c = configs[i];
       const TraceFigures f = run_trace(c, trace, policy);
-      Row r{c.label,
-            describe(f.run.params),
-            core::to_string(f.run.result.status),
-            f.run.wall,
-            f.run.cpu,
-            f.run.repeats,
-            f.run.params.particles,
-            f.run.result.diagnostics.steps,
-            std::numeric_limits<double>::quiet_NaN(),
-            {}};
+      Row r = row_of(c, f.run);
       if (f.run.ok()) r.error = f.vs_data.rms_relative;
       r.extra = {f.vs_data.rms, f.vs_data.rms_reference, f.vs_data.peak_error,
                  f.vs_data.trough_error, f.run.result.diagnostics.max_density_deviation};

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "slosh/io/result_writer.hpp"
+
 namespace slosh::bench::svg {
 
 namespace {
@@ -29,28 +31,6 @@ const char* palette(std::size_t i) {
   return kColours[i % (sizeof kColours / sizeof kColours[0])];
 }
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 Document::Document(double width, double height) : width_(width), height_(height) {
   rect(0, 0, width, height, "#fff");
@@ -93,7 +73,7 @@ void Document::text(double x, double y, const std::string& s, double size,
         << "\" font-family=\"sans-serif\" text-anchor=\"" << anchor << "\" fill=\"" << fill << "\"";
   if (rotate != 0.0)
     body_ << " transform=\"rotate(" << rotate << " " << num(x) << " " << num(y) << ")\"";
-  body_ << ">" << escape(s) << "</text>\n";
+  body_ << ">" << io::xml_escaped(s) << "</text>\n";
 }
 
 std::string Document::str() const {

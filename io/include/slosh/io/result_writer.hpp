@@ -64,6 +64,10 @@ void write_hdf5(const std::string& path, const core::RunResult& result,
 /// naming the path; no temporary file is left behind.
 void write_file_atomic(const std::string& path, const std::string& text);
 
+/// text with & < > " ' written as XML character entities, for attribute values and text nodes
+/// (the XDMF file beside an HDF5 result; the benches' SVG charts).
+std::string xml_escaped(const std::string& text);
+
 /// A name for a temporary file in the directory of path, unique among the writers of all
 /// processes on the host: path + ".tmp.<pid>.<counter>".
 std::string temporary_path_for(const std::string& path);
