@@ -824,7 +824,23 @@ components:
           type: object
           additionalProperties: false
           properties:
-            interval: {type: number, default: 0.01}
+            interval:
+              type: number
+              default: 0.01
+              description: >-
+                s between output samples. It does not change the run: samples read the state
+                (with the variable step, interpolated linearly within the step), so two jobs
+                that differ only here agree bit for bit at the times they share.
+            force_window:
+              type: number
+              default: 0.01
+              minimum: 0
+              exclusiveMinimum: true
+              maximum: 1
+              description: >-
+                s, SPH only: the force at a sample time t is the time average of the wall force
+                over [t - force_window, t] (instantaneous WCSPH forces carry acoustic noise), and
+                its peak is taken over every time step of that average.
             probes:
               type: array
               items:
@@ -882,7 +898,9 @@ components:
         force:
           type: array
           items: {type: number, nullable: true}
-          description: N/m, horizontal force of the walls on the liquid per metre of breadth.
+          description: >-
+            N/m, horizontal force of the walls on the liquid per metre of breadth; for SPH the
+            average over output.force_window before each time.
         peaks:
           type: object
           properties:

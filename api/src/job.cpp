@@ -465,6 +465,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   if (top.has("output")) {
     Fields f(top.raw("output"), "output");
     job.output.interval = f.bounded("interval", job.output.interval, 0.0, job.end - job.start, true);
+    job.output.force_window = f.bounded("force_window", job.output.force_window, 0.0, 1.0, true);
     if (f.has("probes")) {
       const json& probes = f.raw("probes");
       if (!probes.is_array()) throw ValidationError("output.probes", "must be a list of {name, x}");
@@ -555,7 +556,8 @@ json effective_parameters(const JobSpec& job) {
                       {"pga_time", scaled.pga_time},
                       {"start", job.start},
                       {"end", job.end}}},
-      {"output", {{"interval", job.output.interval}, {"probes", probes},
+      {"output", {{"interval", job.output.interval}, {"force_window", job.output.force_window},
+                  {"probes", probes},
                   {"snapshots", job.output.snapshot_times}}},
   };
   const core::CodeCheck cc = core::code_check(job.tank, job.fluid, job.record);

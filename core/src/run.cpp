@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "slosh/core/free_surface.hpp"
 #include "slosh/core/sph.hpp"
@@ -16,19 +18,124 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-Snapshot take_snapshot(const SimParams& p, const SimState& s) {
+// The fluid state at one instant, read-only: the stepped state itself, or an interpolation
+// between the two ends of a step.
+struct StateView {
+  double t = 0.0;  // s
+  const double* x = nullptr;    // m
+  const double* y = nullptr;    // m
+  const double* u = nullptr;    // m/s
+  const double* v = nullptr;    // m/s
+  const double* rho = nullptr;  // kg/m^3
+  const double* p = nullptr;    // Pa
+};
+
+StateView view_of(const SimState& s) {
+  return {s.time, s.x.data(), s.y.data(), s.u.data(), s.v.data(), s.rho.data(), s.p.data()};
+}
+
+// Reads the state at output instants without touching it. With a variable step the steps do
+// not land on the output times, so keep() copies the state before a step in which an output
+// falls, and at() interpolates linearly between the two ends of the step: second-order
+// accurate in the step, like the integrators, and exact at both ends.
+class Sampler {
+ public:
+  explicit Sampler(int n) {
+    for (auto* f : {&bx_, &by_, &bu_, &bv_, &brho_, &ix_, &iy_, &iu_, &iv_, &irho_, &ip_})
+      f->assign(n, 0.0);
+  }
+  void keep(const SimState& s) {
+    t_before_ = s.time;
+    std::copy(s.x.begin(), s.x.end(), bx_.begin());
+    std::copy(s.y.begin(), s.y.end(), by_.begin());
+    std::copy(s.u.begin(), s.u.end(), bu_.begin());
+    std::copy(s.v.begin(), s.v.end(), bv_.begin());
+    std::copy(s.rho.begin(), s.rho.end(), brho_.begin());
+    kept_ = true;
+  }
+  // The state at t, with t_before <= t <= s.time for a kept step; the stepped state itself
+  // when t is its time or nothing was kept.
+  StateView at(const SimParams& p, const SimState& s, double t) {
+    if (!kept_ || t >= s.time || s.time <= t_before_) return view_of(s);
+    const double w = std::clamp((t - t_before_) / (s.time - t_before_), 0.0, 1.0), w0 = 1.0 - w;
+    for (int i = 0; i < p.particles; ++i) {
+      ix_[i] = w0 * bx_[i] + w * s.x[i];
+      iy_[i] = w0 * by_[i] + w * s.y[i];
+      iu_[i] = w0 * bu_[i] + w * s.u[i];
+      iv_[i] = w0 * bv_[i] + w * s.v[i];
+      irho_[i] = w0 * brho_[i] + w * s.rho[i];
+      ip_[i] = tait_pressure(p, irho_[i]);
+    }
+    return {t, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data()};
+  }
+
+ private:
+  bool kept_ = false;
+  double t_before_ = 0.0;
+  std::vector<double> bx_, by_, bu_, bv_, brho_;    // the state before the step
+  std::vector<double> ix_, iy_, iu_, iv_, irho_, ip_;  // the interpolated state
+};
+
+// The running time integral I(t) of the wall force, piecewise linear between step ends (the
+// force of a step held over it), kept back to the longest window asked of it, so that the
+// average over [t - T, t] is (I(t) - I(t - T)) / T at any t, whatever the sampling.
+class ForceIntegral {
+ public:
+  void start(double t0, double force0) {
+    t_.assign(1, t0);
+    i_.assign(1, 0.0);
+    first_ = 0;
+    force0_ = force0;
+  }
+  void add_step(double t_end, double force) {
+    const double dt = t_end - t_.back();
+    t_.push_back(t_end);
+    i_.push_back(i_.back() + force * dt);
+  }
+  // Mean force over [t - window, t] (from the start when that is earlier; the initial force
+  // at the start itself); t within the kept span. Forgets what lies before t - window.
+  double mean(double t, double window) {
+    const double t_lo = std::max(t - window, t_[first_]);
+    if (t <= t_lo) return force0_;
+    const double mean = (integral(t) - integral(t_lo)) / (t - t_lo);
+    while (first_ + 1 < t_.size() && t_[first_ + 1] <= t_lo) ++first_;
+    if (first_ > 4096 && 2 * first_ > t_.size()) {  // compact in place, no allocation
+      t_.erase(t_.begin(), t_.begin() + static_cast<std::ptrdiff_t>(first_));
+      i_.erase(i_.begin(), i_.begin() + static_cast<std::ptrdiff_t>(first_));
+      first_ = 0;
+    }
+    return mean;
+  }
+
+ private:
+  double integral(double t) const {
+    const auto lo = t_.begin() + static_cast<std::ptrdiff_t>(first_);
+    auto it = std::upper_bound(lo, t_.end(), t);
+    if (it == t_.end()) return i_.back();
+    if (it == lo) return i_[first_];
+    const std::size_t k = static_cast<std::size_t>(it - t_.begin());
+    const double w = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
+    return i_[k - 1] + w * (i_[k] - i_[k - 1]);
+  }
+  std::vector<double> t_, i_;  // s, N s/m
+  std::size_t first_ = 0;
+  double force0_ = 0.0;
+};
+
+Snapshot take_snapshot(const SimParams& p, const StateView& s, MeasureGrid& grid) {
   Snapshot snap;
-  snap.t = s.time;
+  snap.t = s.t;
   const int n = p.particles;
   snap.position.resize(n);
   snap.velocity.resize(n);
-  snap.density.assign(s.rho.begin(), s.rho.end());
-  snap.pressure.assign(s.p.begin(), s.p.end());
+  snap.density.assign(s.rho, s.rho + n);
+  snap.pressure.assign(s.p, s.p + n);
   for (int i = 0; i < n; ++i) {
     snap.position[i] = {s.x[i], s.y[i]};
     snap.velocity[i] = {s.u[i], s.v[i]};
   }
-  snap.surface = surface_outline(p, s);
+  build_measure_grid(p, s.x, s.y, s.rho, grid);
+  snap.surface = surface_outline(p, grid);
   return snap;
 }
 
@@ -40,10 +147,13 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   RunResult result;
   result.model = "sph";
   const double t0 = record.start_time(), t1 = record.end_time();
-  // With a fixed step the run takes n_steps of p.dt, samples every out_every steps and takes each
-  // snapshot at the step nearest its time. With the variable step of the symplectic integrator
-  // (TimeStepMode::kAuto), each step is the smallest of the stability limit, p.dt and what is
-  // left to the next sample or snapshot time, split evenly so that the steps land on it.
+  // Observing never changes the run: the steps depend on the state and the record alone, and
+  // samples and snapshots read the state (or interpolate it within a step) without rebuilding
+  // or re-timing anything. With a fixed step the run takes n_steps of p.dt, samples every
+  // out_every steps and takes each snapshot at the step nearest its time. With the variable
+  // step of the symplectic integrator (TimeStepMode::kAuto) each step is the smallest of the
+  // stability limit and p.dt (the last two split what is left to the end of the record
+  // evenly), and samples and snapshots are interpolated at their times.
   const bool variable = p.numerics.integrator == Integrator::kSymplectic &&
                         p.numerics.time_step == TimeStepMode::kAuto;
   const std::int64_t n_steps =
@@ -51,6 +161,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   const std::int64_t out_every = std::max<std::int64_t>(1, std::llround(output.interval / p.dt));
   const double out_interval = variable ? output.interval : double(out_every) * p.dt;
   const std::size_t n_out = static_cast<std::size_t>((t1 - t0) / out_interval + 1e-9) + 1;
+  const double eps = 1e-9 * out_interval;  // s, times closer than this are the same
   // a step below this ends the run: the flow has become too violent for the criteria
   const double dt_floor = 1e-3 * p.dt;
 
@@ -91,95 +202,97 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   }
   s.time = t0;
 
-  std::int64_t refreshed_at = -1;  // step at which the output sample last rebuilt the lists
-  auto sample = [&](double force) {
-    refresh_neighbours(p, s);
-    refreshed_at = s.step;
-    result.time.push_back(s.time);
+  MeasureGrid grid;
+  Sampler sampler(p.particles);
+  ForceIntegral force;
+  auto sample = [&](const StateView& view) {
+    result.time.push_back(view.t);
+    build_measure_grid(p, view.x, view.y, view.rho, grid);
     for (ProbeSeries& series : result.probes)
-      series.elevation.push_back(probe_elevation(p, s, series.probe.x));
-    result.force.push_back(force);
-    diag.kinetic_energy.push_back(kinetic_energy(p, s));
-    for (int i = 0; i < p.particles; ++i)
-      diag.max_speed = std::max(diag.max_speed, std::hypot(s.u[i], s.v[i]));
+      series.elevation.push_back(probe_elevation(p, grid, series.probe.x));
+    result.force.push_back(force.mean(view.t, output.force_window));
+    double ke = 0.0;
+    for (int i = 0; i < p.particles; ++i) ke += view.u[i] * view.u[i] + view.v[i] * view.v[i];
+    diag.kinetic_energy.push_back(0.5 * p.mass * ke);
   };
-  auto snapshots_due = [&](std::int64_t k) {
-    auto due = [&] {
-      if (next_snap >= snap_steps.size()) return false;
-      return variable ? snap_times[next_snap] <= s.time + 1e-9 * out_interval
-                      : snap_steps[next_snap] == k;
-    };
-    while (due()) {
-      // the lists are already current when an output sample rebuilt them at this step
-      if (refreshed_at != s.step) refresh_neighbours(p, s);
-      result.snapshots.push_back(take_snapshot(p, s));
-      ++next_snap;
-    }
+  auto snapshot = [&](const StateView& view) {
+    result.snapshots.push_back(take_snapshot(p, view, grid));
+    ++next_snap;
   };
 
   // the state at t0, with the wall force of the initial rates
   refresh_neighbours(p, s);
   compute_rates(p, s, record.at(s.time));
-  sample(s.wall_force);
-  snapshots_due(0);
+  force.start(t0, s.wall_force);
+  double force_peak = std::abs(s.wall_force), force_peak_t = t0;  // N/m, s
+  sample(view_of(s));
+  while (next_snap < snap_steps.size() &&
+         (variable ? snap_times[next_snap] <= t0 + eps : snap_steps[next_snap] == 0))
+    snapshot(view_of(s));
 
-  double force_sum = 0.0;
-  std::int64_t force_count = 0;
   // the first report comes at the first check (step 256), so that an estimate exists at once
   Clock::time_point last_report =
       start - std::chrono::duration_cast<Clock::duration>(
                   std::chrono::duration<double>(control.progress_interval));
   std::int64_t next_sample = 1;  // index of the next output sample
-  // the next step of the variable-step run: the stability limit, at most p.dt, split evenly
-  // over what is left to the next sample, snapshot or the end of the record
-  auto next_dt = [&] {
-    double target = std::min(t1, t0 + double(next_sample) * out_interval);
-    if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
-    const double left = target - s.time;
-    const double limit =
-        std::min(p.dt, p.numerics.dt_safety *
-                           time_step_limits(p.numerics.integrator, p.h, p.c0, p.nu, s.max_speed,
-                                                            s.max_acceleration).dt());
-    if (limit < dt_floor) return limit;
-    return left / std::ceil(left / limit - 1e-9);
-  };
+  auto sample_time = [&] { return t0 + double(next_sample) * out_interval; };
   for (std::int64_t k = 1;; ++k) {
     StepStatus status;
     if (variable) {
-      if (s.time >= t1 - 1e-9 * out_interval) break;
-      const double dt = next_dt();
-      if (dt < dt_floor) {
+      if (s.time >= t1 - eps) break;
+      const double limit =
+          std::min(p.dt, p.numerics.dt_safety *
+                             time_step_limits(p.numerics.integrator, p.h, p.c0, p.nu, s.max_speed,
+                                              s.max_acceleration).dt());
+      if (limit < dt_floor) {
         char why[160];
         std::snprintf(why, sizeof why,
                       "time step %.3g s below %.3g s (speed %.3g m/s, acceleration %.3g m/s^2) "
                       "at t = %.5f s",
-                      dt, dt_floor, s.max_speed, s.max_acceleration, s.time);
+                      limit, dt_floor, s.max_speed, s.max_acceleration, s.time);
         result.status = RunStatus::kDiverged;
         result.reason = why;
         break;
       }
+      const double left = t1 - s.time;
+      const double dt = left < 2.0 * limit ? left / std::ceil(left / limit - 1e-9) : limit;
+      // keep the state before a step in which a sample or a snapshot falls
+      const bool observed = (next_sample < static_cast<std::int64_t>(n_out) &&
+                             sample_time() <= s.time + dt + eps) ||
+                            (next_snap < snap_times.size() && snap_times[next_snap] <= s.time + dt + eps);
+      if (observed) sampler.keep(s);
       status = step_symplectic(p, s, dt, record.at(s.time), record.at(s.time + dt));
     } else {
       if (k > n_steps) break;
       status = step(p, s, record.at(s.time));
     }
-    force_sum += s.wall_force;
-    ++force_count;
+    force.add_step(s.time, s.wall_force);
+    diag.max_speed = std::max(diag.max_speed, s.max_speed);
     if (!status.ok) {
       result.status = RunStatus::kDiverged;
       result.reason = status.reason;
       break;
     }
-    const bool sample_due =
-        variable ? s.time >= t0 + double(next_sample) * out_interval - 1e-9 * out_interval
-                 : k % out_every == 0;
-    if (sample_due) {
-      sample(force_sum / double(force_count));
-      force_sum = 0.0;
-      force_count = 0;
-      ++next_sample;
+    // samples first: the force integral forgets what lies before the latest window asked of it
+    if (variable) {
+      while (next_sample < static_cast<std::int64_t>(n_out) && sample_time() <= s.time + eps) {
+        sample(sampler.at(p, s, sample_time()));
+        ++next_sample;
+      }
+      while (next_snap < snap_times.size() && snap_times[next_snap] <= s.time + eps)
+        snapshot(sampler.at(p, s, snap_times[next_snap]));
+    } else {
+      if (k % out_every == 0) {
+        sample(view_of(s));
+        ++next_sample;
+      }
+      while (next_snap < snap_steps.size() && snap_steps[next_snap] == k) snapshot(view_of(s));
     }
-    snapshots_due(k);
+    // the peak base shear over every step of the windowed force, not only at the samples
+    if (const double f = force.mean(s.time, output.force_window); std::abs(f) > force_peak) {
+      force_peak = std::abs(f);
+      force_peak_t = s.time;
+    }
     if ((k & 255) == 0) {
       if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
         result.status = RunStatus::kCancelled;
@@ -212,6 +325,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
                s.y[i] <= p.tank.height);
   diag.mass_final = p.mass * inside;
   compute_peaks(result);
+  result.force_max_abs = force_peak;
+  result.force_t_max = force_peak_t;
   diag.wall_seconds = seconds_since(start);
   return result;
 }

@@ -625,7 +625,7 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
   double* __restrict pres = s.p.data();
   const double* __restrict xb = s.x_build.data();
   const double* __restrict yb = s.y_build.data();
-  double max_dev = 0.0, disp2 = s.max_displacement2;
+  double max_dev = 0.0, disp2 = s.max_displacement2, speed2 = 0.0;
   int worst = -1, bad = -1, outside = -1;
   for (int i = 0; i < p.particles; ++i) {
     double un = u[i] + c0 * du[0][i] + c1 * du[1][i] + c2 * du[2][i] + c3 * du[3][i];
@@ -643,6 +643,7 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     x[i] = xn;
     y[i] = yn;
     rho[i] = rn;
+    speed2 = std::max(speed2, un * un + vn * vn);
     pres[i] = tait_pressure(p, rn);
     const double mx = xn - xb[i], my = yn - yb[i];
     disp2 = std::max(disp2, mx * mx + my * my);
@@ -656,6 +657,7 @@ StepStatus step(const SimParams& p, SimState& s, double a_g) {
     else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && outside < 0) outside = i;
   }
   s.max_displacement2 = disp2;
+  s.max_speed = std::sqrt(speed2);
   s.time = t_new;
   ++s.step;
   return finish_step(p, s, {max_dev, worst, bad, outside});

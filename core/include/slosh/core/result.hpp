@@ -23,6 +23,11 @@ struct Probe {
 /// What a run records. Times are in the record's time base (s).
 struct OutputSpec {
   double interval = 0.01;               // s between samples of the time series
+  // s, the base shear of an SPH run at a sample time t is the time average of the wall force
+  // over [t - force_window, t] (instantaneous WCSPH forces carry acoustic noise: the sound
+  // crosses the paper's 0.1 m of water in 7 ms). Independent of the interval, so that the
+  // series do not depend on how often they are sampled.
+  double force_window = 0.01;
   std::vector<Probe> probes;            // free-surface gauges
   std::vector<double> snapshot_times;   // s, particle snapshots (SPH only), ascending
 };
@@ -60,7 +65,7 @@ struct Diagnostics {
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
   double max_density_deviation = 0.0;   // max over particles and steps of |rho/rho0 - 1|
-  double max_speed = 0.0;               // m/s, max over particles and output times
+  double max_speed = 0.0;               // m/s, max over particles and time steps
   std::int64_t bounce_events = 0;       // bounce-back reflections (seed eq. 15)
   std::int64_t bounced_particles = 0;   // distinct particles reflected at least once
   double mass_initial = 0.0;            // kg per m of breadth
@@ -79,9 +84,10 @@ struct RunResult {
   std::vector<double> time;     // s, output times
   std::vector<ProbeSeries> probes;
   std::vector<double> force;    // N per m of breadth: horizontal force of the walls on the
-                                // liquid (the base shear), positive toward +x, averaged over
-                                // each output interval
-  double force_max_abs = 0.0;   // N per m
+                                // liquid (the base shear), positive toward +x; for SPH the
+                                // average over OutputSpec::force_window before each sample
+  double force_max_abs = 0.0;   // N per m; for SPH the largest |windowed force| over every
+                                // time step, so it does not depend on the output interval
   double force_t_max = 0.0;     // s
   std::vector<Snapshot> snapshots;
   Diagnostics diagnostics;

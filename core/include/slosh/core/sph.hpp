@@ -84,7 +84,7 @@ struct SimState {
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
-  double max_speed = 0.0;                // m/s, largest |u| after the last symplectic step
+  double max_speed = 0.0;                // m/s, largest |u| after the last step
   double max_acceleration = 0.0;         // m/s^2, largest |F| after the last symplectic step
   std::int64_t bounce_events = 0;
   std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
@@ -135,7 +135,7 @@ StepStatus settle(const SimParams& params, SimState& state,
                   const std::atomic<bool>* cancel = nullptr);
 
 /// Rebuilds ghosts, the cell list and the neighbour list for the current positions, as needed
-/// by the measurement functions (free_surface.hpp). step() rebuilds by itself when needed.
+/// by compute_rates(). step() rebuilds by itself when needed.
 void refresh_neighbours(const SimParams& params, SimState& state);
 
 /// Evaluates the rates of the current state (accelerations, density rates, wall force) into
