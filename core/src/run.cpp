@@ -187,7 +187,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     result.probes.push_back(std::move(series));
   }
 
-  SimState s = make_initial_state(p);
+  SimState s = make_initial_state(p, control.perturbation_seed);
   set_threads(s, control.threads);
   Diagnostics& diag = result.diagnostics;
   diag.mass_initial = p.mass * p.particles;

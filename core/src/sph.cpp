@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "slosh/core/accelerogram.hpp"
+#include "sph/pair_forces.hpp"
 
 namespace slosh::core {
 namespace {
@@ -63,21 +64,21 @@ void gather(const SimParams& p, SimState& s) {
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k < n) {
-      s.sx[a] = s.x[k];
-      s.sy[a] = s.y[k];
-      s.su[a] = s.u[k];
-      s.sv[a] = s.v[k];
-      s.srho[a] = s.rho[k];
-      s.sinv_rho[a] = 1.0 / s.rho[k];
+      s.kin[4 * a] = s.x[k];
+      s.kin[4 * a + 1] = s.y[k];
+      s.kin[4 * a + 2] = s.u[k];
+      s.kin[4 * a + 3] = s.v[k];
+      s.mat[4 * a] = s.rho[k];
+      s.mat[4 * a + 1] = 1.0 / s.rho[k];
     } else {
       const int g = k - n, src = s.ghost_source[g];
       const double mx = s.ghost_sign_x[g], my = s.ghost_sign_y[g];
-      s.sx[a] = s.ghost_offset_x[g] + mx * s.x[src];
-      s.sy[a] = s.ghost_offset_y[g] + my * s.y[src];
-      s.su[a] = mx * s.u[src];
-      s.sv[a] = my * s.v[src];
-      s.srho[a] = s.rho[src];
-      s.sinv_rho[a] = 1.0 / s.rho[src];
+      s.kin[4 * a] = s.ghost_offset_x[g] + mx * s.x[src];
+      s.kin[4 * a + 1] = s.ghost_offset_y[g] + my * s.y[src];
+      s.kin[4 * a + 2] = mx * s.u[src];
+      s.kin[4 * a + 3] = my * s.v[src];
+      s.mat[4 * a] = s.rho[src];
+      s.mat[4 * a + 1] = 1.0 / s.rho[src];
     }
   }
 }
@@ -114,46 +115,49 @@ void rebuild(const SimParams& p, SimState& s) {
   for (int k = 0; k < total; ++k) s.order[s.cell_start[s.cell_of[k]]++] = k;
   for (int c = cells; c > 0; --c) s.cell_start[c] = s.cell_start[c - 1];
   s.cell_start[0] = 0;
-  for (int a = 0; a < total; ++a) s.s_fluid[a] = s.order[a] < n ? 1 : 0;
+  for (int a = 0; a < total; ++a) s.mat[4 * a + 3] = s.order[a] < n ? 0.0 : 1.0;
   gather(p, s);
 
-  // half list: the rest of a's cell, then east, north-west, north, north-east
+  // full list, gather only: for each fluid particle, every particle closer than h + skin in
+  // its own and the eight cells around it, in cell order, padded with the far-away slot to a
+  // multiple of the SIMD lanes; ghosts have empty rows
   const double reach2 = reach * reach;
   const int* cs = s.cell_start.data();
+  const int pad = s.pad_index;
   int count = 0;
+  auto push = [&s, &count](int b) {
+    // the list outgrows its reserve only under extreme clustering; it then doubles
+    if (count == static_cast<int>(s.neighbours.size())) {
+      s.neighbours.resize(2 * count + 64);
+      s.pair_fac.resize(s.neighbours.size());
+      s.pair_w.resize(s.neighbours.size());
+    }
+    s.neighbours[count++] = b;
+  };
   for (int cy = 0; cy < s.ncy; ++cy) {
     for (int cx = 0; cx < s.ncx; ++cx) {
       const int c = cy * s.ncx + cx;
-      int lo[5], hi[5], ranges = 0;
-      auto add_cell = [&](int cell) {
-        lo[ranges] = cs[cell];
-        hi[ranges] = cs[cell + 1];
-        ranges += lo[ranges] < hi[ranges];
-      };
-      if (cx + 1 < s.ncx) add_cell(c + 1);
-      if (cy + 1 < s.ncy) {
-        if (cx > 0) add_cell(c + s.ncx - 1);
-        add_cell(c + s.ncx);
-        if (cx + 1 < s.ncx) add_cell(c + s.ncx + 1);
+      // the three rows of cells around c: each a contiguous range of sorted positions
+      int lo[3], hi[3], ranges = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = cy + dy;
+        if (y < 0 || y >= s.ncy) continue;
+        const int row = y * s.ncx;
+        lo[ranges] = cs[row + std::max(cx - 1, 0)];
+        hi[ranges] = cs[row + std::min(cx + 1, s.ncx - 1) + 1];
+        ++ranges;
       }
       for (int a = cs[c]; a < cs[c + 1]; ++a) {
         s.neighbour_start[a] = count;
-        lo[ranges] = a + 1;
-        hi[ranges] = cs[c + 1];
-        for (int r = 0; r <= ranges; ++r) {
+        if (s.mat[4 * a + 3] != 0.0) continue;
+        const double xa = s.kin[4 * a], ya = s.kin[4 * a + 1];
+        for (int r = 0; r < ranges; ++r) {
           for (int b = lo[r]; b < hi[r]; ++b) {
-            if (!(s.s_fluid[a] | s.s_fluid[b])) continue;
-            const double rx = s.sx[a] - s.sx[b], ry = s.sy[a] - s.sy[b];
-            if (rx * rx + ry * ry >= reach2) continue;
-            // the list outgrows its reserve only under extreme clustering; it then doubles
-            if (count == static_cast<int>(s.neighbours.size())) {
-              s.neighbours.resize(2 * count + 64);
-              s.pair_fac.resize(s.neighbours.size());
-              s.pair_w.resize(s.neighbours.size());
-            }
-            s.neighbours[count++] = b;
+            const double rx = xa - s.kin[4 * b], ry = ya - s.kin[4 * b + 1];
+            if (b != a && rx * rx + ry * ry < reach2) push(4 * b);
           }
         }
+        while ((count - s.neighbour_start[a]) % sph::kLanes != 0) push(4 * pad);
       }
     }
   }
@@ -194,172 +198,18 @@ void gather_pressure(const SimParams& p, SimState& s, double a_g) {
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k < n) {
-      s.sp_rho2[a] = s.p[k] / (s.rho[k] * s.rho[k]);
+      s.mat[4 * a + 2] = s.p[k] / (s.rho[k] * s.rho[k]);
       continue;
     }
     const int g = k - n, src = s.ghost_source[g];
     double pg = s.p[src];
     if (hydrostatic)
-      pg += s.rho[src] * (-a_g * (s.sx[a] - s.x[src]) - kGravity * (s.sy[a] - s.y[src]));
-    s.sp_rho2[a] = pg / (s.rho[src] * s.rho[src]);
+      pg += s.rho[src] * (-a_g * (s.kin[4 * a] - s.x[src]) - kGravity * (s.kin[4 * a + 1] - s.y[src]));
+    s.mat[4 * a + 2] = pg / (s.rho[src] * s.rho[src]);
   }
 }
 
-// What one pass of the pair loop computes. kFused is the whole pair interaction at once (AB4).
-// The symplectic integrator splits it: kGradient evaluates the kernel gradients of the list,
-// keeps them per list entry and adds the density rate; kContinuity adds the density rate from
-// the kept gradients (for new velocities at the same positions); kForce adds the accelerations
-// and the wall force from the kept gradients (for new densities at the same positions).
-enum class Pass { kFused, kGradient, kContinuity, kForce };
-
-// The pair interaction of seed eqs. 9, 10 and 12 (spiky kernel, eq. 4, or Wendland C2), with
-// the optional delta-SPH density diffusion of Molteni & Colagrossi (2009) and Monaghan's (1992)
-// artificial viscosity, over the neighbour list. Each pair is visited once and its contributions
-// are added antisymmetrically, so momentum is conserved to round-off. Returns the x-force of the
-// ghosts on the fluid (N per m of breadth; 0 for passes without forces).
-template <KernelType kKernel, bool kDiffusion, bool kArtificial, Pass kPass>
-double pair_loop(const SimParams& p, SimState& s, int chunk) {
-  constexpr bool kDensity = kPass != Pass::kForce;
-  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
-  constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
-  const double h = p.h, h2 = h * h, eta2 = 0.01 * h2;
-  // (dW/dr)/r = -3 alpha (h - r)^2 / r for the spiky kernel (alpha = 10/(pi h^5)) and
-  // -140/(pi h^4) (1 - r/h)^3 for Wendland C2 (see kernel.hpp)
-  const double three_alpha = 30.0 / (std::numbers::pi * h2 * h2 * h);
-  const double wendland = 140.0 / (std::numbers::pi * h2 * h2);
-  const double mass = p.mass;
-  const double visc = 2.0 * p.fluid.viscosity * mass;
-  const double diffusion = 2.0 * p.numerics.density_diffusion * h * p.c0 * mass;
-  const double artificial = p.numerics.artificial_viscosity * h * p.c0 * mass;
-  const double* __restrict sx = s.sx.data();
-  const double* __restrict sy = s.sy.data();
-  const double* __restrict su = s.su.data();
-  const double* __restrict sv = s.sv.data();
-  const double* __restrict srho = s.srho.data();
-  const double* __restrict sinv = s.sinv_rho.data();
-  const double* __restrict sp = s.sp_rho2.data();
-  const std::uint8_t* __restrict fluid = s.s_fluid.data();
-  const int* __restrict start = s.neighbour_start.data();
-  const int* __restrict nb = s.neighbours.data();
-  double* __restrict kept_fac = s.pair_fac.data();  // (dW/dr)/r per list entry, 0 beyond h
-  double* __restrict kept_w = s.pair_w.data();      // (dW/dr) r / (r^2 + eta^2) per entry
-  double* __restrict ax = s.sax[chunk].data();
-  double* __restrict ay = s.say[chunk].data();
-  double* __restrict ar = s.sdrho[chunk].data();
-  const int total = p.particles + s.ghosts;
-  if constexpr (kMomentum) {
-    std::fill_n(ax, total, 0.0);
-    std::fill_n(ay, total, 0.0);
-  }
-  if constexpr (kDensity) std::fill_n(ar, total, 0.0);
-  double wall_force = 0.0;
-
-  for (int a = s.chunk_start[chunk]; a < s.chunk_start[chunk + 1]; ++a) {
-    const int k0 = start[a], k1 = start[a + 1];
-    if (k0 == k1) continue;
-    const double xa = sx[a], ya = sy[a], ua = su[a], va = sv[a];
-    const double rho_a = srho[a], inv_a = sinv[a], pa = sp[a];
-    const bool fa = fluid[a];
-    double acc_x = 0.0, acc_y = 0.0, acc_r = 0.0, wall = 0.0;
-    for (int k = k0; k < k1; ++k) {
-      const int b = nb[k];
-      const double rx = xa - sx[b], ry = ya - sy[b];
-      double fac;  // (dW/dr) / r
-      double w;    // (dW/dr) r / (r^2 + eta^2) = fac r^2 / (r^2 + eta^2)
-      double inv_e = 0.0;  // 1 / (r^2 + eta^2)
-      double r2 = 0.0;
-      if constexpr (kKept) {
-        fac = kept_fac[k];
-        if (fac == 0.0) continue;
-        w = kept_w[k];
-        if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + eta2);
-      } else {
-        r2 = rx * rx + ry * ry;
-        if (r2 >= h2 || r2 < 1e-24 * h2) {
-          if constexpr (kPass == Pass::kGradient) kept_fac[k] = 0.0;
-          continue;
-        }
-        // one division gives both 1/r and 1/(r^2 + eta^2)
-        const double r = std::sqrt(r2), e = r2 + eta2;
-        const double inv = 1.0 / (r * e), inv_r = inv * e;
-        inv_e = inv * r;
-        if constexpr (kKernel == KernelType::kSpiky) {
-          const double q = h - r;
-          fac = -three_alpha * q * q * inv_r;
-        } else {
-          const double q = 1.0 - r / h;
-          fac = -wendland * q * q * q;
-        }
-        w = fac * r2 * inv_e;
-        if constexpr (kPass == Pass::kGradient) {
-          kept_fac[k] = fac;
-          kept_w[k] = w;
-        }
-      }
-      const double gx = fac * rx, gy = fac * ry;    // grad_a W_ab
-      const double du = ua - su[b], dv = va - sv[b];
-      const double rho_b = srho[b], inv_b = sinv[b];
-      if constexpr (kDensity) {
-        // continuity, seed eq. 9
-        const double dr = mass * (du * gx + dv * gy);
-        double dra = dr, drb = dr;
-        if constexpr (kDiffusion) {
-          // (kFused keeps the association of its first form, so that AB4 runs are unchanged)
-          const double d = kPass == Pass::kFused ? diffusion * (rho_b - rho_a) * (-fac * r2) * inv_e
-                                                 : diffusion * (rho_b - rho_a) * (-w);
-          dra += d * inv_b;
-          drb -= d * inv_a;
-        }
-        acc_r += dra;
-        ar[b] += drb;
-      }
-      if constexpr (kMomentum) {
-        // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
-        double pp = mass * (pa + sp[b]);
-        if constexpr (kArtificial) {
-          // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
-          const double ur = du * rx + dv * ry;
-          if (ur < 0.0) pp -= artificial * ur * inv_e / (0.5 * (rho_a + rho_b));
-        }
-        const double vis = kPass == Pass::kFused ? visc * inv_a * inv_b * fac * r2 * inv_e
-                                                 : visc * inv_a * inv_b * w;
-        const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
-        acc_x += fx;
-        acc_y += fy;
-        ax[b] -= fx;
-        ay[b] -= fy;
-        // the walls' share: ghost-on-fluid x-forces
-        if (!fluid[b]) wall += fx;
-        if (!fa) wall -= fx;
-      }
-    }
-    if constexpr (kMomentum) {
-      ax[a] += acc_x;
-      ay[a] += acc_y;
-      wall_force += mass * wall;
-    }
-    if constexpr (kDensity) ar[a] += acc_r;
-  }
-  return wall_force;
-}
-
-// The pair loop instantiated for the options that are switched on.
-template <KernelType kKernel, Pass kPass>
-double pair_loop_for(const SimParams& p, SimState& s, int chunk) {
-  const bool diffusion = p.numerics.density_diffusion > 0.0;
-  const bool artificial = p.numerics.artificial_viscosity > 0.0;
-  if (diffusion && artificial) return pair_loop<kKernel, true, true, kPass>(p, s, chunk);
-  if (diffusion) return pair_loop<kKernel, true, false, kPass>(p, s, chunk);
-  if (artificial) return pair_loop<kKernel, false, true, kPass>(p, s, chunk);
-  return pair_loop<kKernel, false, false, kPass>(p, s, chunk);
-}
-
-template <Pass kPass>
-double pair_chunk(const SimParams& p, SimState& s, int chunk) {
-  return p.numerics.kernel == KernelType::kWendlandC2
-             ? pair_loop_for<KernelType::kWendlandC2, kPass>(p, s, chunk)
-             : pair_loop_for<KernelType::kSpiky, kPass>(p, s, chunk);
-}
+using sph::Pass;
 
 // Adams-Bashforth coefficients of order 1..4 (seed eqs. 16-17 for order 4), newest first.
 constexpr double kAB[4][4] = {
@@ -482,7 +332,7 @@ double tait_pressure(const SimParams& p, double rho) {
   return p.b_tait * (std::pow(r, p.numerics.gamma) - 1.0);
 }
 
-SimState make_initial_state(const SimParams& p) {
+SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed) {
   SimState s;
   const int n = p.particles;
   for (auto* f : {&s.x, &s.y, &s.u, &s.v, &s.rho, &s.p, &s.x_build, &s.y_build}) f->assign(n, 0.0);
@@ -504,21 +354,21 @@ SimState make_initial_state(const SimParams& p) {
   s.cell_of.assign(total, 0);
   s.order.assign(total, 0);
   s.neighbour_start.assign(total + 1, 0);
-  // reserve: a lattice has about pi (1.1 beta)^2 / 2 = 7.6 half-list neighbours per particle at
-  // beta = 2; 4x that margin covers any weakly compressible state
+  // reserve: a lattice has about pi (1.1 beta)^2 = 15 neighbours per particle within h + skin
+  // at beta = 2, plus up to three padding entries; 2x that margin covers any weakly
+  // compressible state
   const double per_particle = 2.0 * std::numbers::pi * std::pow(s.cell_size, 2) / (p.dx * p.dy);
-  s.neighbours.assign(static_cast<std::size_t>(per_particle * total) + 64, 0);
-  if (p.numerics.integrator == Integrator::kSymplectic) {
-    s.pair_fac.assign(s.neighbours.size(), 0.0);
-    s.pair_w.assign(s.neighbours.size(), 0.0);
-  }
-  for (auto* f : {&s.sx, &s.sy, &s.su, &s.sv, &s.srho, &s.sinv_rho, &s.sp_rho2}) f->assign(total, 0.0);
-  for (int c = 0; c < SimState::kChunks; ++c) {
-    s.sax[c].assign(total, 0.0);
-    s.say[c].assign(total, 0.0);
-    s.sdrho[c].assign(total, 0.0);
-  }
-  s.s_fluid.assign(total, 0);
+  s.neighbours.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
+  s.pair_fac.assign(s.neighbours.size(), 0.0);
+  s.pair_w.assign(s.neighbours.size(), 0.0);
+  // the sorted arrays have one slot more, far outside every support: the padding of the rows
+  s.pad_index = total;
+  s.kin.assign(4 * (total + 1), 0.0);
+  s.mat.assign(4 * (total + 1), 0.0);
+  for (auto* f : {&s.sax, &s.say, &s.sdrho}) f->assign(total + 1, 0.0);
+  s.kin[4 * total] = s.kin[4 * total + 1] = 1e10;  // m
+  s.mat[4 * total] = p.fluid.density;
+  s.mat[4 * total + 1] = 1.0 / p.fluid.density;
   s.bounced.assign(n, 0);
   // lattice of the still liquid with hydrostatic density: p = rho0 g (h_l - y) inverted through
   // the Tait equation (seed eq. 13)
@@ -531,6 +381,22 @@ SimState make_initial_state(const SimParams& p) {
       const double ph = rho0 * kGravity * (p.tank.fill_height - s.y[k]);
       s.rho[k] = rho0 * std::pow(1.0 + ph / p.b_tait, 1.0 / p.numerics.gamma);
       s.p[k] = tait_pressure(p, s.rho[k]);
+    }
+  }
+  // an ensemble member's perturbation of the lattice: splitmix64 (Steele, Lea & Flood 2014)
+  // drawn from the seed, uniform in [-1e-6, 1e-6] of the spacing along each axis
+  if (perturbation_seed != 0) {
+    std::uint64_t state = perturbation_seed;
+    auto uniform = [&state] {  // in [-1, 1)
+      std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      z ^= z >> 31;
+      return 2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0;
+    };
+    for (int i = 0; i < n; ++i) {
+      s.x[i] += 1e-6 * p.dx * uniform();
+      s.y[i] += 1e-6 * p.dy * uniform();
     }
   }
   return s;
@@ -553,35 +419,43 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   if constexpr (kMomentum) gather_pressure(p, s, a_g);
+  sph::PairJob job{s.kin.data(),  s.mat.data(),    s.neighbour_start.data(), s.neighbours.data(),
+                   s.pair_fac.data(), s.pair_w.data(), s.sax.data(), s.say.data(), s.sdrho.data()};
+  job.kernel = p.numerics.kernel;
+  job.h = p.h;
+  job.mass = p.mass;
+  job.viscosity = p.fluid.viscosity;
+  job.diffusion = p.numerics.density_diffusion;
+  job.artificial = p.numerics.artificial_viscosity;
+  job.c0 = p.c0;
+  // the rows in two fixed chunks (split at the rebuild), the second on the helper thread when
+  // there is one; each row writes only its own sums, and the two wall forces are added in
+  // chunk order, so the result does not depend on the number of threads
   struct Chunk1 {
-    const SimParams& p;
-    SimState& s;
+    const sph::PairJob& job;
+    int begin, end;
     double wall = 0.0;
-  } chunk1{p, s};
+  } chunk1{job, s.chunk_start[1], s.chunk_start[2]};
   auto run_chunk1 = [](void* c) {
-    auto* job = static_cast<Chunk1*>(c);
-    job->wall = pair_chunk<kPass>(job->p, job->s, 1);
+    auto* part = static_cast<Chunk1*>(c);
+    part->wall = sph::pair_rows(part->job, kPass, part->begin, part->end);
   };
   if (s.worker) s.worker->start(run_chunk1, &chunk1);
-  const double wall0 = pair_chunk<kPass>(p, s, 0);
+  const double wall0 = sph::pair_rows(job, kPass, s.chunk_start[0], s.chunk_start[1]);
   if (s.worker) s.worker->wait();
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) s.pair_cache_valid = true;
-  const double* ax0 = s.sax[0].data();
-  const double* ax1 = s.sax[1].data();
-  const double* ay0 = s.say[0].data();
-  const double* ay1 = s.say[1].data();
-  const double* ar0 = s.sdrho[0].data();
-  const double* ar1 = s.sdrho[1].data();
   if constexpr (kMomentum) s.wall_force = wall0 + chunk1.wall;
+  // from sorted into fluid order, with the body force per unit mass in the tank frame
+  // (inertial -a_g along x, gravity along -y)
   for (int a = 0; a < total; ++a) {
     const int k = s.order[a];
     if (k >= n) continue;
     if constexpr (kMomentum) {
-      du_out[k] = (ax0[a] + ax1[a]) - a_g;
-      dv_out[k] = (ay0[a] + ay1[a]) - kGravity;
+      du_out[k] = s.sax[a] - a_g;
+      dv_out[k] = s.say[a] - kGravity;
     }
-    if constexpr (kDensity) drho_out[k] = ar0[a] + ar1[a];
+    if constexpr (kDensity) drho_out[k] = s.sdrho[a];
   }
 }
 

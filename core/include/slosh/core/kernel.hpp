@@ -1,5 +1,7 @@
 #pragma once
-// Smoothing kernels in 2-D with compact support radius h.
+// Smoothing kernels in 2-D with compact support radius h. One type per kernel, used alike by
+// the pair loop of the SPH engine (grad_factor, on SIMD vectors of doubles there), the
+// free-surface gauges (w) and the tests.
 
 #include <numbers>
 
@@ -11,7 +13,8 @@ struct SpikyKernel {
   double h = 0.0;      // m, support radius
   double alpha = 0.0;  // 1/m^5
 
-  explicit SpikyKernel(double support) : h(support), alpha(10.0 / (std::numbers::pi * support * support * support * support * support)) {}
+  explicit SpikyKernel(double support)
+      : h(support), alpha(10.0 / (std::numbers::pi * support * support * support * support * support)) {}
 
   /// W(r) in 1/m^2.
   double w(double r) const {
@@ -19,17 +22,20 @@ struct SpikyKernel {
     const double q = h - r;
     return alpha * q * q * q;
   }
-  /// dW/dr in 1/m^3 (negative inside the support).
-  double dwdr(double r) const {
-    if (r >= h) return 0.0;
-    const double q = h - r;
-    return -3.0 * alpha * q * q;
+  /// (dW/dr) / r in 1/m^4 for 0 < r < h, from r and 1/r: -3 alpha (h - r)^2 / r. T is double or
+  /// a GCC vector of doubles (lane by lane the same operations, so the same result).
+  template <class T>
+  T grad_factor(T r, T inv_r) const {
+    const T q = h - r;
+    return (-3.0 * alpha) * q * q * inv_r;
   }
+  /// dW/dr in 1/m^3 (negative inside the support; 0 outside).
+  double dwdr(double r) const { return r >= h || r <= 0.0 ? 0.0 : grad_factor(r, 1.0 / r) * r; }
 };
 
 /// Wendland C2 kernel in 2-D (Wendland 1995): W = 7/(pi R^2) (1 - q)^4 (1 + 4q), q = r/R < 1.
 /// Smoother than the spiky kernel, so its lattice sums are close to one at any point; used for
-/// free-surface measurement.
+/// free-surface measurement, and in the pair forces with numerics.kernel = wendland_c2.
 struct WendlandC2Kernel {
   double h = 0.0;      // m, support radius R
   double norm = 0.0;   // 1/m^2, 7/(pi R^2)
@@ -42,12 +48,15 @@ struct WendlandC2Kernel {
     const double q = r / h, a = 1.0 - q;
     return norm * a * a * a * a * (1.0 + 4.0 * q);
   }
-  /// dW/dr in 1/m^3: -20 q (1 - q)^3 norm / R.
-  double dwdr(double r) const {
-    if (r >= h) return 0.0;
-    const double q = r / h, a = 1.0 - q;
-    return -20.0 * norm * q * a * a * a / h;
+  /// (dW/dr) / r in 1/m^4 for 0 <= r < h: -20 norm (1 - q)^3 / R^2 (finite at r = 0). T is
+  /// double or a GCC vector of doubles; inv_r is not needed.
+  template <class T>
+  T grad_factor(T r, T /*inv_r*/) const {
+    const T a = 1.0 - r * (1.0 / h);
+    return (-20.0 * norm / (h * h)) * a * a * a;
   }
+  /// dW/dr in 1/m^3: -20 q (1 - q)^3 norm / R.
+  double dwdr(double r) const { return r >= h ? 0.0 : grad_factor(r, 0.0) * r; }
 };
 
 }  // namespace slosh::core

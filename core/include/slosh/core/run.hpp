@@ -2,6 +2,7 @@
 // Running a whole job: time stepping, output sampling, progress, cancellation.
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 
 #include "slosh/core/accelerogram.hpp"
@@ -25,6 +26,9 @@ struct RunControl {
   const std::atomic<bool>* cancel = nullptr;         // set to true to stop the run
   double progress_interval = 0.5;                    // s of wall time between reports
   int threads = 1;  // threads of the SPH pair loop (1 or 2); results do not depend on it
+  // 0: the paper's lattice; otherwise the initial positions are perturbed by up to 1e-6 of the
+  // spacing, drawn from this seed (make_initial_state(), sph.hpp): an ensemble member
+  std::uint64_t perturbation_seed = 0;
 };
 
 /// Runs the SPH model over the whole record (from its first to its last sample time, so window

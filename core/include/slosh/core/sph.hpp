@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <memory>
+#include <new>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +20,21 @@
 namespace slosh::core {
 
 class PairWorker;
+
+/// An allocator of storage aligned to a cache line (64 bytes), so that a record of four
+/// doubles never straddles two lines.
+template <class T>
+struct CacheAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheAligned() = default;
+  template <class U>
+  CacheAligned(const CacheAligned<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
+  friend bool operator==(const CacheAligned&, const CacheAligned&) { return true; }
+};
+using AlignedDoubles = std::vector<double, CacheAligned<double>>;
 
 /// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
 /// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
@@ -45,10 +61,12 @@ struct SimState {
   std::vector<int> ghost_source;        // fluid index mirrored
   std::vector<double> ghost_sign_x, ghost_offset_x, ghost_sign_y, ghost_offset_y;  // -, m
 
-  // Verlet neighbour list over fluid and ghosts (Verlet 1967): pairs closer than h + skin at
-  // the last rebuild, rebuilt when a particle has moved skin/2 since then. Built from a
-  // cell-linked list (cell edge h + skin) in cell order; the sorted arrays hold the particles in
-  // that order and are refreshed from the fluid state every step.
+  // Verlet neighbour list (Verlet 1967): for each fluid particle, every fluid particle and
+  // ghost closer than h + skin at the last rebuild, rebuilt when a particle has moved skin/2
+  // since then. Built from a cell-linked list (cell edge h + skin) in cell order; the sorted
+  // arrays hold the particles in that order and are refreshed from the fluid state every step.
+  // The list is gather only (each particle sums its own rates, sph/pair_forces.hpp): row a is
+  // padded to a multiple of the SIMD lanes with pad_index, a slot far outside every support.
   double skin = 0.0;                    // m
   double cell_size = 0.0;               // m, h + skin
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
@@ -56,26 +74,30 @@ struct SimState {
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
   std::vector<int> order;               // sorted position -> particle (fluid index, or
                                         // particles + ghost index)
-  std::vector<int> neighbour_start;     // per sorted position: offset into neighbours
-  std::vector<int> neighbours;          // sorted positions b > a of the half list
+  std::vector<int> neighbour_start;     // per sorted position: offset of its row
+  std::vector<int> neighbours;          // 4 b for the sorted positions b of the rows (the
+                                        // offsets of their records in kin and mat)
+  int pad_index = 0;                    // the padding slot of the sorted arrays
   bool rebuild_needed = true;
   double max_displacement2 = 0.0;       // m^2, largest squared move since the last rebuild
   std::vector<double> x_build, y_build; // m, positions at the last rebuild
   std::int64_t rebuilds = 0;
-  std::vector<double> sx, sy, su, sv, srho, sinv_rho, sp_rho2;  // gathered in sorted order
-  std::vector<std::uint8_t> s_fluid;                  // 1 for fluid, 0 for ghost
+  // gathered in sorted order, four values per particle so that the pair loop loads a
+  // neighbour's values at once: kin holds x, y (m), u, v (m/s); mat holds rho (kg/m^3), 1/rho
+  // (m^3/kg), p/rho^2 (Pa m^6/kg^2, with the ghost pressure of seed eq. 14) and 1 for a ghost,
+  // 0 for a fluid particle
+  AlignedDoubles kin, mat;
   // kernel gradients kept per list entry by the symplectic integrator's passes: (dW/dr)/r (0
   // beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
   std::vector<double> pair_fac, pair_w;
   bool pair_cache_valid = false;
 
-  // The pair loop runs in kChunks fixed ranges of sorted positions (split at the rebuild so
-  // that each holds about the same number of list entries), each into its own accumulators,
-  // which are then added in chunk order. The result is therefore the same whether the chunks
-  // run on one thread or several.
+  // The pair loop runs in kChunks fixed ranges of rows (split at the rebuild so that each
+  // holds about the same number of list entries); rows write only their own sums, so the
+  // result is the same whether the chunks run on one thread or several.
   static constexpr int kChunks = 2;
   std::array<int, kChunks + 1> chunk_start{};
-  std::array<std::vector<double>, kChunks> sax, say, sdrho;  // m/s^2, kg/m^3/s, sorted order
+  std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
   std::shared_ptr<PairWorker> worker;   // runs chunk 1 on a second thread; null = one thread
 
   // run bookkeeping
@@ -92,8 +114,10 @@ struct SimState {
 
 /// Creates the initial state: particles at the centres of a regular nx x ny lattice filling
 /// the still liquid, at rest, with hydrostatic density from the Tait equation inverted for
-/// p = rho0 g (h_l - y). Allocates every buffer the run needs.
-SimState make_initial_state(const SimParams& params);
+/// p = rho0 g (h_l - y). Allocates every buffer the run needs. A non-zero perturbation_seed
+/// moves each particle by a pseudo-random amount drawn from it (splitmix64), uniform within
+/// 1e-6 of the spacing along each axis: the members of an ensemble, which differ only by it.
+SimState make_initial_state(const SimParams& params, std::uint64_t perturbation_seed = 0);
 
 /// Outcome of one step: ok, or the reason the state is no longer physical.
 struct StepStatus {

@@ -1,0 +1,189 @@
+// The pair loop that runs (gather only, SIMD, every instruction set the machine has) against a
+// direct evaluation of the seed paper's sums over every particle and every mirror image, with
+// the kernels of kernel.hpp; and the instruction sets against each other, bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "slosh/core/accelerogram.hpp"
+#include "slosh/core/isa.hpp"
+#include "slosh/core/kernel.hpp"
+#include "slosh/core/run.hpp"
+#include "slosh/core/sph.hpp"
+
+namespace slosh::core {
+namespace {
+
+struct Case {
+  KernelType kernel;
+  double artificial_viscosity;
+  double density_diffusion;
+  Isa isa;
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << to_string(c.kernel) << " " << to_string(c.isa); }
+
+// The lattice of the paper tank at 40 across jittered by up to 0.3 dx, with random velocities
+// up to 0.1 m/s and densities within 1% of rho0 (a deterministic generator).
+SimState jittered(const SimParams& p) {
+  SimState s = make_initial_state(p);
+  std::uint32_t seed = 2024u;
+  auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return double(seed >> 8) / double(1u << 24) * 2.0 - 1.0;
+  };
+  for (int k = 0; k < p.particles; ++k) {
+    s.x[k] += 0.3 * p.dx * next();
+    s.y[k] += 0.3 * p.dy * next();
+    s.u[k] = 0.1 * next();
+    s.v[k] = 0.1 * next();
+    s.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
+    s.p[k] = tait_pressure(p, s.rho[k]);
+  }
+  return s;
+}
+
+// One neighbour seen by the direct sum: a fluid particle or a mirror image (seed eq. 14).
+struct Point {
+  double x, y, u, v, rho, p;
+  bool ghost;
+};
+
+// Every particle and its images across the four walls and the four corners (those farther
+// than h from every fluid particle contribute nothing, so all of them may be listed).
+std::vector<Point> particles_and_images(const SimParams& p, const SimState& s) {
+  const double L = p.tank.length, H = p.tank.height;
+  std::vector<Point> all;
+  for (int i = 0; i < p.particles; ++i) {
+    const double x = s.x[i], y = s.y[i], u = s.u[i], v = s.v[i], rho = s.rho[i], pr = s.p[i];
+    all.push_back({x, y, u, v, rho, pr, false});
+    for (double mx : {0.0, -1.0, 2.0 * L})
+      for (double my : {0.0, -1.0, 2.0 * H}) {
+        if (mx == 0.0 && my == 0.0) continue;
+        const double gx = mx == 0.0 ? x : (mx < 0.0 ? -x : mx - x);
+        const double gy = my == 0.0 ? y : (my < 0.0 ? -y : my - y);
+        all.push_back({gx, gy, mx == 0.0 ? u : -u, my == 0.0 ? v : -v, rho, pr, true});
+      }
+  }
+  return all;
+}
+
+class PairForces : public ::testing::TestWithParam<Case> {};
+
+// Seed eqs. 9, 10 and 12 summed directly for each fluid particle (with the delta-SPH diffusion
+// of Molteni & Colagrossi 2009 and Monaghan's 1992 artificial viscosity when on): the engine's
+// rates match them to round-off (1e-11 of the largest term; a missing neighbour or a wrong
+// factor is larger by orders of magnitude).
+TEST_P(PairForces, MatchTheDirectSum) {
+  const Case c = GetParam();
+  if (!isa_supported(c.isa)) GTEST_SKIP() << to_string(c.isa) << " is not supported here";
+  const Isa before = current_isa();
+  set_isa(c.isa);
+  NumericsSpec n;
+  n.kernel = c.kernel;
+  n.particles_x = 40;
+  n.beta = c.kernel == KernelType::kSpiky ? 2.0 : 3.0;
+  n.artificial_viscosity = c.artificial_viscosity;
+  n.density_diffusion = c.density_diffusion;
+  const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
+  SimState s = jittered(p);
+  const double a_g = 0.7;
+  refresh_neighbours(p, s);
+  compute_rates(p, s, a_g);
+  set_isa(before);
+
+  const std::vector<Point> all = particles_and_images(p, s);
+  const SpikyKernel spiky(p.h);
+  const WendlandC2Kernel wendland(p.h);
+  const double h = p.h, eta2 = 0.01 * h * h, m = p.mass, mu = p.fluid.viscosity;
+  double err_a = 0.0, scale_a = 0.0, err_r = 0.0, scale_r = 0.0, wall = 0.0;
+  for (int i = 0; i < p.particles; ++i) {
+    const Point a{s.x[i], s.y[i], s.u[i], s.v[i], s.rho[i], s.p[i], false};
+    double ax = 0.0, ay = 0.0, ar = 0.0;
+    for (const Point& b : all) {
+      const double rx = a.x - b.x, ry = a.y - b.y, r = std::hypot(rx, ry);
+      if (r >= h || r < 1e-12 * h) continue;
+      const double dwdr = c.kernel == KernelType::kSpiky ? spiky.dwdr(r) : wendland.dwdr(r);
+      const double gx = dwdr / r * rx, gy = dwdr / r * ry;
+      const double du = a.u - b.u, dv = a.v - b.v;
+      double dr = m * (du * gx + dv * gy);                            // eq. 9
+      dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * (b.rho - a.rho) *
+            (-dwdr * r / (r * r + eta2));                             // Molteni & Colagrossi
+      double pp = m * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));  // eq. 10
+      const double ur = du * rx + dv * ry;
+      if (ur < 0.0)
+        pp -= n.artificial_viscosity * h * p.c0 * m * ur / (0.5 * (a.rho + b.rho) * (r * r + eta2));
+      const double vis = 2.0 * mu * m / (a.rho * b.rho) * dwdr * r / (r * r + eta2);  // eq. 12
+      const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
+      ax += fx;
+      ay += fy;
+      ar += dr;
+      scale_a = std::max(scale_a, std::abs(pp * gx));
+      scale_r = std::max(scale_r, std::abs(dr));
+      if (b.ghost) wall += m * fx;
+    }
+    err_a = std::max({err_a, std::abs(s.du[s.head][i] - (ax - a_g)),
+                      std::abs(s.dv[s.head][i] - (ay - kGravity))});
+    err_r = std::max(err_r, std::abs(s.drho[s.head][i] - ar));
+  }
+  EXPECT_LT(err_a, 1e-11 * scale_a);
+  EXPECT_LT(err_r, 1e-11 * scale_r);
+  EXPECT_NEAR(s.wall_force, wall, 1e-11 * std::abs(wall) + 1e-11 * m * scale_a);
+  EXPECT_GT(std::abs(wall), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    KernelsOptionsIsas, PairForces,
+    ::testing::Values(Case{KernelType::kSpiky, 0.0, 0.0, Isa::kBaseline},
+                      Case{KernelType::kSpiky, 0.1, 0.1, Isa::kBaseline},
+                      Case{KernelType::kWendlandC2, 0.0, 0.0, Isa::kBaseline},
+                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kBaseline},
+                      Case{KernelType::kSpiky, 0.0, 0.0, Isa::kAvx2},
+                      Case{KernelType::kSpiky, 0.1, 0.1, Isa::kAvx2},
+                      Case{KernelType::kWendlandC2, 0.0, 0.0, Isa::kAvx2},
+                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kAvx2}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+      return std::string(to_string(info.param.kernel)) +
+             (info.param.artificial_viscosity > 0.0 ? "_av_delta_" : "_plain_") +
+             to_string(info.param.isa);
+    });
+
+// Both instruction sets do the same operations in the same order: a violent run of each
+// integrator (near-resonant shaking, list rebuilds every few steps) gives the same bits.
+TEST(PairForcesIsa, InstructionSetsGiveIdenticalRuns) {
+  if (!isa_supported(Isa::kAvx2)) GTEST_SKIP() << "avx2 is not supported here";
+  const Isa before = current_isa();
+  std::vector<double> a(601);
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 3.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
+  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}};
+  for (Integrator integrator : {Integrator::kAdamsBashforth4, Integrator::kSymplectic}) {
+    NumericsSpec n;
+    n.integrator = integrator;
+    n.particles_x = 40;
+    n.dt = 7.5e-5;
+    n.density_diffusion = 0.1;
+    if (integrator == Integrator::kSymplectic) {
+      n.kernel = KernelType::kWendlandC2;
+      n.beta = 3.0;
+      n.time_step = TimeStepMode::kAuto;
+    }
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n, 3.0);
+    set_isa(Isa::kBaseline);
+    const RunResult base = run_sph(p, rec, out);
+    set_isa(Isa::kAvx2);
+    const RunResult wide = run_sph(p, rec, out);
+    ASSERT_EQ(base.status, RunStatus::kSucceeded) << base.reason;
+    EXPECT_GT(base.diagnostics.steps, 100);
+    EXPECT_EQ(base.probes[0].elevation, wide.probes[0].elevation) << to_string(integrator);
+    EXPECT_EQ(base.force, wide.force) << to_string(integrator);
+    EXPECT_EQ(base.diagnostics.max_density_deviation, wide.diagnostics.max_density_deviation);
+  }
+  set_isa(before);
+}
+
+}  // namespace
+}  // namespace slosh::core
