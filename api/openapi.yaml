@@ -933,6 +933,12 @@ components:
             max_speed: {type: number}
             bounce_events: {type: integer}
             bounced_particles: {type: integer}
+            pairs_per_step:
+              type: number
+              description: >-
+                SPH: the mean number of (fluid particle, neighbour) pairs closer than the
+                support h at the samples, each fluid pair counted from both sides (the kernel
+                evaluations of one pass of the pair loop).
             mass_initial: {type: number}
             mass_final: {type: number}
             kinetic_energy:

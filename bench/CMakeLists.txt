@@ -1,5 +1,7 @@
 add_executable(bench_paper bench_paper.cpp)
-target_link_libraries(bench_paper PRIVATE slosh_io slosh_core)
+target_link_libraries(bench_paper PRIVATE slosh_io nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_paper PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>")
+add_dependencies(bench_paper slosh)
 slosh_warnings(bench_paper)
 
 # Validation and speed-against-accuracy benches (issue 4; docs/accuracy.md). Data and record

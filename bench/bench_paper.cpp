@@ -1,108 +1,182 @@
-// Benchmark of the paper case (seed section 3.3): the full El Centro record at 900 particles,
-// then the same tank at 4x and 16x the particle count over a shorter span, so that the growth of
-// the cost per step with N shows. Prints figures; asserts nothing (timing is not a test).
+// Benchmark of the engine on the paper case (seed section 3.3: 0.4 m tank, 0.1 m of water,
+// El Centro scaled to 0.2457 g) for each numerics preset, run through the `slosh` command of
+// this build and, with --baseline, of another build (scripts/build_baseline.sh COMMIT builds
+// one), in the same run: repeats interleaved build by build, medians reported. Prints figures;
+// asserts nothing (timing is not a test).
 //
-//   bench_paper [RECORD.AT2] [--duration S] [--scaled-duration S] [--repeat N] [--threads N]
+//   bench_paper --record RECORD.AT2 [--duration S] [--repeat N] [--threads N]
+//               [--presets paper,fast,accurate] [--baseline PATH/TO/slosh] [--slosh PATH]
 //
-// With --repeat the median wall time of the repeats is reported.
-//
-// Without a record it uses the project's synthetic record (40 s, PGA 0.2457 g).
+// Per preset and build: steps, median wall time of the run (the result's wall_seconds:
+// settling included, start-up and writing excluded), us per step, kernel evaluations per
+// second (pairs closer than h per step, as this build counts them, times steps per second; the
+// same count is used for the baseline, whose own output does not have it) and the ratio of the
+// baseline's wall time to this build's.
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include "slosh/core/accelerogram.hpp"
-#include "slosh/core/run.hpp"
-#include "slosh/io/record_reader.hpp"
+#include <limits.h>
+#include <stdlib.h>
+#include <unistd.h>
 
-using namespace slosh;
+#include <nlohmann/json.hpp>
+
+#include "slosh/io/process.hpp"
 
 namespace {
 
-struct Figures {
-  double wall = 0.0, us_per_step = 0.0, steps_per_s = 0.0, particle_steps_per_s = 0.0;
+using nlohmann::json;
+
+struct Sample {
+  double wall = 0.0;  // s
   std::int64_t steps = 0;
-  int particles = 0;
+  double pairs_per_step = 0.0;
   std::string status;
-  double end_time = 0.0;
 };
 
-Figures run_case(const core::Accelerogram& record, int per_axis, int repeat, int threads) {
-  core::TankSpec tank;  // the paper's tank
-  core::FluidSpec fluid;
-  core::NumericsSpec numerics;  // the paper's numerics
-  numerics.particles_x = 60 * per_axis;
-  numerics.dt = 5e-5 / per_axis;  // the same Courant number at every resolution
-  const core::SimParams params = core::derive_params(tank, fluid, numerics);
-  core::OutputSpec output;
-  output.interval = 0.01;
-  output.probes = {{"left", 0.01}, {"centre", 0.2}, {"right", 0.39}};
-  std::vector<double> walls;
-  Figures f;
-  for (int r = 0; r < repeat; ++r) {
-    core::RunControl control;
-    control.threads = threads;
-    const core::RunResult result = core::run_sph(params, record, output, control);
-    walls.push_back(result.diagnostics.wall_seconds);
-    f.steps = result.diagnostics.steps;
-    f.status = core::to_string(result.status);
-    f.end_time = result.end_time;
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// One `slosh run` of the preset's job; exits the benchmark with the reason when it fails.
+Sample run_once(const std::string& slosh, const std::string& job_path, const std::string& out_path,
+                int threads) {
+  const slosh::io::CommandResult r = slosh::io::run_command(
+      {slosh, "run", job_path, "--json", out_path, "--threads", std::to_string(threads), "--quiet"});
+  if (r.status != 0) {
+    std::fprintf(stderr, "bench_paper: %s run %s ended with status %d: %s\n", slosh.c_str(),
+                 job_path.c_str(), r.status, r.err.c_str());
+    std::exit(1);
   }
-  std::sort(walls.begin(), walls.end());
-  f.wall = walls[walls.size() / 2];
-  f.particles = params.particles;
-  f.us_per_step = 1e6 * f.wall / double(f.steps);
-  f.steps_per_s = double(f.steps) / f.wall;
-  f.particle_steps_per_s = f.steps_per_s * f.particles;
-  return f;
+  std::ifstream in(out_path);
+  const json result = json::parse(in);
+  Sample s;
+  const json& d = result.at("diagnostics");
+  s.wall = d.at("wall_seconds").get<double>();
+  s.steps = d.at("steps").get<std::int64_t>();
+  s.pairs_per_step = d.contains("pairs_per_step") ? d.at("pairs_per_step").get<double>() : 0.0;
+  s.status = result.at("status").get<std::string>();
+  return s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string record_path;
-  double duration = 40.0, scaled_duration = 1.0;
-  int repeat = 1, threads = 1;
+  std::string record, baseline, slosh = SLOSH_CLI_PATH;
+  std::vector<std::string> presets = {"paper", "fast", "accurate"};
+  double duration = 40.0;
+  int repeat = 3, threads = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
-    else if (a == "--scaled-duration" && i + 1 < argc) scaled_duration = std::atof(argv[++i]);
-    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
-    else record_path = a;
-  }
-  core::Accelerogram record;
-  if (!record_path.empty()) {
-    try {
-      record = io::parse_at2(io::read_text_file(record_path), record_path);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "bench_paper: %s\n", e.what());
-      return 1;
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_paper: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--record") record = value();
+    else if (a == "--duration") duration = std::atof(value().c_str());
+    else if (a == "--repeat") repeat = std::max(1, std::atoi(value().c_str()));
+    else if (a == "--threads") threads = std::max(1, std::atoi(value().c_str()));
+    else if (a == "--presets") presets = split(value());
+    else if (a == "--baseline") baseline = value();
+    else if (a == "--slosh") slosh = value();
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_paper --record RECORD.AT2 [--duration S] [--repeat N] [--threads N]\n"
+                   "                   [--presets paper,fast,accurate] [--baseline SLOSH] [--slosh SLOSH]\n");
+      return 2;
     }
+  }
+  if (record.empty()) {
+    std::fprintf(stderr, "bench_paper: --record is required (for example ../shared/data/ground_motions/I-ELC180.AT2)\n");
+    return 2;
+  }
+  // the job documents live in a temporary folder, and relative record paths in a job are read
+  // from the job's folder: pass the record's absolute path
+  if (char* absolute = realpath(record.c_str(), nullptr)) {
+    record = absolute;
+    std::free(absolute);
   } else {
-    record = core::synthetic_accelerogram(40.0, 0.01, 0.2457 * core::kGravity);
+    std::fprintf(stderr, "bench_paper: cannot read %s\n", record.c_str());
+    return 1;
   }
-  const double pga = record.info().pga;
-  const core::Accelerogram scaled = record.scaled(0.2457 * core::kGravity / pga);
+  char dir_template[] = "/tmp/bench_paper.XXXXXX";
+  const char* dir = mkdtemp(dir_template);
+  if (!dir) {
+    std::perror("bench_paper: mkdtemp");
+    return 1;
+  }
+  struct Build {
+    std::string name, slosh;
+  };
+  std::vector<Build> builds = {{"this", slosh}};
+  if (!baseline.empty()) builds.push_back({"baseline", baseline});
 
-  std::printf("# paper case: L = 0.4 m, h_l = 0.1 m, record %s scaled to 0.2457 g, %d thread(s)\n",
-              record_path.empty() ? "synthetic" : record_path.c_str(), threads);
-  std::printf("%-10s %9s %8s %10s %9s %11s %12s %18s  %s\n", "case", "particles", "span_s",
-              "steps", "wall_s", "us/step", "steps/s", "particle-steps/s", "status");
-  struct Case { const char* name; int per_axis; double span; };
-  const Case cases[] = {{"paper", 1, duration}, {"4x", 2, scaled_duration}, {"16x", 4, scaled_duration}};
-  double base_cost = 0.0;
-  for (const Case& c : cases) {
-    const Figures f = run_case(scaled.window(0.0, c.span), c.per_axis, repeat, threads);
-    const double cost = f.us_per_step / f.particles;  // us per particle-step
-    if (base_cost == 0.0) base_cost = cost;
-    std::printf("%-10s %9d %8.2f %10lld %9.2f %11.2f %12.0f %18.3e  %s (t = %.2f s)  cost/particle x%.2f\n",
-                c.name, f.particles, c.span, static_cast<long long>(f.steps), f.wall, f.us_per_step,
-                f.steps_per_s, f.particle_steps_per_s, f.status.c_str(), f.end_time, cost / base_cost);
+  std::map<std::string, std::string> jobs;  // preset -> job document path
+  for (const std::string& preset : presets) {
+    const json job = {
+        {"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
+        {"excitation", {{"record", {{"path", record}}}, {"scale_to_pga", 0.2457}, {"start", 0.0},
+                        {"end", duration}}},
+        {"numerics", {{"preset", preset}}},
+        {"output", {{"interval", 0.01},
+                    {"probes", json::array({{{"name", "left"}, {"x", 0.01}},
+                                            {{"name", "right"}, {"x", 0.39}}})}}}};
+    const std::string path = std::string(dir) + "/" + preset + ".json";
+    std::ofstream(path) << job.dump(2);
+    jobs[preset] = path;
   }
+
+  std::printf("# paper case, %s scaled to 0.2457 g, %.3g s, %d thread(s), %d interleaved repeat(s)\n",
+              record.c_str(), duration, threads, repeat);
+  for (const Build& b : builds) std::printf("# %-8s %s\n", b.name.c_str(), b.slosh.c_str());
+  std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;  // build, preset
+  const std::string out_path = std::string(dir) + "/result.json";
+  for (int r = 0; r < repeat; ++r)
+    for (const std::string& preset : presets)
+      for (const Build& b : builds) samples[b.name][preset].push_back(run_once(b.slosh, jobs[preset], out_path, threads));
+
+  std::printf("%-9s %-9s %9s %9s %10s %9s %16s %9s  %s\n", "preset", "build", "steps", "wall_s",
+              "us/step", "pairs", "kernel_evals/s", "x_faster", "status");
+  for (const std::string& preset : presets) {
+    double this_wall = 0.0, pairs = 0.0;
+    for (const Build& b : builds) {
+      const std::vector<Sample>& runs = samples[b.name][preset];
+      std::vector<double> walls;
+      for (const Sample& s : runs) walls.push_back(s.wall);
+      const double wall = median(walls);
+      const Sample& last = runs.back();
+      if (b.name == "this") {
+        this_wall = wall;
+        pairs = last.pairs_per_step;
+      }
+      const double per_step = wall / double(last.steps);
+      std::printf("%-9s %-9s %9lld %9.3f %10.2f %9.0f %16.3e %9.2f  %s\n", preset.c_str(),
+                  b.name.c_str(), static_cast<long long>(last.steps), wall, 1e6 * per_step, pairs,
+                  pairs / per_step, b.name == "this" ? 1.0 : wall / this_wall, last.status.c_str());
+    }
+  }
+  std::remove(out_path.c_str());
+  for (const auto& [preset, path] : jobs) std::remove(path.c_str());
+  rmdir(dir);
   return 0;
 }

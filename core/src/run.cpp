@@ -205,7 +205,9 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   MeasureGrid grid;
   Sampler sampler(p.particles);
   ForceIntegral force;
+  double pairs_sum = 0.0;  // pairs within h, summed over the samples
   auto sample = [&](const StateView& view) {
+    pairs_sum += double(pairs_within_support(p, s));
     result.time.push_back(view.t);
     build_measure_grid(p, view.x, view.y, view.rho, grid);
     for (ProbeSeries& series : result.probes)
@@ -324,6 +326,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     inside += (s.x[i] >= 0.0 && s.x[i] <= p.tank.length && s.y[i] >= 0.0 &&
                s.y[i] <= p.tank.height);
   diag.mass_final = p.mass * inside;
+  diag.pairs_per_step = result.time.empty() ? 0.0 : pairs_sum / double(result.time.size());
   compute_peaks(result);
   result.force_max_abs = force_peak;
   result.force_t_max = force_peak_t;

@@ -658,6 +658,20 @@ StepStatus settle(const SimParams& p, SimState& s, const std::atomic<bool>* canc
   return {};
 }
 
+std::int64_t pairs_within_support(const SimParams& p, const SimState& s) {
+  const int total = p.particles + s.ghosts;
+  const double h2 = p.h * p.h;
+  std::int64_t pairs = 0;
+  for (int a = 0; a < total; ++a) {
+    const double xa = s.kin[4 * a], ya = s.kin[4 * a + 1];
+    for (int k = s.neighbour_start[a]; k < s.neighbour_start[a + 1]; ++k) {
+      const double rx = xa - s.kin[s.neighbours[k]], ry = ya - s.kin[s.neighbours[k] + 1];
+      pairs += rx * rx + ry * ry < h2;
+    }
+  }
+  return pairs;
+}
+
 double kinetic_energy(const SimParams& p, const SimState& s) {
   double sum = 0.0;
   for (int i = 0; i < p.particles; ++i) sum += s.u[i] * s.u[i] + s.v[i] * s.v[i];

@@ -315,6 +315,7 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     w.attribute(g, "/diagnostics", "max_speed", d.max_speed);
     w.attribute(g, "/diagnostics", "bounce_events", d.bounce_events);
     w.attribute(g, "/diagnostics", "bounced_particles", d.bounced_particles);
+    w.attribute(g, "/diagnostics", "pairs_per_step", d.pairs_per_step);
     w.attribute(g, "/diagnostics", "mass_initial", d.mass_initial);
     w.attribute(g, "/diagnostics", "mass_final", d.mass_final);
     units(w, w.dataset(g, "/diagnostics", "kinetic_energy", d.kinetic_energy),

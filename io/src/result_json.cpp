@@ -148,6 +148,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
         {"max_speed", number(d.max_speed)},
         {"bounce_events", d.bounce_events},
         {"bounced_particles", d.bounced_particles},
+        {"pairs_per_step", d.pairs_per_step},
         {"mass_initial", number(d.mass_initial)},
         {"mass_final", number(d.mass_final)},
         {"kinetic_energy", thinned(d.kinetic_energy, kept)}}}};
@@ -318,6 +319,8 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   r.diagnostics.max_speed = number(d.at("max_speed"));
   r.diagnostics.bounce_events = d.at("bounce_events").get<std::int64_t>();
   r.diagnostics.bounced_particles = d.at("bounced_particles").get<std::int64_t>();
+  // absent from results written before it existed
+  r.diagnostics.pairs_per_step = d.contains("pairs_per_step") ? number(d.at("pairs_per_step")) : 0.0;
   r.diagnostics.mass_initial = number(d.at("mass_initial"));
   r.diagnostics.mass_final = number(d.at("mass_final"));
   r.diagnostics.kinetic_energy = numbers(d.at("kinetic_energy"));

@@ -68,6 +68,9 @@ struct Diagnostics {
   double max_speed = 0.0;               // m/s, max over particles and time steps
   std::int64_t bounce_events = 0;       // bounce-back reflections (seed eq. 15)
   std::int64_t bounced_particles = 0;   // distinct particles reflected at least once
+  double pairs_per_step = 0.0;          // mean (fluid particle, neighbour) pairs closer than h,
+                                        // each fluid pair counted from both sides: the kernel
+                                        // evaluations of a rate evaluation (at the samples)
   double mass_initial = 0.0;            // kg per m of breadth
   double mass_final = 0.0;              // kg per m of breadth
   std::vector<double> kinetic_energy;   // J per m of breadth, one per entry of RunResult::time

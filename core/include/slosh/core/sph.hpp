@@ -172,6 +172,11 @@ void compute_rates(const SimParams& params, SimState& state, double a_g);
 /// depend on the number of threads.
 void set_threads(SimState& state, int threads);
 
+/// The (fluid particle, neighbour) pairs of the neighbour list closer than h at the last
+/// gather, each fluid pair counted from both sides: the kernel evaluations of one pass of the
+/// pair loop. Reads the state only.
+std::int64_t pairs_within_support(const SimParams& params, const SimState& state);
+
 /// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa.
 double tait_pressure(const SimParams& params, double rho);
 
