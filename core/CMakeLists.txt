@@ -3,8 +3,14 @@ add_library(slosh_core
   src/accelerogram.cpp
   src/params.cpp
   src/result.cpp
-  src/sph.cpp
+  src/sph/state.cpp
+  src/sph/neighbours.cpp
+  src/sph/walls.cpp
   src/sph/pair_forces.cpp
+  src/sph/rates.cpp
+  src/sph/integrator.cpp
+  src/sph/ab4_crank_nicolson.cpp
+  src/sph/symplectic.cpp
   src/free_surface.cpp
   src/run.cpp
   src/linear_model.cpp

@@ -108,13 +108,16 @@ for stage in "${stages[@]}"; do
     tsan)
       dir=build-tsan
       configure $dir "-fsanitize=thread -fno-omit-frame-pointer"
-      build $dir slosh_server_tests sloshd
+      build $dir slosh_server_tests sloshd slosh_core_tests
       echo "sanitize: tsan built in $((SECONDS - start)) s (log in $dir/build.log)"
       run_start=$SECONDS
       rm -rf $dir/reports && mkdir -p $dir/reports
       # second_deadlock_stack: both stacks of a lock-order report
       export TSAN_OPTIONS="log_path=$PWD/$dir/reports/tsan:halt_on_error=1:second_deadlock_stack=1"
       run_gtest "$dir/sanitize-server" "$dir/tests/slosh_server_tests" || status=1
+      # the engine's second thread (pair rows and particle loops handed to a helper)
+      run_gtest "$dir/sanitize-core-threads" "$dir/tests/slosh_core_tests" \
+        --gtest_filter='SphStep.RunIsDeterministicForAnyThreadCount:SphStep.VariableStep*' || status=1
       unset TSAN_OPTIONS
       check_reports $dir || status=1
       echo "sanitize: tsan tests ran in $((SECONDS - run_start)) s"

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/core/integrator.hpp"
 
 namespace slosh::core {
 
@@ -14,8 +15,7 @@ double TimeStepLimits::dt() const { return std::min({acoustic, body_force, visco
 TimeStepLimits time_step_limits(Integrator integrator, double h, double c0, double nu,
                                 double max_speed, double max_acceleration) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  const double courant = integrator == Integrator::kSymplectic ? TimeStepLimits::kCourantSymplectic
-                                                               : TimeStepLimits::kCourantAb4;
+  const double courant = integrator_for(integrator).courant();
   TimeStepLimits l;
   l.acoustic = courant * h / (c0 + max_speed);
   l.body_force = max_acceleration > 0.0 ? TimeStepLimits::kForce * std::sqrt(h / max_acceleration)
@@ -66,13 +66,7 @@ const char* to_string(KernelType kernel) {
   return "?";
 }
 
-const char* to_string(Integrator integrator) {
-  switch (integrator) {
-    case Integrator::kAdamsBashforth4: return "ab4";
-    case Integrator::kSymplectic: return "symplectic";
-  }
-  return "?";
-}
+const char* to_string(Integrator integrator) { return integrator_for(integrator).name(); }
 
 const char* to_string(TimeStepMode mode) {
   switch (mode) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slosh/core/free_surface.hpp"
+#include "slosh/core/integrator.hpp"
 #include "slosh/core/sph.hpp"
 
 namespace slosh::core {
@@ -54,9 +55,9 @@ class Sampler {
     kept_ = true;
   }
   // The state at t, with t_before <= t <= s.time for a kept step; the stepped state itself
-  // when t is its time or nothing was kept.
-  StateView at(const SimParams& p, const SimState& s, double t) {
-    if (!kept_ || t >= s.time || s.time <= t_before_) return view_of(s);
+  // when t is within eps (s) of its time, or nothing was kept.
+  StateView at(const SimParams& p, const SimState& s, double t, double eps) {
+    if (!kept_ || t >= s.time - eps || s.time <= t_before_) return view_of(s);
     const double w = std::clamp((t - t_before_) / (s.time - t_before_), 0.0, 1.0), w0 = 1.0 - w;
     for (int i = 0; i < p.particles; ++i) {
       ix_[i] = w0 * bx_[i] + w * s.x[i];
@@ -147,33 +148,24 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   RunResult result;
   result.model = "sph";
   const double t0 = record.start_time(), t1 = record.end_time();
-  // Observing never changes the run: the steps depend on the state and the record alone, and
-  // samples and snapshots read the state (or interpolate it within a step) without rebuilding
-  // or re-timing anything. With a fixed step the run takes n_steps of p.dt, samples every
-  // out_every steps and takes each snapshot at the step nearest its time. With the variable
-  // step of the symplectic integrator (TimeStepMode::kAuto) each step is the smallest of the
-  // stability limit and p.dt (the last two split what is left to the end of the record
-  // evenly), and samples and snapshots are interpolated at their times.
-  const bool variable = p.numerics.integrator == Integrator::kSymplectic &&
-                        p.numerics.time_step == TimeStepMode::kAuto;
-  const std::int64_t n_steps =
-      std::max<std::int64_t>(0, std::llround(std::ceil((t1 - t0) / p.dt - 1e-9)));
-  const std::int64_t out_every = std::max<std::int64_t>(1, std::llround(output.interval / p.dt));
-  const double out_interval = variable ? output.interval : double(out_every) * p.dt;
+  // Observing never changes the run: the steps depend on the state and the record alone (the
+  // integrator's step_size()), and samples and snapshots read the state, or interpolate it
+  // within the step in which they fall, without rebuilding or re-timing anything. With a fixed
+  // step the output interval is rounded to a whole number of steps, so that samples fall on
+  // step ends and read the state itself.
+  const TimeIntegrator& integrator = integrator_for(p.numerics.integrator);
+  const double out_interval =
+      integrator.variable_step(p)
+          ? output.interval
+          : double(std::max<std::int64_t>(1, std::llround(output.interval / p.dt))) * p.dt;
   const std::size_t n_out = static_cast<std::size_t>((t1 - t0) / out_interval + 1e-9) + 1;
   const double eps = 1e-9 * out_interval;  // s, times closer than this are the same
   // a step below this ends the run: the flow has become too violent for the criteria
   const double dt_floor = 1e-3 * p.dt;
 
-  // snapshot steps (fixed step): the steps nearest the requested times; snapshot times
-  // (variable step): the requested times within the record
-  std::vector<std::int64_t> snap_steps;
+  // snapshot times: the requested times within the record
   std::vector<double> snap_times;
-  for (double ts : output.snapshot_times) {
-    snap_steps.push_back(std::clamp<std::int64_t>(std::llround((ts - t0) / p.dt), 0, n_steps));
-    snap_times.push_back(std::clamp(ts, t0, t1));
-  }
-  std::sort(snap_steps.begin(), snap_steps.end());
+  for (double ts : output.snapshot_times) snap_times.push_back(std::clamp(ts, t0, t1));
   std::sort(snap_times.begin(), snap_times.end());
   std::size_t next_snap = 0;
 
@@ -228,9 +220,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   force.start(t0, s.wall_force);
   double force_peak = std::abs(s.wall_force), force_peak_t = t0;  // N/m, s
   sample(view_of(s));
-  while (next_snap < snap_steps.size() &&
-         (variable ? snap_times[next_snap] <= t0 + eps : snap_steps[next_snap] == 0))
-    snapshot(view_of(s));
+  while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));
 
   // the first report comes at the first check (step 256), so that an estimate exists at once
   Clock::time_point last_report =
@@ -238,36 +228,25 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
                   std::chrono::duration<double>(control.progress_interval));
   std::int64_t next_sample = 1;  // index of the next output sample
   auto sample_time = [&] { return t0 + double(next_sample) * out_interval; };
-  for (std::int64_t k = 1;; ++k) {
-    StepStatus status;
-    if (variable) {
-      if (s.time >= t1 - eps) break;
-      const double limit =
-          std::min(p.dt, p.numerics.dt_safety *
-                             time_step_limits(p.numerics.integrator, p.h, p.c0, p.nu, s.max_speed,
-                                              s.max_acceleration).dt());
-      if (limit < dt_floor) {
-        char why[160];
-        std::snprintf(why, sizeof why,
-                      "time step %.3g s below %.3g s (speed %.3g m/s, acceleration %.3g m/s^2) "
-                      "at t = %.5f s",
-                      limit, dt_floor, s.max_speed, s.max_acceleration, s.time);
-        result.status = RunStatus::kDiverged;
-        result.reason = why;
-        break;
-      }
-      const double left = t1 - s.time;
-      const double dt = left < 2.0 * limit ? left / std::ceil(left / limit - 1e-9) : limit;
-      // keep the state before a step in which a sample or a snapshot falls
-      const bool observed = (next_sample < static_cast<std::int64_t>(n_out) &&
-                             sample_time() <= s.time + dt + eps) ||
-                            (next_snap < snap_times.size() && snap_times[next_snap] <= s.time + dt + eps);
-      if (observed) sampler.keep(s);
-      status = step_symplectic(p, s, dt, record.at(s.time), record.at(s.time + dt));
-    } else {
-      if (k > n_steps) break;
-      status = step(p, s, record.at(s.time));
+  for (std::int64_t k = 1; s.time < t1 - eps; ++k) {
+    const double dt = integrator.step_size(p, s, t1 - s.time);
+    if (dt < dt_floor) {
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "time step %.3g s below %.3g s (speed %.3g m/s, acceleration %.3g m/s^2) "
+                    "at t = %.5f s",
+                    dt, dt_floor, s.max_speed, s.max_acceleration, s.time);
+      result.status = RunStatus::kDiverged;
+      result.reason = why;
+      break;
     }
+    // keep the state before a step in which a sample or a snapshot falls
+    const bool observed =
+        (next_sample < static_cast<std::int64_t>(n_out) && sample_time() < s.time + dt - eps) ||
+        (next_snap < snap_times.size() && snap_times[next_snap] < s.time + dt - eps);
+    if (observed) sampler.keep(s);
+    const StepStatus status =
+        integrator.advance(p, s, dt, record.at(s.time), record.at(s.time + dt));
     force.add_step(s.time, s.wall_force);
     diag.max_speed = std::max(diag.max_speed, s.max_speed);
     if (!status.ok) {
@@ -276,20 +255,12 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       break;
     }
     // samples first: the force integral forgets what lies before the latest window asked of it
-    if (variable) {
-      while (next_sample < static_cast<std::int64_t>(n_out) && sample_time() <= s.time + eps) {
-        sample(sampler.at(p, s, sample_time()));
-        ++next_sample;
-      }
-      while (next_snap < snap_times.size() && snap_times[next_snap] <= s.time + eps)
-        snapshot(sampler.at(p, s, snap_times[next_snap]));
-    } else {
-      if (k % out_every == 0) {
-        sample(view_of(s));
-        ++next_sample;
-      }
-      while (next_snap < snap_steps.size() && snap_steps[next_snap] == k) snapshot(view_of(s));
+    while (next_sample < static_cast<std::int64_t>(n_out) && sample_time() <= s.time + eps) {
+      sample(sampler.at(p, s, sample_time(), eps));
+      ++next_sample;
     }
+    while (next_snap < snap_times.size() && snap_times[next_snap] <= s.time + eps)
+      snapshot(sampler.at(p, s, snap_times[next_snap], eps));
     // the peak base shear over every step of the windowed force, not only at the samples
     if (const double f = force.mean(s.time, output.force_window); std::abs(f) > force_peak) {
       force_peak = std::abs(f);

@@ -57,8 +57,9 @@ TEST(SphStep, AllocatesNothing) {
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 4000 steps";
 }
 
-// The same job gives the same bits: twice on one thread, and on two threads (the pair loop's
-// chunks keep their own accumulators, added in a fixed order).
+// The same job gives the same bits: twice on one thread, and on two threads (each pair-loop
+// row writes only its own sums, the particle loops run in the same two halves on one thread or
+// two, and their reductions are combined in a fixed order).
 TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   const SimParams p = paper_params();
   std::vector<double> a(301);
@@ -130,8 +131,9 @@ TEST(SphStep, SymplecticAllocatesNothing) {
 }
 
 // The variable step of the symplectic integrator with the automatic time step: deterministic
-// for any thread count, and its steps land on every output time and snapshot time.
-TEST(SphStep, VariableStepIsDeterministicAndLandsOnOutputTimes) {
+// for any thread count, sampled at every output time and snapshot time (interpolated within
+// the step in which it falls), and ending on the record's last time.
+TEST(SphStep, VariableStepIsDeterministicAndSamplesAtOutputTimes) {
   TankSpec tank;
   FluidSpec fluid;
   NumericsSpec numerics;

@@ -116,17 +116,12 @@ struct SimParams {
 /// 0 < fill_height < height, particles_x >= 4, dt > 0, beta > 0.
 /// The time-step limits of the stability criteria, in s, with h the kernel support radius
 /// (twice the smoothing length l of the classical forms):
-///   acoustic (CFL)  dt_c = C h / (c0 + v_max)    C = kCourantAb4 or kCourantSymplectic
+///   acoustic (CFL)  dt_c = C h / (c0 + v_max)    C: the integrator's courant() (integrator.hpp)
 ///   body force      dt_f = kForce sqrt(h / f_max)  (Monaghan 1992: 0.25 sqrt(l / f))
 ///   viscous         dt_v = kViscous h^2 / nu       (Morris et al. 1997: 0.125 l^2 / nu)
 /// v_max is the largest particle speed and f_max the largest acceleration magnitude per unit
-/// mass. The acoustic constants come from the measured limits (docs/stability.md; synthetic
-/// record, 30 and 60 particles across): AB4 diverges at c0 dt / h = 0.21 and is stable at 0.16,
-/// so C = 0.1 stays a factor 1.6 inside; the symplectic integrator diverges at 1.0 and is stable
-/// at 0.8, so C = 0.4 stays a factor 2 inside.
+/// mass.
 struct TimeStepLimits {
-  static constexpr double kCourantAb4 = 0.1;
-  static constexpr double kCourantSymplectic = 0.4;
   static constexpr double kForce = 0.17677669529663687;  // 0.25 / sqrt(2)
   static constexpr double kViscous = 0.03125;             // 0.125 / 4
   double acoustic = 0.0;

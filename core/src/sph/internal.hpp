@@ -1,0 +1,52 @@
+#pragma once
+// What the files of the SPH engine share (internal to slosh_core): the neighbour structure, the
+// rate passes and the end-of-step checks. The public interface is slosh/core/sph.hpp.
+
+#include <string>
+
+#include "slosh/core/sph.hpp"
+#include "sph/pair_forces.hpp"
+
+namespace slosh::core::sph {
+
+// Verlet skin as a fraction of h: 0.1 h keeps the list 21% larger than the interaction area and
+// lets a particle move 0.05 h between rebuilds.
+constexpr double kSkinFraction = 0.1;
+
+// Largest number of ghosts one fluid particle can have: two walls and their corner when the tank
+// is at least 2(h + skin) long and high, otherwise all four walls and four corners.
+int ghost_capacity(const SimParams& p, double band);
+
+// Copies positions, velocities and densities of fluid and ghosts into cell order (the records
+// kin and mat), in two halves.
+void gather(const SimParams& p, SimState& s);
+
+// Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather into cell order, and
+// the gather-only neighbour list of each fluid particle (pairs closer than h + skin).
+void rebuild(const SimParams& p, SimState& s);
+
+// Rebuilds the neighbour list when a particle has moved half the skin since the last rebuild,
+// else refreshes the gathered state of the fixed list.
+void update_neighbours(const SimParams& p, SimState& s);
+
+// Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
+// one) and scatters its sums from sorted into fluid order: the accelerations, with the body
+// force per unit mass in the tank frame (inertial -a_g along x, gravity along -y), into
+// du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
+// rate into drho_out when it has one.
+template <Pass kPass>
+void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, double* dv_out,
+              double* drho_out);
+
+// What the update loop of a step found: the largest density deviation and its particle, a
+// particle with a non-finite value, and one outside the tank (-1: none).
+struct StepCheck {
+  double max_dev = 0.0;
+  int worst = -1, bad = -1, outside = -1;
+};
+
+
+// Records the step's density deviation and turns its check into a status.
+StepStatus finish_step(const SimParams& p, SimState& s, const StepCheck& c);
+
+}  // namespace slosh::core::sph

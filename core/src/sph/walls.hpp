@@ -1,0 +1,38 @@
+#pragma once
+// The wall treatment of the seed paper (internal to slosh_core), one type: mirrored ghost
+// particles (seed eq. 14) and bounce-back (seed eq. 15). A second treatment (for example a
+// modified dynamic boundary) is a second type of the same shape in a file of its own.
+
+#include "slosh/core/sph.hpp"
+
+namespace slosh::core::sph {
+
+struct MirroredGhosts {
+  // Mirrored ghosts of the particles within `band` (h plus the skin) of each wall (seed eq.
+  // 14): same density and pressure, normal velocity reversed, tangential velocity kept (free
+  // slip). Corner ghosts are point mirrors with both components reversed, so that a particle
+  // in a corner sees a full kernel support. Fills the ghost arrays of the state.
+  static void build(const SimParams& p, SimState& s, double band);
+
+  // p / rho^2 of fluid and ghosts into the sorted records (mat[4 a + 2]). Ghosts take the
+  // pressure of their source (seed eq. 14) or, with hydrostatic_ghosts, that pressure plus
+  // rho f . (x_ghost - x_source) for the body force f = (-a_g, -g), so that a liquid in
+  // hydrostatic equilibrium sees the same pressure gradient across the wall as inside it.
+  static void gather_pressure(const SimParams& p, SimState& s, double a_g);
+
+  // Bounce-back (seed eq. 15): within br of a wall of the L x H tank, a velocity component
+  // toward it is reversed and scaled by the restitution e. Returns whether any component was.
+  // The constants come as values, hoisted out of the particle loop by the caller.
+  static bool bounce_back(double br, double e, double L, double H, double x, double y, double& u,
+                            double& v) {
+    bool bounce = false;
+    if (x < br && u < 0.0) { u = -e * u; bounce = true; }
+    if (x > L - br && u > 0.0) { u = -e * u; bounce = true; }
+    if (y < br && v < 0.0) { v = -e * v; bounce = true; }
+    if (y > H - br && v > 0.0) { v = -e * v; bounce = true; }
+    return bounce;
+  }
+
+};
+
+}  // namespace slosh::core::sph

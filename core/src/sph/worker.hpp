@@ -1,0 +1,91 @@
+#pragma once
+// The engine's second thread (internal to slosh_core): a helper that takes half of the pair rows
+// and of the particle loops of every step, and the two-halves loop that hands work to it.
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "slosh/core/sph.hpp"
+
+namespace slosh::core {
+
+// A helper thread that runs one task at a time for the step (the second half of the pair rows
+// and of the particle loops): start() hands it a task,
+// wait() returns once it is done. A step takes tens of microseconds, less than a sleep and
+// wake-up, so both sides spin, yielding the core after a while and sleeping once idle long
+// (between output samples, or after the run).
+class PairWorker {
+ public:
+  PairWorker() : thread_([this] { loop(); }) {}
+  ~PairWorker() {
+    stop_.store(true, std::memory_order_release);
+    epoch_.fetch_add(1, std::memory_order_release);
+    thread_.join();
+  }
+  PairWorker(const PairWorker&) = delete;
+  PairWorker& operator=(const PairWorker&) = delete;
+
+  // Runs fn(context) on the helper thread; no allocation.
+  void start(void (*fn)(void*), void* context) {
+    fn_ = fn;
+    context_ = context;
+    epoch_.fetch_add(1, std::memory_order_release);
+  }
+  void wait() const {
+    const unsigned target = epoch_.load(std::memory_order_relaxed);
+    for (unsigned spin = 0; done_.load(std::memory_order_acquire) != target; ++spin) pause(spin);
+  }
+
+ private:
+  // Spins with the CPU's pause hint for about the time of a step (tens of microseconds: the
+  // tasks of one step follow each other closely, and a yield costs a system call), then yields,
+  // then sleeps once idle long (between output samples, or after the run).
+  static void pause(unsigned spin) {
+    if (spin > (1u << 22)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    else if (spin > (1u << 16)) std::this_thread::yield();
+#if defined(__x86_64__) || defined(__i386__)
+    else __builtin_ia32_pause();
+#endif
+  }
+  void loop() {
+    unsigned seen = 0;
+    for (;;) {
+      for (unsigned spin = 0; epoch_.load(std::memory_order_acquire) == seen; ++spin) pause(spin);
+      seen = epoch_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_acquire)) return;
+      fn_(context_);
+      done_.store(seen, std::memory_order_release);
+    }
+  }
+
+  void (*fn_)(void*) = nullptr;
+  void* context_ = nullptr;
+  std::atomic<unsigned> epoch_{0};
+  std::atomic<unsigned> done_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: starts after the members it reads are initialised
+};
+
+// Runs body(begin, end, part) over [0, n) in two halves, part 0 and 1, the second on the helper
+// thread when there is one. The halves are the same on one thread, so that what each half
+// reduces (maxima, counts, first indices) combines to the same result for any thread count.
+namespace sph {
+
+template <class Body>
+void in_two_halves(SimState& s, int n, Body& body) {
+  struct Half {
+    Body* body;
+    int begin, end;
+  } second{&body, n / 2, n};
+  auto run_second = [](void* h) {
+    auto* half = static_cast<Half*>(h);
+    (*half->body)(half->begin, half->end, 1);
+  };
+  if (s.worker) s.worker->start(run_second, &second);
+  body(0, n / 2, 0);
+  if (s.worker) s.worker->wait();
+  else run_second(&second);
+}
+}  // namespace sph
+}  // namespace slosh::core
