@@ -50,14 +50,6 @@ StepStatus step_ab4(const SimParams& p, SimState& s, double a_g) {
   const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density;
   const double c0 = dt * c[0], c1 = dt * c[1], c2 = dt * c[2], c3 = dt * c[3];
   const double t_new = s.time + dt;
-  double* __restrict x = s.x.data();
-  double* __restrict y = s.y.data();
-  double* __restrict u = s.u.data();
-  double* __restrict v = s.v.data();
-  double* __restrict rho = s.rho.data();
-  double* __restrict pres = s.p.data();
-  const double* __restrict xb = s.x_build.data();
-  const double* __restrict yb = s.y_build.data();
   // what each half finds: the largest density deviation and its first particle, the last
   // particle with a non-finite value, the first outside the tank, maxima and bounce count
   struct Found {
@@ -66,37 +58,81 @@ StepStatus step_ab4(const SimParams& p, SimState& s, double a_g) {
     std::int64_t bounces = 0;
   };
   std::array<Found, 2> found;
-  std::uint8_t* __restrict bounced = s.bounced.data();
-  auto body = [&](int begin, int end, int part) {
-    Found f;
-    for (int i = begin; i < end; ++i) {
-      double un = u[i] + c0 * du[0][i] + c1 * du[1][i] + c2 * du[2][i] + c3 * du[3][i];
-      double vn = v[i] + c0 * dv[0][i] + c1 * dv[1][i] + c2 * dv[2][i] + c3 * dv[3][i];
-      const double rn = rho[i] + c0 * dr[0][i] + c1 * dr[1][i] + c2 * dr[2][i] + c3 * dr[3][i];
-      const double xi = x[i], yi = y[i];
-      if (MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn)) {
-        ++f.bounces;
-        bounced[i] = 1;
+  const double limit = p.numerics.max_density_deviation;
+  auto outside_tank = [L, H](double xn, double yn) {
+    return !(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H);
+  };
+  auto body = [&, L, H](int begin, int end, int part) {
+    // everything the loop reads, as locals: a store through the byte array `bounced` may alias
+    // anything, and would otherwise make the compiler reload each captured value after it
+    double* __restrict x = s.x.data();
+    double* __restrict y = s.y.data();
+    double* __restrict u = s.u.data();
+    double* __restrict v = s.v.data();
+    double* __restrict rho = s.rho.data();
+    double* __restrict pres = s.p.data();
+    std::uint8_t* __restrict bounced = s.bounced.data();
+    const double* __restrict xb = s.x_build.data();
+    const double* __restrict yb = s.y_build.data();
+    const double* __restrict du0 = du[0];
+    const double* __restrict du1 = du[1];
+    const double* __restrict du2 = du[2];
+    const double* __restrict du3 = du[3];
+    const double* __restrict dv0 = dv[0];
+    const double* __restrict dv1 = dv[1];
+    const double* __restrict dv2 = dv[2];
+    const double* __restrict dv3 = dv[3];
+    const double* __restrict dr0 = dr[0];
+    const double* __restrict dr1 = dr[1];
+    const double* __restrict dr2 = dr[2];
+    const double* __restrict dr3 = dr[3];
+    const double k0 = c0, k1 = c1, k2 = c2, k3 = c3, step = dt, bounce_range = br, e_r = e;
+    const double inv0 = inv_rho0;
+    // the Tait pressure (seed eq. 13) with its constants in registers
+    const double rho0 = p.fluid.density, b_tait = p.b_tait, gamma = p.numerics.gamma;
+    auto tait = [rho0, b_tait, gamma](double r_new) {
+      const double r = r_new / rho0;
+      if (gamma == 7.0) {
+        const double r2 = r * r, r4 = r2 * r2;
+        return b_tait * (r4 * r2 * r - 1.0);
       }
-      const double xn = xi + 0.5 * dt * (un + u[i]);
-      const double yn = yi + 0.5 * dt * (vn + v[i]);
+      return b_tait * (std::pow(r, gamma) - 1.0);
+    };
+    Found f;
+    bool nonfinite = false, outside = false;
+    // a straight loop: flags and maxima only; which particle failed is found below, when one did
+    for (int i = begin; i < end; ++i) {
+      double un = u[i] + k0 * du0[i] + k1 * du1[i] + k2 * du2[i] + k3 * du3[i];
+      double vn = v[i] + k0 * dv0[i] + k1 * dv1[i] + k2 * dv2[i] + k3 * dv3[i];
+      const double rn = rho[i] + k0 * dr0[i] + k1 * dr1[i] + k2 * dr2[i] + k3 * dr3[i];
+      const double xi = x[i], yi = y[i];
+      const bool bounce = MirroredGhosts::bounce_back(bounce_range, e_r, L, H, xi, yi, un, vn);
+      f.bounces += bounce;
+      bounced[i] |= static_cast<std::uint8_t>(bounce);
+      const double xn = xi + 0.5 * step * (un + u[i]);
+      const double yn = yi + 0.5 * step * (vn + v[i]);
       u[i] = un;
       v[i] = vn;
       x[i] = xn;
       y[i] = yn;
       rho[i] = rn;
       f.speed2 = std::max(f.speed2, un * un + vn * vn);
-      pres[i] = tait_pressure(p, rn);
+      pres[i] = tait(rn);
       const double mx = xn - xb[i], my = yn - yb[i];
       f.disp2 = std::max(f.disp2, mx * mx + my * my);
       // divergence checks: a non-finite value makes the sum non-finite
-      const double dev = std::abs(rn * inv_rho0 - 1.0);
-      if (dev > f.max_dev) {
-        f.max_dev = dev;
-        f.worst = i;
+      f.max_dev = std::max(f.max_dev, std::abs(rn * inv0 - 1.0));
+      nonfinite |= !std::isfinite(xn + yn + un + vn + rn);
+      outside |= outside_tank(xn, yn);
+    }
+    if (nonfinite || outside || f.max_dev > limit) {
+      // the first particle of the largest deviation, the last non-finite one, the first
+      // outside the tank among the finite ones
+      for (int i = begin; i < end; ++i) {
+        if (f.worst < 0 && std::abs(rho[i] * inv_rho0 - 1.0) == f.max_dev) f.worst = i;
+        if (!std::isfinite(x[i] + y[i] + u[i] + v[i] + rho[i])) f.bad = i;
+        else if (f.outside < 0 && outside_tank(x[i], y[i])) f.outside = i;
       }
-      if (!std::isfinite(xn + yn + un + vn + rn)) f.bad = i;
-      else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && f.outside < 0) f.outside = i;
     }
     found[part] = f;
   };

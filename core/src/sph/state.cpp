@@ -50,15 +50,6 @@ void set_threads(SimState& s, int threads) {
   if (threads < 2) s.worker.reset();
 }
 
-double tait_pressure(const SimParams& p, double rho) {
-  const double r = rho / p.fluid.density;
-  if (p.numerics.gamma == 7.0) {
-    const double r2 = r * r, r4 = r2 * r2;
-    return p.b_tait * (r4 * r2 * r - 1.0);
-  }
-  return p.b_tait * (std::pow(r, p.numerics.gamma) - 1.0);
-}
-
 SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed) {
   SimState s;
   const int n = p.particles;

@@ -23,16 +23,15 @@ struct MirroredGhosts {
   // Bounce-back (seed eq. 15): within br of a wall of the L x H tank, a velocity component
   // toward it is reversed and scaled by the restitution e. Returns whether any component was.
   // The constants come as values, hoisted out of the particle loop by the caller.
+  // (Branch-free, so that the particle loops that call it stay straight.)
   static bool bounce_back(double br, double e, double L, double H, double x, double y, double& u,
-                            double& v) {
-    bool bounce = false;
-    if (x < br && u < 0.0) { u = -e * u; bounce = true; }
-    if (x > L - br && u > 0.0) { u = -e * u; bounce = true; }
-    if (y < br && v < 0.0) { v = -e * v; bounce = true; }
-    if (y > H - br && v > 0.0) { v = -e * v; bounce = true; }
-    return bounce;
+                          double& v) {
+    const bool bx = (x < br && u < 0.0) || (x > L - br && u > 0.0);
+    const bool by = (y < br && v < 0.0) || (y > H - br && v > 0.0);
+    u = bx ? -e * u : u;
+    v = by ? -e * v : v;
+    return bx || by;
   }
-
 };
 
 }  // namespace slosh::core::sph

@@ -8,6 +8,7 @@
 // function: step() keeps no hidden state, so several runs can proceed side by side.
 
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <memory>
 #include <new>
@@ -177,8 +178,16 @@ void set_threads(SimState& state, int threads);
 /// pair loop. Reads the state only.
 std::int64_t pairs_within_support(const SimParams& params, const SimState& state);
 
-/// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa.
-double tait_pressure(const SimParams& params, double rho);
+/// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa. Inline: the
+/// integrators evaluate it for every particle at every step.
+inline double tait_pressure(const SimParams& p, double rho) {
+  const double r = rho / p.fluid.density;
+  if (p.numerics.gamma == 7.0) {
+    const double r2 = r * r, r4 = r2 * r2;
+    return p.b_tait * (r4 * r2 * r - 1.0);
+  }
+  return p.b_tait * (std::pow(r, p.numerics.gamma) - 1.0);
+}
 
 /// Total kinetic energy of the fluid, J per metre of breadth.
 double kinetic_energy(const SimParams& params, const SimState& state);
