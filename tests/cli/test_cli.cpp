@@ -1,0 +1,155 @@
+// The command-line runner as a user drives it: `slosh run`, `validate`, `default-job`, the
+// exit statuses 0-4, and a campaign planned, run here and collected. Needs neither Slurm nor
+// root: every run is local and small.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "slosh/io/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kSlosh = SLOSH_CLI_PATH;
+
+// A fresh folder for one test, removed afterwards.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string tmpl = (fs::temp_directory_path() / "slosh_cli_XXXXXX").string();
+    ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const json& doc) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << doc.dump(2);
+    return path;
+  }
+  static slosh::io::CommandResult slosh(std::vector<std::string> args) {
+    args.insert(args.begin(), kSlosh);
+    return slosh::io::run_command(args);
+  }
+  static json read(const std::string& path) {
+    std::ifstream in(path);
+    return json::parse(in);
+  }
+  fs::path dir_;
+};
+
+// The paper tank, a 0.3 s synthetic record, SPH at 20 particles across: a run of a second.
+json small_job() {
+  return {{"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
+          {"excitation", {{"record", {{"synthetic", {{"duration", 0.3}, {"pga_g", 0.2}, {"seed", 1}}}}}}},
+          {"numerics", {{"preset", "paper"}, {"particles_x", 20}, {"dt", 1e-4}}},
+          {"output", {{"interval", 0.01}, {"probes", json::array({{{"name", "left"}, {"x", 0.01}}})}}}};
+}
+
+TEST_F(CliTest, RunWritesTheResultsAndExitsZero) {
+  const std::string job = write("job.json", small_job());
+  const std::string out = (dir_ / "result.json").string(), csv = (dir_ / "result.csv").string();
+  const auto r = slosh({"run", job, "--json", out, "--csv", csv, "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json result = read(out);
+  EXPECT_EQ(result.at("status"), "succeeded");
+  // a sample every 0.01 s from 0 to the record's last time
+  const double end = result.at("end_time").get<double>();
+  EXPECT_GT(end, 0.28);
+  EXPECT_EQ(result.at("time").size(), static_cast<std::size_t>(end / 0.01 + 1e-6) + 1);
+  EXPECT_GT(result.at("diagnostics").at("steps").get<int>(), 1000);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,left,force,kinetic_energy");
+}
+
+TEST_F(CliTest, InvalidJobExitsOneNamingTheField) {
+  json doc = small_job();
+  doc["tank"]["fill_height"] = 0.5;  // above the roof
+  const auto r = slosh({"run", write("job.json", doc), "--quiet"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("tank.fill_height"), std::string::npos) << r.err;
+  const auto v = slosh({"validate", write("job.json", doc)});
+  EXPECT_EQ(v.status, 1);
+  EXPECT_NE(v.err.find("tank.fill_height"), std::string::npos) << v.err;
+}
+
+TEST_F(CliTest, UsageErrorsExitTwo) {
+  EXPECT_EQ(slosh({}).status, 2);
+  EXPECT_EQ(slosh({"run"}).status, 2);
+  EXPECT_EQ(slosh({"run", write("job.json", small_job()), "--no-such-flag"}).status, 2);
+  EXPECT_EQ(slosh({"frobnicate"}).status, 2);
+}
+
+// A density limit below what the first steps reach ends the run as diverged: exit 3, with the
+// result written and the reason in it.
+TEST_F(CliTest, DivergedRunExitsThreeWithTheReason) {
+  json doc = small_job();
+  doc["numerics"]["max_density_deviation"] = 1e-4;
+  const std::string out = (dir_ / "result.json").string();
+  const auto r = slosh({"run", write("job.json", doc), "--json", out, "--quiet"});
+  EXPECT_EQ(r.status, 3) << r.err;
+  const json result = read(out);
+  EXPECT_EQ(result.at("status"), "diverged");
+  EXPECT_NE(result.at("reason").get<std::string>().find("density deviation"), std::string::npos);
+}
+
+TEST_F(CliTest, UnwritableResultExitsFour) {
+  const std::string out = (dir_ / "no" / "such" / "folder" / "result.json").string();
+  const auto r = slosh({"run", write("job.json", small_job()), "--json", out, "--quiet"});
+  EXPECT_EQ(r.status, 4) << r.err;
+  EXPECT_NE(r.err.find("result.json"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, ValidateAndDefaultJobAgree) {
+  const auto d = slosh({"default-job"});
+  ASSERT_EQ(d.status, 0);
+  const json doc = json::parse(d.out);
+  const auto v = slosh({"validate", write("default.json", doc)});
+  ASSERT_EQ(v.status, 0) << v.err;
+  const json effective = json::parse(v.out);
+  EXPECT_EQ(effective.at("tank").at("length"), doc.at("tank").at("length"));
+  EXPECT_GT(effective.at("particles").get<int>(), 0);
+}
+
+// A grid of two tanks under one synthetic record with the linear model: planned, run here two
+// at a time, and collected into a table with a row per task; collecting a plan that has not run
+// reports the missing tasks with exit 3.
+TEST_F(CliTest, CampaignPlansRunsAndCollects) {
+  const json spec = {
+      {"base", {{"model", "linear"}, {"tank", {{"breadth", 1.0}}}, {"output", {{"interval", 0.02}}}}},
+      {"tank_lengths", {0.4, 0.8}},
+      {"fill_heights", {0.1}},
+      {"freeboards", {0.2}},
+      {"records", json::array({{{"synthetic", {{"duration", 2.0}, {"pga_g", 0.1}, {"seed", 2}}}}})}};
+  const std::string plan = (dir_ / "plan").string();
+  auto r = slosh({"campaign", "plan", write("spec.json", spec), "-o", plan});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(plan) / "jobs"));
+  r = slosh({"campaign", "collect", plan});
+  EXPECT_EQ(r.status, 3) << r.out << r.err;  // nothing has run yet
+  r = slosh({"campaign", "run", plan, "-j", "2"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::ifstream in(fs::path(plan) / "campaign.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(in, line);  // header
+  EXPECT_NE(line.find("tank_length_m"), std::string::npos) << line;
+  while (std::getline(in, line)) rows += !line.empty();
+  EXPECT_EQ(rows, 2);
+  json bad = spec;
+  bad.erase("tank_lengths");
+  EXPECT_EQ(slosh({"campaign", "plan", write("bad.json", bad), "-o", (dir_ / "bad").string()}).status, 1);
+}
+
+}  // namespace
