@@ -38,15 +38,11 @@ class PairWorker {
   }
 
  private:
-  // Spins with the CPU's pause hint for about the time of a step (tens of microseconds: the
-  // tasks of one step follow each other closely, and a yield costs a system call), then yields,
+  // Spins a little (the tasks of one step follow each other closely), then yields the core,
   // then sleeps once idle long (between output samples, or after the run).
   static void pause(unsigned spin) {
-    if (spin > (1u << 22)) std::this_thread::sleep_for(std::chrono::microseconds(50));
-    else if (spin > (1u << 16)) std::this_thread::yield();
-#if defined(__x86_64__) || defined(__i386__)
-    else __builtin_ia32_pause();
-#endif
+    if (spin > (1u << 20)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    else if (spin > 2000) std::this_thread::yield();
   }
   void loop() {
     unsigned seen = 0;
@@ -67,10 +63,15 @@ class PairWorker {
   std::thread thread_;  // last: starts after the members it reads are initialised
 };
 
-// Runs body(begin, end, part) over [0, n) in two halves, part 0 and 1, the second on the helper
-// thread when there is one. The halves are the same on one thread, so that what each half
-// reduces (maxima, counts, first indices) combines to the same result for any thread count.
 namespace sph {
+
+// Runs body(begin, end, part) over [0, n) in two halves, part 0 and 1, on this thread; what
+// each half reduces (maxima, counts, first indices) is combined in a fixed order. The particle
+// loops are written in halves so that the second can be handed to the helper like the pair
+// rows (kHandOver); measured over the full paper case on this project's 2-core machine, the
+// extra hand-offs (five per step) cost more than the halves save, so they are not handed over
+// (docs/performance.md).
+inline constexpr bool kHandOver = false;
 
 template <class Body>
 void in_two_halves(SimState& s, int n, Body& body) {
@@ -82,9 +83,10 @@ void in_two_halves(SimState& s, int n, Body& body) {
     auto* half = static_cast<Half*>(h);
     (*half->body)(half->begin, half->end, 1);
   };
-  if (s.worker) s.worker->start(run_second, &second);
+  const bool hand_over = kHandOver && s.worker;
+  if (hand_over) s.worker->start(run_second, &second);
   body(0, n / 2, 0);
-  if (s.worker) s.worker->wait();
+  if (hand_over) s.worker->wait();
   else run_second(&second);
 }
 }  // namespace sph
