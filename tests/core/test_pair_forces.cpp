@@ -13,6 +13,8 @@
 #include "slosh/core/run.hpp"
 #include "slosh/core/sph.hpp"
 
+#include "jittered_state.hpp"
+
 namespace slosh::core {
 namespace {
 
@@ -23,26 +25,6 @@ struct Case {
   Isa isa;
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << to_string(c.kernel) << " " << to_string(c.isa); }
-
-// The lattice of the paper tank at 40 across jittered by up to 0.3 dx, with random velocities
-// up to 0.1 m/s and densities within 1% of rho0 (a deterministic generator).
-SimState jittered(const SimParams& p) {
-  SimState s = make_initial_state(p);
-  std::uint32_t seed = 2024u;
-  auto next = [&seed] {
-    seed = seed * 1664525u + 1013904223u;
-    return double(seed >> 8) / double(1u << 24) * 2.0 - 1.0;
-  };
-  for (int k = 0; k < p.particles; ++k) {
-    s.x[k] += 0.3 * p.dx * next();
-    s.y[k] += 0.3 * p.dy * next();
-    s.u[k] = 0.1 * next();
-    s.v[k] = 0.1 * next();
-    s.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
-    s.p[k] = tait_pressure(p, s.rho[k]);
-  }
-  return s;
-}
 
 // One neighbour seen by the direct sum: a fluid particle or a mirror image (seed eq. 14).
 struct Point {
@@ -87,7 +69,7 @@ TEST_P(PairForces, MatchTheDirectSum) {
   n.artificial_viscosity = c.artificial_viscosity;
   n.density_diffusion = c.density_diffusion;
   const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
-  SimState s = jittered(p);
+  SimState s = jittered_state(p, 2024u);  // the paper tank at 40 across
   const double a_g = 0.7;
   refresh_neighbours(p, s);
   compute_rates(p, s, a_g);

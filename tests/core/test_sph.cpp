@@ -25,6 +25,8 @@
 #include "slosh/core/series.hpp"
 #include "slosh/core/sph.hpp"
 
+#include "jittered_state.hpp"
+
 namespace slosh::core {
 namespace {
 
@@ -257,25 +259,6 @@ void PrintTo(const ForceCase& c, std::ostream* os) {
 }
 
 class SphPairForces : public ::testing::TestWithParam<ForceCase> {};
-
-// A deterministic pseudo-random state: the lattice jittered by up to 0.3 dx, random velocities
-// up to 0.1 m/s and densities within 1% of rho0.
-SimState jittered_state(const SimParams& p, std::uint32_t seed) {
-  SimState s = make_initial_state(p);
-  auto next = [&seed] {
-    seed = seed * 1664525u + 1013904223u;
-    return double(seed >> 8) / double(1u << 24) * 2.0 - 1.0;  // in [-1, 1)
-  };
-  for (int k = 0; k < p.particles; ++k) {
-    s.x[k] += 0.3 * p.dx * next();
-    s.y[k] += 0.3 * p.dy * next();
-    s.u[k] = 0.1 * next();
-    s.v[k] = 0.1 * next();
-    s.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
-    s.p[k] = tait_pressure(p, s.rho[k]);
-  }
-  return s;
-}
 
 // Internal pair forces (pressure, viscosity, artificial viscosity) are antisymmetric, so the
 // total force on the fluid is the body force plus the ghosts' (walls') force: sum over fluid of

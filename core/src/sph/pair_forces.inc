@@ -28,13 +28,20 @@ struct Fields {
 };
 [[gnu::always_inline]] inline Fields gather(const double* rec, int b0, int b1, int b2, int b3) {
   const v4 r0 = load(rec + b0), r1 = load(rec + b1), r2 = load(rec + b2), r3 = load(rec + b3);
+  // the same two-input lane selection, spelled by each compiler
+#if defined(__clang__)
+#define SLOSH_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
   typedef long long i4 __attribute__((vector_size(32)));
-  const v4 t0 = __builtin_shuffle(r0, r1, i4{0, 4, 2, 6});  // f0 f0 f2 f2 of b0 b1 b0 b1
-  const v4 t1 = __builtin_shuffle(r0, r1, i4{1, 5, 3, 7});  // f1 f1 f3 f3
-  const v4 t2 = __builtin_shuffle(r2, r3, i4{0, 4, 2, 6});
-  const v4 t3 = __builtin_shuffle(r2, r3, i4{1, 5, 3, 7});
-  return {__builtin_shuffle(t0, t2, i4{0, 1, 4, 5}), __builtin_shuffle(t1, t3, i4{0, 1, 4, 5}),
-          __builtin_shuffle(t0, t2, i4{2, 3, 6, 7}), __builtin_shuffle(t1, t3, i4{2, 3, 6, 7})};
+#define SLOSH_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, i4{i0, i1, i2, i3})
+#endif
+  const v4 t0 = SLOSH_SHUFFLE(r0, r1, 0, 4, 2, 6);  // f0 f0 f2 f2 of b0 b1 b0 b1
+  const v4 t1 = SLOSH_SHUFFLE(r0, r1, 1, 5, 3, 7);  // f1 f1 f3 f3
+  const v4 t2 = SLOSH_SHUFFLE(r2, r3, 0, 4, 2, 6);
+  const v4 t3 = SLOSH_SHUFFLE(r2, r3, 1, 5, 3, 7);
+  return {SLOSH_SHUFFLE(t0, t2, 0, 1, 4, 5), SLOSH_SHUFFLE(t1, t3, 0, 1, 4, 5),
+          SLOSH_SHUFFLE(t0, t2, 2, 3, 6, 7), SLOSH_SHUFFLE(t1, t3, 2, 3, 6, 7)};
+#undef SLOSH_SHUFFLE
 }
 [[gnu::always_inline]] inline v4 vsqrt(v4 a) { return v4{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])}; }
 // the lanes added in a fixed order, the same on every instruction set
