@@ -1,11 +1,13 @@
 add_executable(bench_paper bench_paper.cpp)
 target_link_libraries(bench_paper PRIVATE slosh_io nlohmann_json::nlohmann_json)
-target_compile_definitions(bench_paper PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>")
+target_compile_definitions(bench_paper PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>"
+                           SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_dependencies(bench_paper slosh)
 slosh_warnings(bench_paper)
 
-# Validation and speed-against-accuracy benches (issue 4; docs/accuracy.md). Data and record
-# paths are command-line arguments: nothing here depends on ../shared.
+# Validation and speed-against-accuracy benches (docs/accuracy.md). Data and record paths are
+# command-line arguments; their defaults are relative to the project, in ../shared beside it
+# (SLOSH_SHARED_DIR).
 add_library(slosh_bench_support STATIC
   support/analysis.cpp
   support/cases.cpp
@@ -17,7 +19,9 @@ target_link_libraries(slosh_bench_support PUBLIC slosh_io slosh_core)
 slosh_warnings(slosh_bench_support)
 add_executable(bench_validate validate.cpp)
 target_link_libraries(bench_validate PRIVATE slosh_bench_support)
+target_compile_definitions(bench_validate PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_validate)
 add_executable(bench_speed_vs_accuracy speed_vs_accuracy.cpp)
 target_link_libraries(bench_speed_vs_accuracy PRIVATE slosh_bench_support)
+target_compile_definitions(bench_speed_vs_accuracy PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_speed_vs_accuracy)

@@ -4,7 +4,7 @@
 // one), in the same run: repeats interleaved build by build, medians reported. Prints figures;
 // asserts nothing (timing is not a test).
 //
-//   bench_paper --record RECORD.AT2 [--duration S] [--repeat N] [--threads N]
+//   bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N]
 //               [--presets paper,fast,accurate] [--baseline PATH/TO/slosh] [--slosh PATH]
 //
 // Per preset and build: steps, median wall time of the run (the result's wall_seconds:
@@ -79,7 +79,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string record, baseline, slosh = SLOSH_CLI_PATH;
+  // the default record: the project's reference data, in ../shared beside the project
+  std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
+  std::string baseline, slosh = SLOSH_CLI_PATH;
   std::vector<std::string> presets = {"paper", "fast", "accurate"};
   double duration = 40.0;
   int repeat = 3, threads = 1;
@@ -101,14 +103,10 @@ int main(int argc, char** argv) {
     else if (a == "--slosh") slosh = value();
     else {
       std::fprintf(stderr,
-                   "usage: bench_paper --record RECORD.AT2 [--duration S] [--repeat N] [--threads N]\n"
+                   "usage: bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N]\n"
                    "                   [--presets paper,fast,accurate] [--baseline SLOSH] [--slosh SLOSH]\n");
       return 2;
     }
-  }
-  if (record.empty()) {
-    std::fprintf(stderr, "bench_paper: --record is required (for example ../shared/data/ground_motions/I-ELC180.AT2)\n");
-    return 2;
   }
   // the job documents live in a temporary folder, and relative record paths in a job are read
   // from the job's folder: pass the record's absolute path

@@ -50,7 +50,7 @@ struct Args {
   std::string which = "all";
   Mode mode = Mode::kFull;
   std::string out = ".";
-  std::string data = "/work/shared/data/validation/faltinsen2000_fig7_digitized.csv";
+  std::string data = std::string(SLOSH_SHARED_DIR) + "/data/validation/faltinsen2000_fig7_digitized.csv";
   int repeat = 0;  // 0 = the mode's default
   double repeat_below = 3.0;
   bool wall_clock = false;        // chart wall time instead of CPU time

@@ -51,7 +51,7 @@ struct Args {
   Mode mode = Mode::kFull;
   std::string out = ".";
   std::string data;  // reference data file (faltinsen, bouscasse)
-  std::string record = "/work/shared/data/ground_motions/I-ELC180.AT2";
+  std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
   double end = 0.0;  // s, paper case span; 0 = the mode's default
   int repeat = 1;
   int jobs = 1;         // runs at once, one thread each (linear and paper cases)
@@ -366,7 +366,10 @@ int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Conf
   return 0;
 }
 
-std::string default_data(const std::string& file) { return "/work/shared/data/validation/" + file; }
+// the project's reference data, in ../shared beside the project
+std::string default_data(const std::string& file) {
+  return std::string(SLOSH_SHARED_DIR) + "/data/validation/" + file;
+}
 
 int run_faltinsen(const Args& a) {
   TwoColumns data =
