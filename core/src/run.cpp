@@ -82,7 +82,13 @@ class Sampler {
 // average over [t - T, t] is (I(t) - I(t - T)) / T at any t, whatever the sampling.
 class ForceIntegral {
  public:
-  void start(double t0, double force0) {
+  // Starts at t0 with the initial force. What it keeps is at most twice kCompact plus the steps
+  // of a window (s) at the largest step dt (s); that much is reserved, so the time-step loop
+  // grows it only when steps become smaller than dt.
+  void start(double t0, double force0, double window, double dt) {
+    const std::size_t steps = 2 * (kCompact + static_cast<std::size_t>(std::ceil(window / dt)) + 2);
+    t_.reserve(steps);
+    i_.reserve(steps);
     t_.assign(1, t0);
     i_.assign(1, 0.0);
     first_ = 0;
@@ -100,7 +106,7 @@ class ForceIntegral {
     if (t <= t_lo) return force0_;
     const double mean = (integral(t) - integral(t_lo)) / (t - t_lo);
     while (first_ + 1 < t_.size() && t_[first_ + 1] <= t_lo) ++first_;
-    if (first_ > 4096 && 2 * first_ > t_.size()) {  // compact in place, no allocation
+    if (first_ > kCompact && 2 * first_ > t_.size()) {  // compact in place, no allocation
       t_.erase(t_.begin(), t_.begin() + static_cast<std::ptrdiff_t>(first_));
       i_.erase(i_.begin(), i_.begin() + static_cast<std::ptrdiff_t>(first_));
       first_ = 0;
@@ -118,6 +124,7 @@ class ForceIntegral {
     const double w = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
     return i_[k - 1] + w * (i_[k] - i_[k - 1]);
   }
+  static constexpr std::size_t kCompact = 4096;  // forgotten entries kept before compacting
   std::vector<double> t_, i_;  // s, N s/m
   std::size_t first_ = 0;
   double force0_ = 0.0;
@@ -205,9 +212,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     for (ProbeSeries& series : result.probes)
       series.elevation.push_back(probe_elevation(p, grid, series.probe.x));
     result.force.push_back(force.mean(view.t, output.force_window));
-    double ke = 0.0;
-    for (int i = 0; i < p.particles; ++i) ke += view.u[i] * view.u[i] + view.v[i] * view.v[i];
-    diag.kinetic_energy.push_back(0.5 * p.mass * ke);
+    diag.kinetic_energy.push_back(kinetic_energy(p, view.u, view.v));
   };
   auto snapshot = [&](const StateView& view) {
     result.snapshots.push_back(take_snapshot(p, view, grid));
@@ -217,7 +222,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   // the state at t0, with the wall force of the initial rates
   refresh_neighbours(p, s);
   compute_rates(p, s, record.at(s.time));
-  force.start(t0, s.wall_force);
+  force.start(t0, s.wall_force, output.force_window, p.dt);
   double force_peak = std::abs(s.wall_force), force_peak_t = t0;  // N/m, s
   sample(view_of(s));
   while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));

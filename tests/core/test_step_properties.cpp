@@ -58,8 +58,7 @@ TEST(SphStep, AllocatesNothing) {
 }
 
 // The same job gives the same bits: twice on one thread, and on two threads (each pair-loop
-// row writes only its own sums, the particle loops run in the same two halves on one thread or
-// two, and their reductions are combined in a fixed order).
+// row writes only its own sums, and the two chunks' wall forces are added in a fixed order).
 TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   const SimParams p = paper_params();
   std::vector<double> a(301);

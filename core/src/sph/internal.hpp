@@ -18,7 +18,7 @@ constexpr double kSkinFraction = 0.1;
 int ghost_capacity(const SimParams& p, double band);
 
 // Copies positions, velocities and densities of fluid and ghosts into cell order (the records
-// kin and mat), in two halves.
+// kin and mat).
 void gather(const SimParams& p, SimState& s);
 
 // Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather into cell order, and

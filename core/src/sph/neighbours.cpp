@@ -5,7 +5,6 @@
 
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
-#include "sph/worker.hpp"
 
 namespace slosh::core {
 namespace sph {
@@ -17,33 +16,30 @@ int ghost_capacity(const SimParams& p, double band) {
 
 void gather(const SimParams& p, SimState& s) {
   const int n = p.particles, total = n + s.ghosts;
-  auto body = [&](int begin, int end, int) {
-    double* __restrict kin = s.kin.data();
-    double* __restrict mat = s.mat.data();
-    for (int a = begin; a < end; ++a) {
-      const int k = s.order[a];
-      double* q = kin + 4 * a;
-      double* m = mat + 4 * a;
-      if (k < n) {
-        q[0] = s.x[k];
-        q[1] = s.y[k];
-        q[2] = s.u[k];
-        q[3] = s.v[k];
-        m[0] = s.rho[k];
-        m[1] = 1.0 / s.rho[k];
-      } else {
-        const int g = k - n, src = s.ghost_source[g];
-        const double mx = s.ghost_sign_x[g], my = s.ghost_sign_y[g];
-        q[0] = s.ghost_offset_x[g] + mx * s.x[src];
-        q[1] = s.ghost_offset_y[g] + my * s.y[src];
-        q[2] = mx * s.u[src];
-        q[3] = my * s.v[src];
-        m[0] = s.rho[src];
-        m[1] = 1.0 / s.rho[src];
-      }
+  double* __restrict kin = s.kin.data();
+  double* __restrict mat = s.mat.data();
+  for (int a = 0; a < total; ++a) {
+    const int k = s.order[a];
+    double* q = kin + 4 * a;
+    double* m = mat + 4 * a;
+    if (k < n) {
+      q[0] = s.x[k];
+      q[1] = s.y[k];
+      q[2] = s.u[k];
+      q[3] = s.v[k];
+      m[0] = s.rho[k];
+      m[1] = 1.0 / s.rho[k];
+    } else {
+      const int g = k - n, src = s.ghost_source[g];
+      const double mx = s.ghost_sign_x[g], my = s.ghost_sign_y[g];
+      q[0] = s.ghost_offset_x[g] + mx * s.x[src];
+      q[1] = s.ghost_offset_y[g] + my * s.y[src];
+      q[2] = mx * s.u[src];
+      q[3] = my * s.v[src];
+      m[0] = s.rho[src];
+      m[1] = 1.0 / s.rho[src];
     }
-  };
-  in_two_halves(s, total, body);
+  }
 }
 
 void rebuild(const SimParams& p, SimState& s) {

@@ -46,18 +46,15 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
   if constexpr (kMomentum) s.wall_force = wall0 + chunk1.wall;
   // from sorted into fluid order, with the body force per unit mass in the tank frame
   // (inertial -a_g along x, gravity along -y)
-  auto body = [&](int begin, int end, int) {
-    for (int a = begin; a < end; ++a) {
-      const int k = s.order[a];
-      if (k >= n) continue;
-      if constexpr (kMomentum) {
-        du_out[k] = s.sax[a] - a_g;
-        dv_out[k] = s.say[a] - kGravity;
-      }
-      if constexpr (kDensity) drho_out[k] = s.sdrho[a];
+  for (int a = 0; a < total; ++a) {
+    const int k = s.order[a];
+    if (k >= n) continue;
+    if constexpr (kMomentum) {
+      du_out[k] = s.sax[a] - a_g;
+      dv_out[k] = s.say[a] - kGravity;
     }
-  };
-  in_two_halves(s, total, body);
+    if constexpr (kDensity) drho_out[k] = s.sdrho[a];
+  }
 }
 
 

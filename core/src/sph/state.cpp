@@ -120,10 +120,14 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   return s;
 }
 
-double kinetic_energy(const SimParams& p, const SimState& s) {
+double kinetic_energy(const SimParams& p, const double* u, const double* v) {
   double sum = 0.0;
-  for (int i = 0; i < p.particles; ++i) sum += s.u[i] * s.u[i] + s.v[i] * s.v[i];
+  for (int i = 0; i < p.particles; ++i) sum += u[i] * u[i] + v[i] * v[i];
   return 0.5 * p.mass * sum;
+}
+
+double kinetic_energy(const SimParams& p, const SimState& s) {
+  return kinetic_energy(p, s.u.data(), s.v.data());
 }
 
 }  // namespace slosh::core

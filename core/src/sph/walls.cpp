@@ -3,7 +3,6 @@
 #include <cassert>
 
 #include "slosh/core/accelerogram.hpp"
-#include "sph/worker.hpp"
 
 namespace slosh::core::sph {
 
@@ -39,22 +38,19 @@ void MirroredGhosts::build(const SimParams& p, SimState& s, double band) {
 void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, double a_g) {
   const int n = p.particles, total = n + s.ghosts;
   const bool hydrostatic = p.numerics.hydrostatic_ghosts;
-  auto body = [&](int begin, int end, int) {
-    for (int a = begin; a < end; ++a) {
-      const int k = s.order[a];
-      if (k < n) {
-        s.mat[4 * a + 2] = s.p[k] / (s.rho[k] * s.rho[k]);
-        continue;
-      }
-      const int g = k - n, src = s.ghost_source[g];
-      double pg = s.p[src];
-      if (hydrostatic)
-        pg += s.rho[src] *
-              (-a_g * (s.kin[4 * a] - s.x[src]) - kGravity * (s.kin[4 * a + 1] - s.y[src]));
-      s.mat[4 * a + 2] = pg / (s.rho[src] * s.rho[src]);
+  for (int a = 0; a < total; ++a) {
+    const int k = s.order[a];
+    if (k < n) {
+      s.mat[4 * a + 2] = s.p[k] / (s.rho[k] * s.rho[k]);
+      continue;
     }
-  };
-  in_two_halves(s, total, body);
+    const int g = k - n, src = s.ghost_source[g];
+    double pg = s.p[src];
+    if (hydrostatic)
+      pg += s.rho[src] *
+            (-a_g * (s.kin[4 * a] - s.x[src]) - kGravity * (s.kin[4 * a + 1] - s.y[src]));
+    s.mat[4 * a + 2] = pg / (s.rho[src] * s.rho[src]);
+  }
 }
 
 }  // namespace slosh::core::sph

@@ -1,6 +1,8 @@
 #pragma once
-// The engine's second thread (internal to slosh_core): a helper that takes half of the pair rows
-// and of the particle loops of every step, and the two-halves loop that hands work to it.
+// The engine's second thread (internal to slosh_core): a helper that takes the second chunk of
+// the pair rows of every rate pass (rates.cpp). The particle loops stay on the calling thread:
+// handing them over too (five hand-offs a step) lost 1.22 times over the full paper case on
+// this project's 2-core machine (docs/performance.md).
 
 #include <atomic>
 #include <chrono>
@@ -10,8 +12,8 @@
 
 namespace slosh::core {
 
-// A helper thread that runs one task at a time for the step (the second half of the pair rows
-// and of the particle loops): start() hands it a task,
+// A helper thread that runs one task at a time for the step (the second chunk of the pair
+// rows): start() hands it a task,
 // wait() returns once it is done. A step takes tens of microseconds, less than a sleep and
 // wake-up, so both sides spin, yielding the core after a while and sleeping once idle long
 // (between output samples, or after the run).
@@ -63,31 +65,4 @@ class PairWorker {
   std::thread thread_;  // last: starts after the members it reads are initialised
 };
 
-namespace sph {
-
-// Runs body(begin, end, part) over [0, n) in two halves, part 0 and 1, on this thread; what
-// each half reduces (maxima, counts, first indices) is combined in a fixed order. The particle
-// loops are written in halves so that the second can be handed to the helper like the pair
-// rows (kHandOver); measured over the full paper case on this project's 2-core machine, the
-// extra hand-offs (five per step) cost more than the halves save, so they are not handed over
-// (docs/performance.md).
-inline constexpr bool kHandOver = false;
-
-template <class Body>
-void in_two_halves(SimState& s, int n, Body& body) {
-  struct Half {
-    Body* body;
-    int begin, end;
-  } second{&body, n / 2, n};
-  auto run_second = [](void* h) {
-    auto* half = static_cast<Half*>(h);
-    (*half->body)(half->begin, half->end, 1);
-  };
-  const bool hand_over = kHandOver && s.worker;
-  if (hand_over) s.worker->start(run_second, &second);
-  body(0, n / 2, 0);
-  if (hand_over) s.worker->wait();
-  else run_second(&second);
-}
-}  // namespace sph
 }  // namespace slosh::core

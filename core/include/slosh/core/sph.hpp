@@ -178,18 +178,26 @@ void set_threads(SimState& state, int threads);
 /// pair loop. Reads the state only.
 std::int64_t pairs_within_support(const SimParams& params, const SimState& state);
 
-/// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa. Inline: the
-/// integrators evaluate it for every particle at every step.
-inline double tait_pressure(const SimParams& p, double rho) {
-  const double r = rho / p.fluid.density;
-  if (p.numerics.gamma == 7.0) {
+/// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa, from its
+/// constants (kg/m^3, Pa, -). Inline: the integrators evaluate it for every particle at every
+/// step, with the constants as locals.
+inline double tait_pressure(double rho, double rho0, double b_tait, double gamma) {
+  const double r = rho / rho0;
+  if (gamma == 7.0) {
     const double r2 = r * r, r4 = r2 * r2;
-    return p.b_tait * (r4 * r2 * r - 1.0);
+    return b_tait * (r4 * r2 * r - 1.0);
   }
-  return p.b_tait * (std::pow(r, p.numerics.gamma) - 1.0);
+  return b_tait * (std::pow(r, gamma) - 1.0);
 }
 
-/// Total kinetic energy of the fluid, J per metre of breadth.
+/// The same with the run's constants.
+inline double tait_pressure(const SimParams& p, double rho) {
+  return tait_pressure(rho, p.fluid.density, p.b_tait, p.numerics.gamma);
+}
+
+/// Total kinetic energy of the fluid, J per metre of breadth: of the state, or of the
+/// params.particles velocities (m/s) u[i], v[i].
 double kinetic_energy(const SimParams& params, const SimState& state);
+double kinetic_energy(const SimParams& params, const double* u, const double* v);
 
 }  // namespace slosh::core
