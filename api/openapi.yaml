@@ -859,6 +859,25 @@ components:
                     every: {type: number}
                     start: {type: number}
                     end: {type: number}
+        ensemble:
+          type: object
+          additionalProperties: false
+          required: [members]
+          description: >-
+            SPH (or auto when it runs SPH): run `members` members that differ only by a
+            perturbation of the initial particle positions, uniform within 1e-6 of the spacing,
+            drawn from the seed (member 0 unperturbed). They run on the cores the job may use;
+            the result does not depend on how many. The result's `ensemble` holds the
+            statistics of their peaks; the series stay member 0's, and the HDF5 file holds every
+            member's probe and force series. Rejected with model linear (deterministic).
+          properties:
+            members: {type: integer, minimum: 2, maximum: 64}
+            seed:
+              type: integer
+              minimum: 0
+              maximum: 9007199254740991
+              default: 1
+              description: Member k > 0 starts from perturbation seed seed * 64 + k.
       example:
         tank: {length: 0.4, breadth: 0.3, height: 0.4, fill_height: 0.1}
         excitation:
@@ -918,6 +937,55 @@ components:
               properties:
                 max_abs: {type: number}
                 t: {type: number}
+        ensemble:
+          nullable: true
+          type: object
+          description: >-
+            Null without an ensemble. Statistics over the members that succeeded: sd is the
+            sample standard deviation, p84 the 84th percentile interpolated between order
+            statistics (Hyndman and Fan 1996, definition 7). When a member diverged the
+            result's status is diverged with that member's reason.
+          properties:
+            members: {type: integer}
+            seed: {type: integer}
+            succeeded: {type: integer, description: "Members in the statistics."}
+            peaks:
+              type: object
+              properties:
+                probes:
+                  type: object
+                  additionalProperties:
+                    type: object
+                    properties:
+                      max: {$ref: "#/components/schemas/EnsembleStats"}
+                      min: {$ref: "#/components/schemas/EnsembleStats"}
+                force:
+                  type: object
+                  properties:
+                    max_abs: {$ref: "#/components/schemas/EnsembleStats"}
+            member_peaks:
+              type: array
+              items:
+                type: object
+                properties:
+                  member: {type: integer}
+                  status: {type: string, enum: [succeeded, diverged, cancelled]}
+                  reason: {type: string, nullable: true}
+                  end_time: {type: number}
+                  probes:
+                    type: object
+                    additionalProperties:
+                      type: object
+                      properties:
+                        max: {type: number}
+                        t_max: {type: number}
+                        min: {type: number}
+                        t_min: {type: number}
+                  force:
+                    type: object
+                    properties:
+                      max_abs: {type: number}
+                      t: {type: number}
         snapshots:
           type: array
           maxItems: 0
@@ -945,6 +1013,15 @@ components:
               type: array
               items: {type: number, nullable: true}
         links: {$ref: "#/components/schemas/JobLinks"}
+
+    EnsembleStats:
+      type: object
+      properties:
+        mean: {type: number}
+        sd: {type: number}
+        min: {type: number}
+        max: {type: number}
+        p84: {type: number}
 
     SnapshotList:
       type: object

@@ -25,3 +25,8 @@ add_executable(bench_speed_vs_accuracy speed_vs_accuracy.cpp)
 target_link_libraries(bench_speed_vs_accuracy PRIVATE slosh_bench_support)
 target_compile_definitions(bench_speed_vs_accuracy PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_speed_vs_accuracy)
+# The ensemble spread (docs/ensembles.md): members against resolutions and output intervals.
+add_executable(bench_ensemble ensemble_spread.cpp)
+target_link_libraries(bench_ensemble PRIVATE slosh_api)
+target_compile_definitions(bench_ensemble PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+slosh_warnings(bench_ensemble)

@@ -420,6 +420,10 @@ int collect(const Plan& p) {
     row["margin"] = nullptr;
     row["wall_seconds"] = nullptr;
     row["reason"] = nullptr;
+    row["members"] = nullptr;
+    row["ensemble_peaks"] = json::object();  // probe: {"mean", "sd"} of the members' maxima
+    row["base_shear_max_mean_per_m"] = nullptr;
+    row["base_shear_max_sd_per_m"] = nullptr;
     const fs::path result_file = result_path(p, task, ".json");
     const fs::path exit_file = result_path(p, task, ".exit");
     if (fs::exists(result_file)) {
@@ -453,6 +457,18 @@ int collect(const Plan& p) {
         if (force.is_number())
           row["base_shear_max"] = force.get<double>() * row["breadth"].get<double>();
         row["wall_seconds"] = r.at("diagnostics").at("wall_seconds");
+        // an ensemble: the mean and sd of the members' peaks beside member 0's
+        if (r.contains("ensemble") && r["ensemble"].is_object()) {
+          const json& e = r["ensemble"];
+          row["members"] = e.at("members");
+          for (const std::string& name : names) {
+            const json& st = e.at("peaks").at("probes").at(name).at("max");
+            row["ensemble_peaks"][name] = {{"mean", st.at("mean")}, {"sd", st.at("sd")}};
+          }
+          const json& st = e.at("peaks").at("force").at("max_abs");
+          row["base_shear_max_mean_per_m"] = st.at("mean");
+          row["base_shear_max_sd_per_m"] = st.at("sd");
+        }
         const double freeboard = row["freeboard"].get<double>();
         if (!peak_probe.empty()) {
           row["peak"] = peak;
@@ -503,6 +519,7 @@ int collect(const Plan& p) {
       for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
       return q + "\"";
     }
+    if (v.is_number_integer()) return v.dump();
     return v.is_number() ? number(v.get<double>()) : v.dump();
   };
   std::string csv =
@@ -511,7 +528,9 @@ int collect(const Plan& p) {
   for (const std::string& name : probes) csv += ",peak_" + name + "_m";
   csv +=
       ",peak_m,peak_probe,base_shear_max_N_per_m,base_shear_max_N,freeboard,margin_m,"
-      "wall_seconds,reason\n";
+      "wall_seconds,members";
+  for (const std::string& name : probes) csv += ",peak_" + name + "_mean_m,peak_" + name + "_sd_m";
+  csv += ",base_shear_max_mean_N_per_m,base_shear_max_sd_N_per_m,reason\n";
   for (const json& r : rows) {
     std::string line = cell(r["task"]);
     for (const char* key : {"record", "pga_g", "scale", "tank_length", "fill_height", "freeboard",
@@ -524,7 +543,15 @@ int collect(const Plan& p) {
       line += cell(r["peaks"].value(name, json(nullptr)));
     }
     for (const char* key : {"peak", "peak_probe", "base_shear_max_per_m", "base_shear_max",
-                            "freeboard_verdict", "margin", "wall_seconds", "reason"}) {
+                            "freeboard_verdict", "margin", "wall_seconds", "members"}) {
+      line += ',';
+      line += cell(r[key]);
+    }
+    for (const std::string& name : probes) {
+      const json st = r["ensemble_peaks"].value(name, json::object());
+      line += ',' + cell(st.value("mean", json(nullptr))) + ',' + cell(st.value("sd", json(nullptr)));
+    }
+    for (const char* key : {"base_shear_max_mean_per_m", "base_shear_max_sd_per_m", "reason"}) {
       line += ',';
       line += cell(r[key]);
     }

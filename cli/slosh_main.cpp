@@ -32,7 +32,7 @@ void usage(std::FILE* out) {
                "usage: slosh run JOB.json|--default [-o RESULT.h5] [--json RESULT.json]\n"
                "                 [--csv RESULT.csv] [--max-particles N] [--max-duration S]\n"
                "                 [--max-steps N] [--max-record-points N] [--threads N]\n"
-               "                 [--progress FILE] [--quiet]\n"
+               "                 [--ensemble N] [--progress FILE] [--quiet]\n"
                "       slosh default-job            print the embedded default job document\n"
                "       slosh validate JOB.json      check a job document, print its parameters\n"
                "       slosh campaign plan|slurm|run|collect ...   a grid of jobs (slosh campaign\n"
@@ -41,7 +41,9 @@ void usage(std::FILE* out) {
                "Runs a sloshing job document (see README.md, 'The job document'). Progress goes\n"
                "to stderr; --progress FILE also keeps FILE (JSON: fraction, sim_time,\n"
                "steps_per_second, eta_seconds, written atomically) up to date, which is how\n"
-               "sloshd --executor slurm follows a run on a cluster node. Exit status:\n"
+               "sloshd --executor slurm follows a run on a cluster node. --ensemble N runs N\n"
+               "members (the job's \"ensemble\" with N members), --threads of them at once.\n"
+               "Exit status:\n"
                "0 succeeded, 1 invalid input, 2 usage, 3 diverged, 4 results could not be written.\n");
 }
 
@@ -49,6 +51,7 @@ struct Options {
   std::string command, job_path, h5, json, csv, progress;
   bool use_default = false, quiet = false;
   int threads = 1;
+  int ensemble = 0;  // --ensemble N: members, 0 = as the job says
   slosh::api::Limits limits;
 };
 
@@ -99,6 +102,14 @@ bool parse_args(int argc, char** argv, Options& o) {
         return false;
       }
       o.threads = static_cast<int>(num);
+    } else if (a == "--ensemble") {
+      const char* v = value("--ensemble");
+      if (!v) return false;
+      if (!parse_number(v, num) || num != std::floor(num) || num < 2 || num > 64) {
+        std::fprintf(stderr, "slosh: --ensemble must be a whole number from 2 to 64, got '%s'\n", v);
+        return false;
+      }
+      o.ensemble = static_cast<int>(num);
     } else if (a == "--default") {
       o.use_default = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -187,6 +198,11 @@ int main(int argc, char** argv) {
     }
     ctx.base_dir = std::filesystem::path(o.job_path).parent_path().string();
   }
+  if (o.ensemble > 0) {  // validated with the document, as if the job had said it
+    if (!doc.is_object() || !doc.contains("ensemble") || !doc["ensemble"].is_object())
+      doc["ensemble"] = nlohmann::json::object();
+    doc["ensemble"]["members"] = o.ensemble;
+  }
   slosh::api::JobSpec job;
   try {
     job = slosh::api::parse_job(doc, ctx);
@@ -235,15 +251,34 @@ int main(int argc, char** argv) {
   }
 
   const auto& d = result.diagnostics;
-  std::fprintf(stderr, "slosh: %s after %lld steps in %.2f s wall (%.1f us/step), max density deviation %.4f\n",
-               slosh::core::to_string(result.status), static_cast<long long>(d.steps),
-               d.wall_seconds, d.steps ? 1e6 * d.wall_seconds / double(d.steps) : 0.0,
-               d.max_density_deviation);
+  if (result.ensemble)
+    std::fprintf(stderr, "slosh: %s, ensemble of %d members (seed %llu, %d succeeded) in %.2f s "
+                 "wall; member 0:\n", slosh::core::to_string(result.status),
+                 result.ensemble->members, static_cast<unsigned long long>(result.ensemble->seed),
+                 result.ensemble->succeeded, d.wall_seconds);
+  else
+    std::fprintf(stderr, "slosh: %s after %lld steps in %.2f s wall (%.1f us/step), max density deviation %.4f\n",
+                 slosh::core::to_string(result.status), static_cast<long long>(d.steps),
+                 d.wall_seconds, d.steps ? 1e6 * d.wall_seconds / double(d.steps) : 0.0,
+                 d.max_density_deviation);
   for (const auto& series : result.probes)
     std::fprintf(stderr, "  probe %-8s x = %.4f m: max %+.4f m at %.3f s, min %+.4f m at %.3f s\n",
                  series.probe.name.c_str(), series.probe.x, series.peak.max, series.peak.t_max,
                  series.peak.min, series.peak.t_min);
   std::fprintf(stderr, "  max |force| %.2f N/m at %.3f s\n", result.force_max_abs, result.force_t_max);
+  if (result.ensemble) {
+    const slosh::core::EnsembleResult& e = *result.ensemble;
+    auto line = [](const char* what, const slosh::core::EnsembleStats& st, const char* unit) {
+      std::fprintf(stderr, "  %-22s mean %+.4g sd %.3g min %+.4g max %+.4g p84 %+.4g %s\n", what,
+                   st.mean, st.sd, st.min, st.max, st.p84, unit);
+    };
+    std::fprintf(stderr, "  over the %d members that succeeded:\n", e.succeeded);
+    for (std::size_t j = 0; j < result.probes.size(); ++j) {
+      line(("probe " + result.probes[j].probe.name + " max").c_str(), e.probe_max[j], "m");
+      line(("probe " + result.probes[j].probe.name + " min").c_str(), e.probe_min[j], "m");
+    }
+    line("max |force|", e.force_max_abs, "N/m");
+  }
   if (result.status != slosh::core::RunStatus::kSucceeded) {
     std::fprintf(stderr, "slosh: %s: %s\n", slosh::core::to_string(result.status), result.reason.c_str());
     return kExitDiverged;

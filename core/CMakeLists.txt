@@ -13,6 +13,7 @@ add_library(slosh_core
   src/sph/symplectic.cpp
   src/free_surface.cpp
   src/run.cpp
+  src/ensemble.cpp
   src/linear_model.cpp
   src/code_check.cpp
   src/series.cpp
@@ -30,5 +31,5 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
   target_compile_definitions(slosh_core PRIVATE SLOSH_HAVE_AVX2=1)
 endif()
-target_link_libraries(slosh_core PUBLIC Eigen3::Eigen)
+target_link_libraries(slosh_core PUBLIC Eigen3::Eigen Threads::Threads)
 slosh_warnings(slosh_core)

@@ -505,6 +505,20 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     throw ValidationError("output.interval", fmt(samples) +
                                                  " output samples exceed the limit max_steps = " +
                                                  std::to_string(ctx.limits.max_steps));
+  // ensemble: members that differ by a perturbation of the initial positions (ensemble.hpp)
+  if (top.has("ensemble")) {
+    if (job.model == Model::kLinear)
+      throw ValidationError("ensemble", "the linear model is deterministic: an ensemble needs "
+                                        "model \"sph\" or \"auto\"");
+    Fields f(top.raw("ensemble"), "ensemble");
+    if (!f.has("members")) throw ValidationError("ensemble.members", "is required");
+    core::EnsembleSpec e;
+    e.members = int(f.integer("members", 0, core::kMinMembers, core::kMaxMembers));
+    e.seed = std::uint64_t(f.integer("seed", std::int64_t(e.seed), 0,
+                                     std::int64_t(core::kMaxEnsembleSeed)));
+    f.finish();
+    job.ensemble = e;
+  }
   top.finish();
 
   // limits on the cost of an SPH run
@@ -530,6 +544,12 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     if (steps > double(ctx.limits.max_steps))
       throw ValidationError("numerics.dt", fmt(steps) + " time steps exceed the limit max_steps = " +
                                                std::to_string(ctx.limits.max_steps));
+    // an ensemble's members together
+    if (job.ensemble && steps * job.ensemble->members > double(ctx.limits.max_steps))
+      throw ValidationError("ensemble.members",
+                            std::to_string(job.ensemble->members) + " members of " + fmt(steps) +
+                                " time steps exceed the limit max_steps = " +
+                                std::to_string(ctx.limits.max_steps) + " for the whole ensemble");
   }
   return job;
 }
@@ -621,6 +641,9 @@ json effective_parameters(const JobSpec& job) {
     e["steps"] = static_cast<std::int64_t>(std::ceil((job.end - job.start) / p.dt - 1e-9));
     e["gravity"] = core::kGravity;
   }
+  e["ensemble"] = job.ensemble ? json{{"members", job.ensemble->members},
+                                       {"seed", job.ensemble->seed}}
+                               : json(nullptr);
   if (job.model != Model::kSph) {
     e["linear"] = {{"damping_ratio", job.linear.damping_ratio}, {"modes", job.linear.modes}};
     e["f1"] = core::sloshing_omega(job.tank.length, job.tank.fill_height, 1) / (2.0 * M_PI);

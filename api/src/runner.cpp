@@ -75,11 +75,16 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
     model = choice.model;
     why = choice.reason;
   }
-  core::RunResult result =
-      model == Model::kLinear
-          ? core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output)
-          : core::run_sph(sim_params(job), job.record,
-                          job.output, control);
+  core::RunResult result;
+  if (model == Model::kLinear) {
+    result = core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output);
+    if (job.ensemble)
+      why += "; no ensemble: the linear model is deterministic, its members would be identical";
+  } else if (job.ensemble) {
+    result = core::run_ensemble(sim_params(job), job.record, job.output, *job.ensemble, control);
+  } else {
+    result = core::run_sph(sim_params(job), job.record, job.output, control);
+  }
   result.model_choice = why;
   return result;
 }

@@ -1,7 +1,9 @@
 #include "slosh/core/result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace slosh::core {
 
@@ -35,6 +37,27 @@ void compute_peaks(RunResult& result) {
       result.force_t_max = result.time[k];
     }
   }
+}
+
+EnsembleStats ensemble_stats(std::vector<double> values) {
+  EnsembleStats s;
+  const std::size_t n = values.size();
+  if (n == 0) return s;
+  std::sort(values.begin(), values.end());
+  s.min = values.front();
+  s.max = values.back();
+  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / double(n);
+  if (n > 1) {
+    double ss = 0.0;
+    for (double v : values) ss += (v - s.mean) * (v - s.mean);
+    s.sd = std::sqrt(ss / double(n - 1));
+  }
+  // Hyndman & Fan (1996) definition 7: the order statistic at (n - 1) p, interpolated
+  const double at = 0.84 * double(n - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, n - 1);
+  s.p84 = values[lo] + (at - double(lo)) * (values[hi] - values[lo]);
+  return s;
 }
 
 }  // namespace slosh::core

@@ -304,6 +304,51 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     w.attribute(peaks.get(), "/peaks", "force.t", result.force_t_max);
   }
 
+  // an ensemble: the statistics of the peaks, and every member's peaks and series
+  if (result.ensemble) {
+    const core::EnsembleResult& e = *result.ensemble;
+    Hid group = w.group(file, "/", "ensemble");
+    const hid_t g = group.get();
+    w.attribute(g, "/ensemble", "members", std::int64_t(e.members));
+    w.attribute(g, "/ensemble", "seed", std::int64_t(e.seed));
+    w.attribute(g, "/ensemble", "succeeded", std::int64_t(e.succeeded));
+    auto stats = [&](const std::string& key, const core::EnsembleStats& st) {
+      w.attribute(g, "/ensemble", key + ".mean", st.mean);
+      w.attribute(g, "/ensemble", key + ".sd", st.sd);
+      w.attribute(g, "/ensemble", key + ".min", st.min);
+      w.attribute(g, "/ensemble", key + ".max", st.max);
+      w.attribute(g, "/ensemble", key + ".p84", st.p84);
+    };
+    for (std::size_t j = 0; j < result.probes.size(); ++j) {
+      stats(result.probes[j].probe.name + ".max", e.probe_max[j]);
+      stats(result.probes[j].probe.name + ".min", e.probe_min[j]);
+    }
+    stats("force.max_abs", e.force_max_abs);
+    Hid members = w.group(g, "/ensemble", "members");
+    for (const core::EnsembleMember& m : e.member) {
+      const std::string name = std::to_string(m.member);
+      const std::string where = "/ensemble/members/" + name;
+      Hid member = w.group(members.get(), "/ensemble/members", name);
+      const hid_t mg = member.get();
+      w.attribute(mg, where, "status", core::to_string(m.status));
+      w.attribute(mg, where, "reason", m.reason);
+      w.attribute(mg, where, "end_time", m.end_time);
+      w.attribute(mg, where, "force.max_abs", m.force_max_abs);
+      w.attribute(mg, where, "force.t", m.force_t_max);
+      units(w, w.dataset(mg, where, "force", m.force), where + "/force", "N/m");
+      Hid probes = w.group(mg, where, "probes");
+      for (std::size_t j = 0; j < result.probes.size(); ++j) {
+        const std::string& probe = result.probes[j].probe.name;
+        w.attribute(mg, where, probe + ".max", m.probes[j].max);
+        w.attribute(mg, where, probe + ".t_max", m.probes[j].t_max);
+        w.attribute(mg, where, probe + ".min", m.probes[j].min);
+        w.attribute(mg, where, probe + ".t_min", m.probes[j].t_min);
+        units(w, w.dataset(probes.get(), where + "/probes", probe, m.elevation[j]),
+              where + "/probes/" + probe, "m");
+      }
+    }
+  }
+
   // diagnostics
   {
     const core::Diagnostics& d = result.diagnostics;

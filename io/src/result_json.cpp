@@ -91,6 +91,55 @@ void append_cell(std::string& out, const std::vector<double>& series, std::size_
   if (i < series.size()) append_number(out, series[i]);
 }
 
+json stats_to_json(const core::EnsembleStats& s) {
+  return json{{"mean", number(s.mean)}, {"sd", number(s.sd)}, {"min", number(s.min)},
+              {"max", number(s.max)}, {"p84", number(s.p84)}};
+}
+
+json peak_to_json(const core::ProbePeak& peak) {
+  return json{{"max", number(peak.max)}, {"t_max", number(peak.t_max)},
+              {"min", number(peak.min)}, {"t_min", number(peak.t_min)}};
+}
+
+// "ensemble": {"members", "seed", "succeeded", "peaks": {"probes": {NAME: {"max": STATS,
+// "min": STATS}}, "force": {"max_abs": STATS}}, "member_peaks": [...], "envelope": {"probes":
+// {NAME: {"low", "high"}}, "force": {"low", "high"}}}, the envelope thinned like the series;
+// the members' own series are in the HDF5 file only
+json ensemble_to_json(const core::RunResult& result, const std::vector<std::size_t>& kept) {
+  const core::EnsembleResult& e = *result.ensemble;
+  json probe_stats = json::object();
+  json envelope = json::object();
+  for (std::size_t j = 0; j < result.probes.size(); ++j) {
+    const std::string& name = result.probes[j].probe.name;
+    probe_stats[name] = {{"max", stats_to_json(e.probe_max[j])},
+                         {"min", stats_to_json(e.probe_min[j])}};
+    envelope[name] = {{"low", thinned(e.elevation_low[j], kept)},
+                      {"high", thinned(e.elevation_high[j], kept)}};
+  }
+  json members = json::array();
+  for (const core::EnsembleMember& m : e.member) {
+    json probes = json::object();
+    for (std::size_t j = 0; j < result.probes.size(); ++j)
+      probes[result.probes[j].probe.name] = peak_to_json(m.probes[j]);
+    members.push_back({{"member", m.member},
+                       {"status", core::to_string(m.status)},
+                       {"reason", m.reason.empty() ? json(nullptr) : json(m.reason)},
+                       {"end_time", number(m.end_time)},
+                       {"probes", std::move(probes)},
+                       {"force", {{"max_abs", number(m.force_max_abs)},
+                                  {"t", number(m.force_t_max)}}}});
+  }
+  return json{{"members", e.members},
+              {"seed", e.seed},
+              {"succeeded", e.succeeded},
+              {"peaks", {{"probes", std::move(probe_stats)},
+                         {"force", {{"max_abs", stats_to_json(e.force_max_abs)}}}}},
+              {"member_peaks", std::move(members)},
+              {"envelope", {{"probes", std::move(envelope)},
+                            {"force", {{"low", thinned(e.force_low, kept)},
+                                       {"high", thinned(e.force_high, kept)}}}}}};
+}
+
 }  // namespace
 
 json snapshot_to_json(const core::Snapshot& snapshot) {
@@ -112,10 +161,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
   for (const core::ProbeSeries& series : result.probes) {
     probes[series.probe.name] = {{"x", number(series.probe.x)},
                                  {"elevation", thinned(series.elevation, kept)}};
-    probe_peaks[series.probe.name] = {{"max", number(series.peak.max)},
-                                      {"t_max", number(series.peak.t_max)},
-                                      {"min", number(series.peak.min)},
-                                      {"t_min", number(series.peak.t_min)}};
+    probe_peaks[series.probe.name] = peak_to_json(series.peak);
   }
 
   // snapshots inside the time window
@@ -127,6 +173,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
   }
 
   const core::Diagnostics& d = result.diagnostics;
+  json ensemble = result.ensemble ? ensemble_to_json(result, kept) : json(nullptr);
   return json{
       {"status", core::to_string(result.status)},
       {"model", result.model},
@@ -140,6 +187,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
       {"peaks",
        {{"probes", std::move(probe_peaks)},
         {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}}}},
+      {"ensemble", std::move(ensemble)},
       {"snapshots", std::move(snapshots)},
       {"diagnostics",
        {{"steps", d.steps},
@@ -262,6 +310,50 @@ core::RunStatus run_status(const std::string& text) {
   throw std::runtime_error("result document: unknown status \"" + text + "\"");
 }
 
+core::EnsembleStats stats_from_json(const json& j) {
+  return {number(j.at("mean")), number(j.at("sd")), number(j.at("min")), number(j.at("max")),
+          number(j.at("p84"))};
+}
+
+core::ProbePeak peak_from_json(const json& j) {
+  return {number(j.at("max")), number(j.at("t_max")), number(j.at("min")), number(j.at("t_min"))};
+}
+
+// the statistics and the members' peaks (their series are in the HDF5 file only)
+core::EnsembleResult ensemble_from_json(const json& j, const std::vector<core::ProbeSeries>& probes) {
+  core::EnsembleResult e;
+  e.members = j.at("members").get<int>();
+  e.seed = j.at("seed").get<std::uint64_t>();
+  e.succeeded = j.at("succeeded").get<int>();
+  const json& peaks = j.at("peaks");
+  for (const core::ProbeSeries& s : probes) {
+    const json& p = peaks.at("probes").at(s.probe.name);
+    e.probe_max.push_back(stats_from_json(p.at("max")));
+    e.probe_min.push_back(stats_from_json(p.at("min")));
+  }
+  e.force_max_abs = stats_from_json(peaks.at("force").at("max_abs"));
+  const json& envelope = j.at("envelope");
+  for (const core::ProbeSeries& s : probes) {
+    e.elevation_low.push_back(numbers(envelope.at("probes").at(s.probe.name).at("low")));
+    e.elevation_high.push_back(numbers(envelope.at("probes").at(s.probe.name).at("high")));
+  }
+  e.force_low = numbers(envelope.at("force").at("low"));
+  e.force_high = numbers(envelope.at("force").at("high"));
+  for (const json& m : j.at("member_peaks")) {
+    core::EnsembleMember member;
+    member.member = m.at("member").get<int>();
+    member.status = run_status(m.at("status").get<std::string>());
+    member.reason = m.at("reason").is_null() ? std::string() : m.at("reason").get<std::string>();
+    member.end_time = number(m.at("end_time"));
+    for (const core::ProbeSeries& s : probes)
+      member.probes.push_back(peak_from_json(m.at("probes").at(s.probe.name)));
+    member.force_max_abs = number(m.at("force").at("max_abs"));
+    member.force_t_max = number(m.at("force").at("t"));
+    e.member.push_back(std::move(member));
+  }
+  return e;
+}
+
 }  // namespace
 
 core::RunResult result_from_json(const nlohmann::json& doc) {
@@ -293,13 +385,14 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
     core::ProbeSeries series;
     series.probe = {name, number(p.at("x"))};
     series.elevation = numbers(p.at("elevation"));
-    const json& peak = peaks.at("probes").at(name);
-    series.peak = {number(peak.at("max")), number(peak.at("t_max")), number(peak.at("min")),
-                   number(peak.at("t_min"))};
+    series.peak = peak_from_json(peaks.at("probes").at(name));
     r.probes.push_back(std::move(series));
   }
   r.force_max_abs = number(peaks.at("force").at("max_abs"));
   r.force_t_max = number(peaks.at("force").at("t"));
+  // absent from results written before ensembles existed
+  if (doc.contains("ensemble") && !doc.at("ensemble").is_null())
+    r.ensemble = ensemble_from_json(doc.at("ensemble"), r.probes);
 
   for (const json& s : doc.at("snapshots")) {
     core::Snapshot snap;

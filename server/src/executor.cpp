@@ -1,5 +1,8 @@
 #include "slosh/server/executor.hpp"
 
+#include <algorithm>
+#include <thread>
+
 #include "slosh/api/runner.hpp"
 
 namespace slosh::server {
@@ -10,6 +13,10 @@ constexpr double kProgressInterval = 0.5;  // s between progress reports
 
 }  // namespace
 
+int ensemble_threads_for(int workers) {
+  return std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, workers));
+}
+
 ExecutionOutcome LocalExecutor::execute(const ExecutionRequest& request) {
   ExecutionOutcome outcome;
   if (request.on_started) request.on_started();
@@ -18,7 +25,7 @@ ExecutionOutcome LocalExecutor::execute(const ExecutionRequest& request) {
   control.progress_interval = kProgressInterval;
   // one thread per job: a second pair-loop thread gained 17% on short runs but lost 30% over
   // the full paper case on a shared 2-core machine (README, Benchmark); workers scale instead
-  control.threads = 1;
+  control.threads = request.spec->ensemble ? ensemble_threads_ : 1;
   control.on_progress = request.on_progress;
   try {
     outcome.result = api::run_job(*request.spec, control);

@@ -1,5 +1,6 @@
 #include "slosh/server/executor_slurm.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <optional>
@@ -123,7 +124,7 @@ SlurmPhase slurm_phase(const std::string& state_text) {
 }
 
 std::string slurm_batch_script(const SlurmOptions& o, const std::string& id,
-                               const std::string& dir) {
+                               const std::string& dir, int cpus) {
   std::string s =
       "#!/bin/bash\n"
       "# slosh job " +
@@ -132,7 +133,7 @@ std::string slurm_batch_script(const SlurmOptions& o, const std::string& id,
   s += "#SBATCH --output=" + dir + "/slurm/out.log\n";
   s += "#SBATCH --chdir=" + dir + "\n";
   s += "#SBATCH --ntasks=1\n";
-  s += "#SBATCH --cpus-per-task=1\n";
+  s += "#SBATCH --cpus-per-task=" + std::to_string(cpus) + "\n";
   if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
   if (!o.account.empty()) s += "#SBATCH --account=" + o.account + "\n";
   if (!o.time.empty()) s += "#SBATCH --time=" + o.time + "\n";
@@ -145,7 +146,8 @@ std::string slurm_batch_script(const SlurmOptions& o, const std::string& id,
   s += "dir=" + shell_quote(dir) + "\n";
   s += shell_quote(o.slosh) + " run \"$dir/slurm/job.json\" -o \"$dir/result.h5\" \\\n" +
        "    --json \"$dir/result.json\" --csv \"$dir/result.csv\" \\\n" +
-       "    --progress \"$dir/slurm/progress.json\" --quiet \\\n" + "    --max-particles " +
+       "    --progress \"$dir/slurm/progress.json\" --quiet --threads " + std::to_string(cpus) +
+       " \\\n" + "    --max-particles " +
        std::to_string(o.limits.max_particles) + " --max-duration " +
        number_text(o.limits.max_duration) + " --max-steps " + std::to_string(o.limits.max_steps) +
        " --max-record-points " + std::to_string(o.limits.max_record_points) + "\n";
@@ -155,6 +157,17 @@ std::string slurm_batch_script(const SlurmOptions& o, const std::string& id,
        "exit \"$status\"\n";
   return s;
 }
+
+namespace {
+
+// an ensemble's members at once on the node, at most kMaxEnsembleCpus (a request for more
+// cores than a node has never starts)
+constexpr int kMaxEnsembleCpus = 16;
+int ensemble_cpus(const api::JobSpec& spec) {
+  return spec.ensemble ? std::min(spec.ensemble->members, kMaxEnsembleCpus) : 1;
+}
+
+}  // namespace
 
 SlurmExecutor::SlurmExecutor(SlurmOptions options, ExecutorLog log)
     : options_(std::move(options)), log_(std::move(log)) {}
@@ -199,7 +212,8 @@ ExecutionOutcome SlurmExecutor::execute(const ExecutionRequest& request) {
     try {
       io::write_file_atomic((sdir / "job.json").string(),
                             request.standalone_document().dump(2) + "\n");
-      io::write_file_atomic(script.string(), slurm_batch_script(options_, id, dir.string()));
+      io::write_file_atomic(script.string(), slurm_batch_script(options_, id, dir.string(),
+                                                   ensemble_cpus(*request.spec)));
     } catch (const std::exception& e) {
       outcome.failure = std::string("the Slurm job could not be written: ") + e.what();
       return outcome;

@@ -60,7 +60,8 @@ Service::Service(ServiceOptions options, LogSink log)
       records_(options_.data_dir / "records"),
       files_(options_.data_dir / "jobs"),
       queue_(options_.queue_size),
-      executor_(options_.executor ? options_.executor : std::make_shared<LocalExecutor>()) {}
+      executor_(options_.executor ? options_.executor : std::make_shared<LocalExecutor>(
+                                                     ensemble_threads_for(options_.workers))) {}
 
 Service::~Service() {
   shutdown();

@@ -150,11 +150,14 @@ function lineChart(canvas, series, { xLabel, yLabel }) {
   const pad = { left: 64, right: 14, top: 12, bottom: 38 };
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
   for (const s of series) {
-    for (let i = 0; i < s.x.length; ++i) {
-      const y = s.y[i];
-      if (y === null || !Number.isFinite(y)) continue;
-      x0 = Math.min(x0, s.x[i]); x1 = Math.max(x1, s.x[i]);
-      y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    const columns = s.band ? [s.y, s.band.low, s.band.high] : [s.y];
+    for (const ys of columns) {
+      for (let i = 0; i < s.x.length; ++i) {
+        const y = ys[i];
+        if (y === null || !Number.isFinite(y)) continue;
+        x0 = Math.min(x0, s.x[i]); x1 = Math.max(x1, s.x[i]);
+        y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+      }
     }
   }
   if (!(x1 >= x0)) return 0;
@@ -202,6 +205,27 @@ function lineChart(canvas, series, { xLabel, yLabel }) {
   g.beginPath();
   g.rect(pad.left, pad.top, width - pad.left - pad.right, height - pad.top - pad.bottom);
   g.clip();
+  // bands first (an ensemble's envelope: low to high at each time), translucent under the lines
+  for (const s of series) {
+    if (!s.band) continue;
+    g.fillStyle = s.colour;
+    g.globalAlpha = 0.18;
+    g.beginPath();
+    let open = false;
+    const close = (from, to) => {
+      for (let i = to; i >= from; --i) g.lineTo(px(s.x[i]), py(s.band.low[i]));
+      g.closePath();
+    };
+    let start = 0;
+    for (let i = 0; i <= s.x.length; ++i) {
+      const ok = i < s.x.length && Number.isFinite(s.band.low[i]) && Number.isFinite(s.band.high[i]);
+      if (ok && !open) { g.moveTo(px(s.x[i]), py(s.band.high[i])); open = true; start = i; }
+      else if (ok) g.lineTo(px(s.x[i]), py(s.band.high[i]));
+      else if (open) { close(start, i - 1); open = false; }
+    }
+    g.fill();
+    g.globalAlpha = 1;
+  }
   g.lineWidth = 1.3;
   for (const s of series) {
     g.strokeStyle = s.colour;
@@ -374,6 +398,9 @@ function jobDocument() {
   if (model !== "linear") {
     doc.numerics = { preset: $("preset").value, particles_x: numberOf("particles-x") || 60 };
     doc.output.snapshots = { every: frameEvery() };
+    // members differing by 1e-6 dx in their initial positions: the spread of a chaotic flow
+    const members = numberOf("ensemble-members");
+    if (members !== null) doc.ensemble = { members };
   }
   return doc;
 }
@@ -531,6 +558,40 @@ function showPeaks(result) {
   at.textContent = fixed(force.t, 2);
   at.dataset.peak = "force.t";
   f.append(value, " N/m per metre of breadth, at ", at, " s");
+  showEnsemble(result);
+}
+
+// An ensemble's statistics of the peaks over its members, beside member 0's peaks above.
+function showEnsemble(result) {
+  const e = result.ensemble;
+  const table = $("ensemble-peaks");
+  const note = $("ensemble-note");
+  table.hidden = !e;
+  note.hidden = !e;
+  if (!e) return;
+  note.textContent = `Ensemble of ${e.members} members (seed ${e.seed}), ${e.succeeded} succeeded: ` +
+      "the peaks above and the lines below are member 0's, the band spans the members. " +
+      "Statistics of the members' peaks (p84: 84th percentile):";
+  const body = table.tBodies[0];
+  body.replaceChildren();
+  const stats = (e.peaks && e.peaks.probes) || {};
+  const add = (label, st, key, format) => {
+    const row = body.insertRow();
+    row.insertCell().textContent = label;
+    for (const k of ["mean", "sd", "min", "max", "p84"]) {
+      const cell = row.insertCell();
+      cell.textContent = format(st ? st[k] : undefined, k);
+      cell.dataset.ensemble = `${key}.${k}`;
+    }
+  };
+  const inMm = (v, k) => (k === "sd" ? mm(v) : signedMm(v));
+  for (const [name] of probesByX(result)) {
+    const st = stats[name] || {};
+    add(`${name} max (mm)`, st.max, `${name}.max`, inMm);
+    add(`${name} min (mm)`, st.min, `${name}.min`, inMm);
+  }
+  add("max |base shear| (N/m)", e.peaks && e.peaks.force && e.peaks.force.max_abs, "force.max_abs",
+      (v) => fixed(v, 1));
 }
 
 // The simulated peak at the walls beside the hand calculation of result.effective.code_check.
@@ -578,10 +639,13 @@ function showFreeboard(result) {
 function drawElevations() {
   const result = state.result;
   if (!result) return 0;
+  const toMm = (values) => values.map((v) => (v === null ? null : v * 1000));
+  const envelope = (result.ensemble && result.ensemble.envelope && result.ensemble.envelope.probes) || {};
   const series = probesByX(result).map(([name, probe], k) => ({
     label: `${name} (x = ${fixed(probe.x, 3)} m)`,
     x: result.time,
-    y: probe.elevation.map((v) => (v === null ? null : v * 1000)),
+    y: toMm(probe.elevation),
+    band: envelope[name] ? { low: toMm(envelope[name].low), high: toMm(envelope[name].high) } : null,
     colour: kSeriesColours[k % kSeriesColours.length],
   }));
   if (!series.length) return 0;

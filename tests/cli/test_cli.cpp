@@ -152,4 +152,58 @@ TEST_F(CliTest, CampaignPlansRunsAndCollects) {
   EXPECT_EQ(slosh({"campaign", "plan", write("bad.json", bad), "-o", (dir_ / "bad").string()}).status, 1);
 }
 
+// --ensemble N runs the job's members (the job's "ensemble" with N members), prints their
+// statistics, writes them into the result; a campaign of ensembles collects their mean and sd.
+TEST_F(CliTest, EnsembleRunsPrintsAndCollectsItsStatistics) {
+  const std::string out = (dir_ / "result.json").string();
+  auto r = slosh({"run", write("job.json", small_job()), "--ensemble", "3", "--threads", "2",
+                  "--json", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("ensemble of 3 members"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("probe left max"), std::string::npos) << r.err;
+  const json result = read(out);
+  EXPECT_EQ(result.at("ensemble").at("members"), 3);
+  EXPECT_EQ(result.at("ensemble").at("member_peaks").size(), 3u);
+  EXPECT_EQ(slosh({"run", write("job.json", small_job()), "--ensemble", "1"}).status, 2);
+  EXPECT_EQ(slosh({"run", write("job.json", small_job()), "--ensemble", "x"}).status, 2);
+
+  json base = small_job();
+  base.erase("excitation");
+  base["ensemble"] = {{"members", 2}, {"seed", 3}};
+  base["tank"].erase("length");
+  base["tank"].erase("height");
+  base["tank"].erase("fill_height");
+  const json spec = {
+      {"base", base},
+      {"tank_lengths", {0.4}},
+      {"fill_heights", {0.1}},
+      {"freeboards", {0.3}},
+      {"records", json::array({{{"synthetic", {{"duration", 0.3}, {"pga_g", 0.2}, {"seed", 1}}}}})}};
+  const std::string plan = (dir_ / "plan").string();
+  r = slosh({"campaign", "plan", write("spec.json", spec), "-o", plan});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = slosh({"campaign", "run", plan});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::ifstream in(fs::path(plan) / "campaign.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  auto column = [&](const std::string& name) {
+    std::vector<std::string> names, cells;
+    std::stringstream h(header), c(row);
+    for (std::string x; std::getline(h, x, ',');) names.push_back(x);
+    for (std::string x; std::getline(c, x, ',');) cells.push_back(x);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name) return k < cells.size() ? cells[k] : std::string("(no cell)");
+    return std::string("(no column)");
+  };
+  EXPECT_EQ(column("members"), "2") << header << "\n" << row;
+  const json table = read((fs::path(plan) / "campaign.json").string());
+  const json& task = table.at("tasks").at(0);
+  const double mean = std::stod(column("peak_left_mean_m"));
+  EXPECT_EQ(mean, task.at("ensemble_peaks").at("left").at("mean").get<double>());
+  EXPECT_GE(std::stod(column("peak_left_sd_m")), 0.0);
+  EXPECT_GT(std::stod(column("base_shear_max_mean_N_per_m")), 0.0);
+}
+
 }  // namespace

@@ -66,6 +66,37 @@ core::RunResult make_result() {
   return r;
 }
 
+// make_result() as member 0 of a 3-member ensemble, member 2 diverged.
+core::RunResult make_ensemble_result() {
+  core::RunResult r = make_result();
+  core::EnsembleResult e;
+  e.members = 3;
+  e.seed = 42;
+  e.succeeded = 2;
+  e.probe_max = {{0.025, 0.005, 0.02, 0.03, 0.029}, {0.012, 0.002, 0.01, 0.014, 0.0137}};
+  e.probe_min = {{-0.015, 0.005, -0.02, -0.01, -0.0108}, {-0.021, 0.001, -0.022, -0.02, -0.0202}};
+  e.force_max_abs = {3.5, 0.5, 3.0, 4.0, 3.9};
+  for (int k = 0; k < 3; ++k) {
+    core::EnsembleMember m;
+    m.member = k;
+    m.status = k == 2 ? core::RunStatus::kDiverged : core::RunStatus::kSucceeded;
+    m.reason = k == 2 ? "density deviation 0.2 at t = 0.3 s" : "";
+    m.end_time = k == 2 ? 0.3 : 0.4;
+    m.probes = {{0.02 + 0.01 * k, 0.2, -0.01 - 0.005 * k, 0.3}, {0.01 + 0.004 * k, 0.3, -0.02, 0.2}};
+    m.force_max_abs = 3.0 + k;
+    m.force_t_max = 0.1 * (k + 1);
+    m.elevation = {{0.0, 0.01 * k, 0.02}, {0.0, -0.01, -0.02 * k}};
+    m.force = {0.0, 1.5 * k, -3.0};
+    e.member.push_back(m);
+  }
+  e.elevation_low = {{0.0, 0.0, 0.01, -0.02, 0.0}, {0.0, -0.02, -0.03, 0.0, -0.01}};
+  e.elevation_high = {{0.0, 0.02, 0.03, 0.0, 0.01}, {0.0, 0.0, -0.01, 0.02, 0.0}};
+  e.force_low = {0.0, 1.0, -3.5, 1.0, 0.0};
+  e.force_high = {0.0, 2.0, -2.5, 3.0, 1.0};
+  r.ensemble = e;
+  return r;
+}
+
 json make_effective() {
   return json{{"tank", {{"length", 1.0}, {"fill", 0.5}}},
               {"particles", 1200},
@@ -615,6 +646,68 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_EQ(back.diagnostics.steps, r.diagnostics.steps);
   EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
+}
+
+TEST(ResultJsonRead, RoundTripsAnEnsemble) {
+  const core::RunResult r = make_ensemble_result();
+  const json doc = result_to_json(r, make_effective());
+  const json& e = doc.at("ensemble");
+  EXPECT_EQ(e.at("members"), 3);
+  EXPECT_EQ(e.at("seed"), 42);
+  EXPECT_EQ(e.at("succeeded"), 2);
+  EXPECT_EQ(e.at("peaks").at("probes").at("left").at("max").at("p84"), 0.029);
+  EXPECT_EQ(e.at("peaks").at("force").at("max_abs").at("sd"), 0.5);
+  ASSERT_EQ(e.at("member_peaks").size(), 3u);
+  EXPECT_EQ(e.at("member_peaks")[2].at("status"), "diverged");
+  EXPECT_EQ(e.at("member_peaks")[1].at("probes").at("right").at("max"), 0.014);
+  EXPECT_TRUE(result_to_json(make_result(), make_effective()).at("ensemble").is_null());
+
+  const core::RunResult back = result_from_json(doc);
+  ASSERT_TRUE(back.ensemble);
+  EXPECT_EQ(back.ensemble->seed, 42u);
+  EXPECT_EQ(back.ensemble->probe_min[1].min, -0.022);
+  EXPECT_EQ(back.ensemble->force_max_abs.mean, 3.5);
+  ASSERT_EQ(back.ensemble->member.size(), 3u);
+  EXPECT_EQ(back.ensemble->member[2].reason, r.ensemble->member[2].reason);
+  EXPECT_EQ(back.ensemble->member[1].probes[0].max, 0.03);
+  EXPECT_EQ(back.ensemble->member[2].force_t_max, r.ensemble->member[2].force_t_max);
+  EXPECT_EQ(back.ensemble->elevation_high[1], r.ensemble->elevation_high[1]);
+  EXPECT_EQ(back.ensemble->force_low, r.ensemble->force_low);
+  // the envelope is thinned like the series
+  JsonOptions every_other;
+  every_other.every = 2;
+  const json thin = result_to_json(r, make_effective(), every_other);
+  EXPECT_EQ(thin.at("ensemble").at("envelope").at("force").at("high"), json({0.0, -2.5, 1.0}));
+  EXPECT_EQ(thin.at("ensemble").at("envelope").at("probes").at("left").at("low").size(),
+            thin.at("time").size());
+  EXPECT_FALSE(result_from_json(result_to_json(make_result(), make_effective())).ensemble);
+}
+
+TEST(ResultHdf5Ensemble, HoldsEveryMembersSeriesAndTheStatistics) {
+  TempDir dir;
+  const std::string path = (dir.path() / "ensemble.h5").string();
+  const core::RunResult r = make_ensemble_result();
+  write_hdf5(path, r, make_effective(), make_record());
+  const H5 file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  const H5 group(H5Gopen2(file.get(), "/ensemble", H5P_DEFAULT), H5Gclose);
+  ASSERT_TRUE(group.ok());
+  EXPECT_EQ(read_number(group.get(), "members"), 3.0);
+  EXPECT_EQ(read_number(group.get(), "seed"), 42.0);
+  EXPECT_EQ(read_number(group.get(), "left.max.p84"), 0.029);
+  EXPECT_EQ(read_number(group.get(), "force.max_abs.mean"), 3.5);
+  for (int k = 0; k < 3; ++k) {
+    const std::string where = "/ensemble/members/" + std::to_string(k);
+    EXPECT_EQ(read_dataset(file.get(), where + "/force").values, r.ensemble->member[k].force);
+    EXPECT_EQ(read_dataset(file.get(), where + "/probes/right").values,
+              r.ensemble->member[k].elevation[1]);
+    const H5 member(H5Gopen2(file.get(), where.c_str(), H5P_DEFAULT), H5Gclose);
+    ASSERT_TRUE(member.ok());
+    EXPECT_EQ(read_string(member.get(), "status"), k == 2 ? "diverged" : "succeeded");
+    EXPECT_EQ(read_number(member.get(), "left.max"), r.ensemble->member[k].probes[0].max);
+  }
+  // the CSV keeps member 0
+  EXPECT_EQ(result_to_csv(r), result_to_csv(make_result()));
 }
 
 }  // namespace

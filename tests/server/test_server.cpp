@@ -672,6 +672,47 @@ TEST_F(ServerTest, LinearModelJob) {
   EXPECT_NEAR(done["effective"]["excitation"]["pga_g"].get<double>(), 0.2457, 1e-9);
 }
 
+TEST_F(ServerTest, EnsembleJobServesItsStatisticsAndEveryMembersSeries) {
+  auto c = client();
+  json document = short_job(synthetic(1.0));
+  document["ensemble"] = {{"members", 3}, {"seed", 5}};
+  const std::string id = submit(c, document);
+  const json job = wait_for(c, id, finished);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_EQ(job["effective"]["ensemble"]["members"], 3);
+
+  const json result = body_of(c.Get("/v1/jobs/" + id + "/result"));
+  const json& e = result.at("ensemble");
+  EXPECT_EQ(e["members"], 3);
+  EXPECT_EQ(e["seed"], 5);
+  EXPECT_EQ(e["succeeded"], 3);
+  ASSERT_EQ(e["member_peaks"].size(), 3u);
+  const double mean = e["peaks"]["force"]["max_abs"]["mean"].get<double>();
+  double sum = 0.0;
+  for (const json& m : e["member_peaks"]) sum += m["force"]["max_abs"].get<double>();
+  EXPECT_NEAR(mean, sum / 3.0, 1e-12 * sum);
+  // member 0's series are the result's
+  EXPECT_EQ(e["member_peaks"][0]["force"]["max_abs"], result["peaks"]["force"]["max_abs"]);
+  EXPECT_EQ(result["time"].size(), kShortSamples);
+
+  const auto h5 = c.Get("/v1/jobs/" + id + "/result.h5");
+  ASSERT_TRUE(h5);
+  ASSERT_EQ(h5->status, 200);
+  const fs::path path = root_ / "ensemble.h5";
+  std::ofstream(path, std::ios::binary) << h5->body;
+  const hid_t file = H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  for (const char* name : {"/ensemble/members/0/force", "/ensemble/members/2/force",
+                           "/ensemble/members/2/probes/left"})
+    EXPECT_EQ(dataset_length(file, name), kShortSamples) << name;
+  H5Fclose(file);
+  // the CSV keeps member 0: the columns of a run without an ensemble
+  const auto csv = c.Get("/v1/jobs/" + id + "/result.csv");
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(lines_of(csv->body).size(), kShortSamples + 1);
+  EXPECT_EQ(lines_of(csv->body)[0], "t,left,centre,right,force,kinetic_energy");
+}
+
 TEST_F(ServerTest, DivergedJobServesItsPartialResults) {
   auto c = client();
   json document = short_job(synthetic(1.0));

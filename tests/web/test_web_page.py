@@ -315,6 +315,36 @@ def run(args, tmp, started):
     check(size > 10000, f"the screenshot has {size} bytes")
     print(f"screenshot: {screenshot}")
 
+    # ---- an ensemble from the form: the statistics beside the peaks, the band in the chart
+    check(session.execute("return document.getElementById('ensemble-peaks').hidden"),
+          "the ensemble table shows for a run without an ensemble")
+    session.type("#ensemble-members", "3")
+    session.click("#submit")
+    session.wait_for("const j = window.slosh.state.job; return j && j.id !== arguments[0] && "
+                     "['succeeded', 'failed', 'diverged'].includes(j.status) && "
+                     "window.slosh.state.result && window.slosh.state.result.ensemble", 90,
+                     "the ensemble job's result", job_id)
+    ens_id = session.execute("return window.slosh.state.job.id")
+    ens = server.api(f"/v1/jobs/{ens_id}/result")
+    check(ens["status"] == "succeeded", f"the ensemble job ended {ens['status']}")
+    check(ens["ensemble"]["members"] == 3, f"members {ens['ensemble']['members']}")
+    shown = session.execute(DATA_TEXTS, "ensemble")
+    print("ensemble statistics shown:", shown)
+    for name, st in ens["ensemble"]["peaks"]["probes"].items():
+        for key in ("mean", "sd", "p84"):
+            check_close(shown[f"{name}.max.{key}"], 1000 * st["max"][key], 0.05 + 1e-9,
+                        f"ensemble {name} max {key} (mm)")
+    force_st = ens["ensemble"]["peaks"]["force"]["max_abs"]
+    check_close(shown["force.max_abs.mean"], force_st["mean"], 0.05 + 1e-9, "ensemble force mean")
+    check(not session.execute("return document.getElementById('ensemble-note').hidden"),
+          "no ensemble note")
+    check_canvas(session, "elevation-chart", 0.01, 3, "elevation chart with the ensemble band")
+    session.execute("window.scrollTo(0, document.getElementById('result-section').offsetTop)")
+    screenshot = os.path.join(args.artifacts, "web_page_ensemble.png")
+    session.screenshot(screenshot)
+    print(f"screenshot: {screenshot}")
+    session.type("#ensemble-members", "")
+
     # ---- with a bearer token: the page is served, the API calls wait for the token
     check(server.stop() == 0, "sloshd did not stop cleanly")
     server = Sloshd(args.sloshd, data_dir, log, token=TOKEN)

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/core/ensemble.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
 #include "slosh/core/result.hpp"
@@ -68,6 +69,7 @@ struct JobSpec {
   double scale = 1.0;              // factor applied to the record
   double start = 0.0, end = 0.0;   // s, the window in the record's time base
   std::optional<ResolutionChoice> resolution;  // set when the resolution was chosen by "auto"
+  std::optional<core::EnsembleSpec> ensemble;  // "ensemble": {"members", "seed"}; SPH only
 };
 
 /// The run parameters of a job's SPH model (core::derive_params with the record's peak

@@ -3,6 +3,7 @@
 // output interval, peaks, particle snapshots and diagnostics.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,52 @@ struct Diagnostics {
   std::vector<double> kinetic_energy;   // J per m of breadth, one per entry of RunResult::time
 };
 
+/// Statistics of one peak over the members of an ensemble that succeeded. sd is the sample
+/// standard deviation (n - 1 in the denominator, 0 for one member); p84 the 84th percentile,
+/// interpolated linearly between the order statistics (Hyndman & Fan 1996, definition 7): for a
+/// normal spread, mean + 1 sd.
+struct EnsembleStats {
+  double mean = 0.0;
+  double sd = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  double p84 = 0.0;
+};
+
+/// The statistics of a set of values (see EnsembleStats); all zero for an empty set.
+EnsembleStats ensemble_stats(std::vector<double> values);
+
+/// One ensemble member: its outcome, peaks and series.
+struct EnsembleMember {
+  int member = 0;                   // 0 is the unperturbed lattice
+  RunStatus status = RunStatus::kSucceeded;
+  std::string reason;               // empty on success
+  double end_time = 0.0;            // s, last simulated time
+  std::vector<ProbePeak> probes;    // in the order of RunResult::probes
+  double force_max_abs = 0.0;       // N/m, as RunResult::force_max_abs
+  double force_t_max = 0.0;         // s
+  std::vector<std::vector<double>> elevation;  // m, per probe, at RunResult::time (shorter
+                                               // when the member stopped early)
+  std::vector<double> force;        // N/m, at RunResult::time
+};
+
+/// An ensemble: members that differ only by a perturbation of the initial positions
+/// (run_ensemble(), ensemble.hpp), and the statistics of their peaks over the members that
+/// succeeded.
+struct EnsembleResult {
+  int members = 0;
+  std::uint64_t seed = 0;
+  int succeeded = 0;                      // members in the statistics
+  std::vector<EnsembleStats> probe_max;   // per probe: of the members' peak maxima
+  std::vector<EnsembleStats> probe_min;   // per probe: of the members' peak minima
+  EnsembleStats force_max_abs;            // of the members' max |base shear|
+  std::vector<EnsembleMember> member;     // every member, member 0 first
+  // the envelope of the members that succeeded at each entry of RunResult::time: per probe the
+  // lowest and highest elevation (m), and the lowest and highest force (N/m)
+  std::vector<std::vector<double>> elevation_low, elevation_high;
+  std::vector<double> force_low, force_high;
+};
+
 /// Everything a run produced. When status is not kSucceeded the series hold what was computed
 /// up to end_time, and reason says what went wrong and when.
 struct RunResult {
@@ -94,6 +141,8 @@ struct RunResult {
   double force_t_max = 0.0;     // s
   std::vector<Snapshot> snapshots;
   Diagnostics diagnostics;
+  // an ensemble's members and statistics; the series and peaks above are member 0's
+  std::optional<EnsembleResult> ensemble;
 };
 
 /// Fills the peak fields of a result from its series (probe max/min, max |force|).

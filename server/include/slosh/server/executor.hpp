@@ -66,12 +66,22 @@ class Executor {
 };
 
 /// The default: the job runs in the calling worker thread (api::run_job, one pair-loop thread),
-/// and its result files are written with JobFiles::write_results.
+/// and its result files are written with JobFiles::write_results. An ensemble runs
+/// ensemble_threads members at once: the cores of one job, the machine's hardware threads
+/// shared among the workers (ensemble_threads_for()).
 class LocalExecutor : public Executor {
  public:
+  explicit LocalExecutor(int ensemble_threads = 1) : ensemble_threads_(ensemble_threads) {}
   std::string name() const override { return "local"; }
   bool starts_immediately() const override { return true; }
   ExecutionOutcome execute(const ExecutionRequest& request) override;
+
+ private:
+  int ensemble_threads_;
 };
+
+/// The threads of one job's ensemble when `workers` jobs run at once: the hardware threads
+/// divided among them, at least 1.
+int ensemble_threads_for(int workers);
 
 }  // namespace slosh::server

@@ -45,9 +45,10 @@ SlurmPhase slurm_phase(const std::string& state);
 
 /// The batch script for one job: #SBATCH directives from the options, the setup lines, then
 /// `slosh run` on dir/slurm/job.json into dir/result.*, its exit status into
-/// dir/slurm/exit_status. dir must be absolute.
+/// dir/slurm/exit_status. dir must be absolute. cpus is the job's --cpus-per-task and the
+/// run's --threads (an ensemble's members at once; 1 otherwise).
 std::string slurm_batch_script(const SlurmOptions& options, const std::string& id,
-                               const std::string& dir);
+                               const std::string& dir, int cpus = 1);
 
 /// Submits each job with sbatch, follows it with squeue (sacct, then the exit status file, once
 /// squeue has forgotten it), maps its Slurm state onto the job's status, cancels it with
