@@ -163,6 +163,8 @@ int main(int argc, char** argv) {
   const slosh::core::RunResult ens = run(ens_doc, o.threads, "ensemble");
   if (!ens.ensemble) fail("the ensemble did not run");
   const slosh::core::EnsembleResult& e = *ens.ensemble;
+  const Peaks p0 = peaks_of(ens);
+  out["member0"] = {{"left", p0.left}, {"right", p0.right}, {"force", p0.force}};
   out["wall_seconds"] = ens.diagnostics.wall_seconds;
   out["succeeded"] = e.succeeded;
   std::printf("%s, preset %s, %d members (seed 1), %d succeeded, %.0f s wall on %d threads\n",
@@ -221,7 +223,6 @@ int main(int argc, char** argv) {
     d["output"]["interval"] = interval;
     const std::string what = "interval " + std::to_string(interval);
     const Peaks p = peaks_of(run(d, 1, what.c_str()));
-    const Peaks p0 = peaks_of(ens);
     const double diff = std::abs(p.force - p0.force) / p0.force;
     worst = std::max(worst, diff);
     std::printf("%-24s left %9.4f m  right %9.4f m  force %9.2f N/m\n", what.c_str(), p.left,

@@ -698,7 +698,10 @@ std::string batch_script(const Plan& p, const SlurmOptions& o, const std::string
   s += "rm -f \"$dir/results/$task\".{json,csv,h5,xmf,exit}\n";
   s += shell_quote(o.slosh) +
        " run \"$dir/jobs/$task.json\" -o \"$dir/results/$task.h5\" \\\n"
-       "    --json \"$dir/results/$task.json\" --csv \"$dir/results/$task.csv\"\n";
+       "    --json \"$dir/results/$task.json\" --csv \"$dir/results/$task.csv\"" +
+       // the task's cores: an ensemble's members at once, or the pair loop's second thread
+       (o.cpus_per_task > 1 ? " --threads " + std::to_string(std::min(o.cpus_per_task, 64)) : "") +
+       "\n";
   s += "status=$?\n"
        "echo \"$status\" > \"$dir/results/$task.exit.tmp\" && "
        "mv \"$dir/results/$task.exit.tmp\" \"$dir/results/$task.exit\"\n"

@@ -94,6 +94,10 @@ add_test(NAME slosh_bench_smoke
                  $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>
                  ${CMAKE_SOURCE_DIR}/../shared --smoke)
 set_tests_properties(slosh_bench_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME slosh_bench_ensemble_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_bench.sh
+                 $<TARGET_FILE:bench_ensemble>)
+set_tests_properties(slosh_bench_ensemble_smoke PROPERTIES LABELS bench TIMEOUT 120)
 add_test(NAME slosh_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/run_benches.sh
                  $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>

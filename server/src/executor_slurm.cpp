@@ -158,16 +158,9 @@ std::string slurm_batch_script(const SlurmOptions& o, const std::string& id,
   return s;
 }
 
-namespace {
-
-// an ensemble's members at once on the node, at most kMaxEnsembleCpus (a request for more
-// cores than a node has never starts)
-constexpr int kMaxEnsembleCpus = 16;
-int ensemble_cpus(const api::JobSpec& spec) {
-  return spec.ensemble ? std::min(spec.ensemble->members, kMaxEnsembleCpus) : 1;
+int slurm_cpus_for(const api::JobSpec& spec) {
+  return spec.ensemble ? std::min(spec.ensemble->members, kMaxSlurmEnsembleCpus) : 1;
 }
-
-}  // namespace
 
 SlurmExecutor::SlurmExecutor(SlurmOptions options, ExecutorLog log)
     : options_(std::move(options)), log_(std::move(log)) {}
@@ -213,7 +206,7 @@ ExecutionOutcome SlurmExecutor::execute(const ExecutionRequest& request) {
       io::write_file_atomic((sdir / "job.json").string(),
                             request.standalone_document().dump(2) + "\n");
       io::write_file_atomic(script.string(), slurm_batch_script(options_, id, dir.string(),
-                                                   ensemble_cpus(*request.spec)));
+                                                   slurm_cpus_for(*request.spec)));
     } catch (const std::exception& e) {
       outcome.failure = std::string("the Slurm job could not be written: ") + e.what();
       return outcome;

@@ -43,6 +43,11 @@ enum class SlurmPhase {
 /// The phase of a Slurm state name; sacct's "CANCELLED by 0" counts as CANCELLED.
 SlurmPhase slurm_phase(const std::string& state);
 
+/// The cores one job asks of Slurm: an ensemble's members, at most kMaxSlurmEnsembleCpus (a
+/// request for more cores than a node has never starts); 1 without an ensemble.
+constexpr int kMaxSlurmEnsembleCpus = 16;
+int slurm_cpus_for(const api::JobSpec& spec);
+
 /// The batch script for one job: #SBATCH directives from the options, the setup lines, then
 /// `slosh run` on dir/slurm/job.json into dir/result.*, its exit status into
 /// dir/slurm/exit_status. dir must be absolute. cpus is the job's --cpus-per-task and the
