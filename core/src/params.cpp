@@ -76,4 +76,12 @@ const char* to_string(TimeStepMode mode) {
   return "?";
 }
 
+const char* to_string(DiffusionForm form) {
+  switch (form) {
+    case DiffusionForm::kMolteniColagrossi: return "molteni_colagrossi";
+    case DiffusionForm::kFourtakas: return "fourtakas";
+  }
+  return "?";
+}
+
 }  // namespace slosh::core

@@ -23,6 +23,7 @@ struct Case {
   double artificial_viscosity;
   double density_diffusion;
   Isa isa;
+  DiffusionForm form = DiffusionForm::kMolteniColagrossi;
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << to_string(c.kernel) << " " << to_string(c.isa); }
 
@@ -68,6 +69,7 @@ TEST_P(PairForces, MatchTheDirectSum) {
   n.beta = c.kernel == KernelType::kSpiky ? 2.0 : 3.0;
   n.artificial_viscosity = c.artificial_viscosity;
   n.density_diffusion = c.density_diffusion;
+  n.diffusion_form = c.form;
   const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
   SimState s = jittered_state(p, 2024u);  // the paper tank at 40 across
   const double a_g = 0.7;
@@ -90,8 +92,19 @@ TEST_P(PairForces, MatchTheDirectSum) {
       const double gx = dwdr / r * rx, gy = dwdr / r * ry;
       const double du = a.u - b.u, dv = a.v - b.v;
       double dr = m * (du * gx + dv * gy);                            // eq. 9
-      dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * (b.rho - a.rho) *
-            (-dwdr * r / (r * r + eta2));                             // Molteni & Colagrossi
+      if (c.form == DiffusionForm::kMolteniColagrossi) {
+        dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * (b.rho - a.rho) *
+              (-dwdr * r / (r * r + eta2));                           // Molteni & Colagrossi
+      } else if (!b.ghost) {
+        // Fourtakas et al. (2019): fluid pairs, less the hydrostatic density difference
+        // rho_b^H - rho_a^H = k ry + q ry^2 about a: k = rho0 rho_a g / (gamma (p_a + B)),
+        // q = (1 - gamma) k^2 / (2 rho_a)
+        const double k = p.fluid.density * a.rho * kGravity / (n.gamma * (a.p + p.b_tait));
+        const double q = 0.5 * (1.0 - n.gamma) * k * k / a.rho;
+        const double hydro = k * (a.y - b.y) + q * (a.y - b.y) * (a.y - b.y);
+        dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * ((b.rho - a.rho) - hydro) *
+              (-dwdr * r / (r * r + eta2));
+      }
       double pp = m * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));  // eq. 10
       const double ur = du * rx + dv * ry;
       if (ur < 0.0)
@@ -124,12 +137,50 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{KernelType::kSpiky, 0.0, 0.0, Isa::kAvx2},
                       Case{KernelType::kSpiky, 0.1, 0.1, Isa::kAvx2},
                       Case{KernelType::kWendlandC2, 0.0, 0.0, Isa::kAvx2},
-                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kAvx2}),
+                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kAvx2},
+                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kBaseline, DiffusionForm::kFourtakas},
+                      Case{KernelType::kSpiky, 0.0, 0.1, Isa::kAvx2, DiffusionForm::kFourtakas}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(to_string(info.param.kernel)) +
-             (info.param.artificial_viscosity > 0.0 ? "_av_delta_" : "_plain_") +
+             (info.param.artificial_viscosity > 0.0 ? "_av_delta_"
+              : info.param.density_diffusion > 0.0 ? "_delta_" : "_plain_") +
+             (info.param.form == DiffusionForm::kFourtakas ? "fourtakas_" : "") +
              to_string(info.param.isa);
     });
+
+// The liquid at rest on the hydrostatic lattice: the diffusion of Molteni & Colagrossi diffuses
+// the curvature of the hydrostatic stratification (the Tait law is not linear in depth), while
+// the hydrostatic form of Fourtakas et al. (2019) leaves the column in equilibrium. What remains
+// of it is the third-order remainder of its expansion about a, of relative size about
+// ((gamma - 1) g h / c0^2)^2 = 1e-5 of the hydrostatic difference across h. Measured at 40
+// across, interior particles (more than h from every wall and the surface): 7.3e-6 against
+// 0.78 kg/m^3/s. The bound, 1e-3 of the first form's rate, lies far above that remainder and
+// far below what an expansion to first order only leaves (0.12 of it, measured).
+TEST(DensityDiffusion, HydrostaticFormKeepsTheColumnAtRest) {
+  auto interior_rate = [](DiffusionForm form) {
+    NumericsSpec n;
+    n.kernel = KernelType::kWendlandC2;
+    n.beta = 3.0;
+    n.particles_x = 40;
+    n.density_diffusion = 0.1;
+    n.diffusion_form = form;
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
+    SimState s = make_initial_state(p);
+    refresh_neighbours(p, s);
+    compute_rates(p, s, 0.0);
+    double worst = 0.0;
+    for (int i = 0; i < p.particles; ++i) {
+      const bool interior = s.x[i] > p.h && s.x[i] < p.tank.length - p.h && s.y[i] > p.h &&
+                            s.y[i] < p.tank.fill_height - p.h;
+      if (interior) worst = std::max(worst, std::abs(s.drho[s.head][i]));
+    }
+    return worst;  // kg/m^3/s
+  };
+  const double molteni = interior_rate(DiffusionForm::kMolteniColagrossi);
+  const double fourtakas = interior_rate(DiffusionForm::kFourtakas);
+  EXPECT_GT(molteni, 0.0);
+  EXPECT_LT(fourtakas, 1e-3 * molteni) << "Molteni " << molteni << ", Fourtakas " << fourtakas;
+}
 
 // Both instruction sets do the same operations in the same order: a violent run of each
 // integrator (near-resonant shaking, list rebuilds every few steps) gives the same bits.

@@ -39,6 +39,14 @@ struct PairJob {
   double mass = 0.0;        // kg/m, particle mass
   double viscosity = 0.0;   // Pa s, dynamic viscosity mu (seed eq. 12)
   double diffusion = 0.0;   // delta of the density diffusion (Molteni & Colagrossi 2009); 0 off
+  // the hydrostatic form of the diffusion (DiffusionForm::kFourtakas): 1, else 0; with it the
+  // term leaves out ghosts and the hydrostatic density difference rho_b^H - rho_a^H, to second
+  // order about a from its local sound speed c_a^2 = gamma (p_a + B) / rho_a
+  double hydrostatic_diffusion = 0.0;
+  double gamma = 7.0;               // Tait exponent (seed eq. 13)
+  double rho0 = 1000.0;             // kg/m^3, reference density
+  double gravity_over_gamma = 0.0;  // m/s^2, g / gamma
+  double b_tait = 0.0;              // Pa, B of the Tait law
   double artificial = 0.0;  // alpha of the artificial viscosity (Monaghan 1992); 0 off
   double c0 = 0.0;          // m/s, reference sound speed
 };

@@ -71,6 +71,14 @@ double rows(const PairJob& J, const Kernel& kernel, int a0, int a1) {
     const double xa = J.kin[4 * a], ya = J.kin[4 * a + 1], ua = J.kin[4 * a + 2], va = J.kin[4 * a + 3];
     const double rho_a = J.mat[4 * a], inv_a = J.mat[4 * a + 1], pa = J.mat[4 * a + 2];
     const double visc_a = visc * inv_a;
+    // The hydrostatic density rho^H(y) = rho0 (1 + rho0 g (h_l - y) / B)^(1/gamma) (the
+    // initial state's) about a to second order: rho^H_b - rho^H_a = k_a r_y + q_a r_y^2 (r_y =
+    // y_a - y_b), with k_a = -d rho^H / dy = rho0 rho_a g / (gamma (p_a + B)) and q_a =
+    // (1 - gamma) k_a^2 / (2 rho_a), both in a's own density and pressure; times 1 or 0
+    // (PairJob::hydrostatic_diffusion). pa is p_a / rho_a^2.
+    const double k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * inv_a /
+                       (pa + J.b_tait * inv_a * inv_a);
+    const double q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * inv_a;
     v4 acc_x = zero, acc_y = zero, acc_r = zero, wall = zero;
     for (int k = k0; k < k1; k += kLanes) {
       // the list holds offsets into the records of four: 4 b
@@ -106,7 +114,11 @@ double rows(const PairJob& J, const Kernel& kernel, int a0, int a1) {
         // continuity, seed eq. 9
         v4 dr = du * gx + dv * gy;
         if constexpr (kDiffusion) {
-          dr += diffusion * (mat.f0 - rho_a) * (zero - w) * mat.f1;
+          // Molteni & Colagrossi (2009); with the hydrostatic form, Fourtakas et al. (2019)
+          // eq. 16: the dynamic density difference, fluid pairs only (k_a = 0 and the mask 1
+          // otherwise, which leaves the first form's values exactly as they are)
+          const v4 fluid = 1.0 - J.hydrostatic_diffusion * mat.f3;
+          dr += diffusion * ((mat.f0 - rho_a) - ry * (k_a + q_a * ry)) * (zero - w) * mat.f1 * fluid;
         }
         acc_r += dr;
       }

@@ -24,6 +24,11 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
   job.mass = p.mass;
   job.viscosity = p.fluid.viscosity;
   job.diffusion = p.numerics.density_diffusion;
+  job.hydrostatic_diffusion = p.numerics.diffusion_form == DiffusionForm::kFourtakas ? 1.0 : 0.0;
+  job.gamma = p.numerics.gamma;
+  job.rho0 = p.fluid.density;
+  job.gravity_over_gamma = kGravity / p.numerics.gamma;
+  job.b_tait = p.b_tait;
   job.artificial = p.numerics.artificial_viscosity;
   job.c0 = p.c0;
   // the rows in two fixed chunks (split at the rebuild), the second on the helper thread when

@@ -26,6 +26,7 @@ std::string describe(const char* what, double t, int i, const SimState& s) {
 // Records the step's density deviation and turns its check into a status.
 StepStatus finish_step(const SimParams& p, SimState& s, const StepCheck& c) {
   s.max_density_deviation = std::max(s.max_density_deviation, c.max_dev);
+  s.step_density_deviation = c.max_dev;
   StepStatus status;
   if (c.bad >= 0) {
     status.ok = false;

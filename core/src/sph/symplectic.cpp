@@ -118,8 +118,14 @@ class StormerVerlet final : public TimeIntegrator {
   }
   double step_size(const SimParams& p, const SimState& s, double left) const override {
     if (!variable_step(p)) return p.dt;
+    // the sound speed of the acoustic criterion: c0, or the largest local one of the last
+    // step, c0 (rho / rho0)^((gamma - 1) / 2) at its largest density deviation
+    const double c = p.numerics.local_sound_speed
+                         ? p.c0 * std::pow(1.0 + s.step_density_deviation,
+                                           0.5 * (p.numerics.gamma - 1.0))
+                         : p.c0;
     const double limit =
-        std::min(p.dt, p.numerics.dt_safety * time_step_limits(p.numerics.integrator, p.h, p.c0,
+        std::min(p.dt, p.numerics.dt_safety * time_step_limits(p.numerics.integrator, p.h, c,
                                                                p.nu, s.max_speed,
                                                                s.max_acceleration).dt());
     if (limit < 1e-3 * p.dt) return limit;

@@ -33,6 +33,21 @@ enum class Integrator {
 };
 
 /// How the time step is chosen.
+/// The form of the delta-SPH density diffusion term (numerics.density_diffusion > 0).
+enum class DiffusionForm {
+  // psi_ab = 2 (rho_b - rho_a) r_ab / r^2 over every pair, ghosts included (Molteni &
+  // Colagrossi 2009). At rest it diffuses the hydrostatic density gradient itself, so the
+  // liquid column slowly loses its stratification.
+  kMolteniColagrossi,
+  // psi_ab = 2 ((rho_b - rho_a) - (rho_b^H - rho_a^H)) r_ab / r^2 over fluid pairs only
+  // (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190; the "dynamic density"
+  // idea of Antuono et al. 2010 without their renormalised gradient): the hydrostatic
+  // difference, rho^H(y) = rho0 (1 + rho0 g (h_l - y) / B)^(1/gamma) expanded to second order
+  // about a in a's own density and pressure (pair_forces.inc), is removed, so that the column
+  // at rest is an equilibrium of the diffusion.
+  kFourtakas,
+};
+
 enum class TimeStepMode {
   kFixed,  // numerics.dt throughout (the paper's 5e-5 s)
   // From the stability criteria (see time_step_limit() in sph.hpp): acoustic CFL, body force
@@ -76,6 +91,12 @@ struct NumericsSpec {
                                    // (the paper copies the inner pressure, eq. 14)
   double density_diffusion = 0.0; // delta of the delta-SPH density diffusion (Molteni &
                                   // Colagrossi 2009); 0 = off, as in the paper
+  DiffusionForm diffusion_form = DiffusionForm::kMolteniColagrossi;
+  // With the automatic time step: the acoustic criterion uses the largest local sound speed
+  // c = c0 (rho / rho0)^((gamma - 1) / 2) (c0 (rho / rho0)^3 for gamma = 7; Monaghan 1994,
+  // Marrone et al. 2011) of the last step, bounded by that of its largest density deviation,
+  // instead of c0. Off in the paper (a fixed step).
+  bool local_sound_speed = false;
   double artificial_viscosity = 0.0; // alpha of Monaghan's (1992) artificial viscosity; 0 = off,
                                      // as in the paper
   double max_density_deviation = 0.25;  // |rho/rho0 - 1| beyond which a run is diverged
@@ -140,5 +161,6 @@ SimParams derive_params(const TankSpec& tank, const FluidSpec& fluid, const Nume
 const char* to_string(KernelType kernel);
 const char* to_string(Integrator integrator);
 const char* to_string(TimeStepMode mode);
+const char* to_string(DiffusionForm form);
 
 }  // namespace slosh::core

@@ -107,6 +107,7 @@ struct SimState {
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
+  double step_density_deviation = 0.0;   // max |rho/rho0 - 1| after the last step
   double max_speed = 0.0;                // m/s, largest |u| after the last step
   double max_acceleration = 0.0;         // m/s^2, largest |F| after the last symplectic step
   std::int64_t bounce_events = 0;
