@@ -30,3 +30,9 @@ add_executable(bench_ensemble ensemble_spread.cpp)
 target_link_libraries(bench_ensemble PRIVATE slosh_api)
 target_compile_definitions(bench_ensemble PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_ensemble)
+# The converged reference of the violent regime (docs/convergence.md): ensembles of the most
+# consistent scheme at resolutions each twice the last, Richardson estimates.
+add_executable(bench_converge converge.cpp)
+target_link_libraries(bench_converge PRIVATE slosh_api)
+target_compile_definitions(bench_converge PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+slosh_warnings(bench_converge)

@@ -3,7 +3,7 @@
 // same peaks across resolutions and output intervals. Prints a table and, with --json, writes
 // the figures (docs/ensembles.md). Asserts nothing itself; tests/bench checks its output.
 //
-//   bench_ensemble [--case elcentro|sine] [--preset paper] [--members 32] [--subset 8]
+//   bench_ensemble [--case elcentro|sine] [--preset paper] [--members 32] [--subset 8] [--seed 1]
 //                  [--threads 2] [--duration S] [--amplitude A] [--resolutions 40,60,80]
 //                  [--intervals 0.02] [--record RECORD.AT2] [--json OUT.json] [--smoke]
 //
@@ -35,6 +35,7 @@ struct Options {
   std::string kase = "elcentro", preset = "paper", json_out;
   std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
   int members = 32, subset = 8, threads = 2;
+  std::uint64_t seed = 1;
   double duration = -1.0;   // s; -1: the case's own (40 s or 10 s)
   double amplitude = 0.5;   // m/s^2, the sine's
   std::vector<int> resolutions = {40, 60, 80};
@@ -67,6 +68,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--members") o.members = std::stoi(value());
     else if (a == "--subset") o.subset = std::stoi(value());
     else if (a == "--threads") o.threads = std::stoi(value());
+    else if (a == "--seed") o.seed = std::stoull(value());
     else if (a == "--duration") o.duration = std::stod(value());
     else if (a == "--amplitude") o.amplitude = std::stod(value());
     else if (a == "--record") o.record = value();
@@ -154,12 +156,12 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   json doc = job_document(o);
   json out = {{"case", o.kase}, {"preset", o.preset}, {"members", o.members},
-              {"subset", o.subset}, {"seed", 1}};
+              {"subset", o.subset}, {"seed", o.seed}};
   if (o.kase == "sine") out["amplitude"] = o.amplitude;
 
   // the ensemble
   json ens_doc = doc;
-  ens_doc["ensemble"] = {{"members", o.members}, {"seed", 1}};
+  ens_doc["ensemble"] = {{"members", o.members}, {"seed", o.seed}};
   const slosh::core::RunResult ens = run(ens_doc, o.threads, "ensemble");
   if (!ens.ensemble) fail("the ensemble did not run");
   const slosh::core::EnsembleResult& e = *ens.ensemble;
@@ -167,8 +169,9 @@ int main(int argc, char** argv) {
   out["member0"] = {{"left", p0.left}, {"right", p0.right}, {"force", p0.force}};
   out["wall_seconds"] = ens.diagnostics.wall_seconds;
   out["succeeded"] = e.succeeded;
-  std::printf("%s, preset %s, %d members (seed 1), %d succeeded, %.0f s wall on %d threads\n",
-              o.kase.c_str(), o.preset.c_str(), e.members, e.succeeded,
+  std::printf("%s, preset %s, %d members (seed %llu), %d succeeded, %.0f s wall on %d threads\n",
+              o.kase.c_str(), o.preset.c_str(), e.members, static_cast<unsigned long long>(o.seed),
+              e.succeeded,
               ens.diagnostics.wall_seconds, o.threads);
   for (int n : {o.subset, o.members}) {
     std::vector<double> left, right, force;

@@ -98,6 +98,14 @@ add_test(NAME slosh_bench_ensemble_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_bench.sh
                  $<TARGET_FILE:bench_ensemble>)
 set_tests_properties(slosh_bench_ensemble_smoke PROPERTIES LABELS bench TIMEOUT 120)
+# the ensemble tables of docs/ensembles.md are the files bench_ensemble wrote (default run); an
+# ensemble of another seed agrees with them within its sampling error (label long, minutes)
+add_test(NAME slosh_ensemble_docs
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_docs.py ${CMAKE_SOURCE_DIR})
+add_test(NAME slosh_ensemble_rerun
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_docs.py ${CMAKE_SOURCE_DIR}
+                 --rerun $<TARGET_FILE:bench_ensemble>)
+set_tests_properties(slosh_ensemble_rerun PROPERTIES LABELS long TIMEOUT 1800)
 add_test(NAME slosh_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/run_benches.sh
                  $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>

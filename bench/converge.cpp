@@ -1,0 +1,292 @@
+// A converged reference for the violent regime: ensembles of the most consistent scheme at
+// successive resolutions (each twice the last), the observed order of convergence and the
+// Richardson estimate of the remaining error, with the ensemble's standard error as the noise
+// floor. Prints a table and, with --json, writes the figures (docs/convergence.md). Asserts
+// nothing itself; tests/bench checks its output.
+//
+//   bench_converge [--cases sine05,sine15,elcentro] [--ladder 30,60,120,240] [--members 8]
+//                  [--finest-members 4] [--threads 2] [--duration S] [--scheme reference|paper|
+//                  fast|accurate] [--record RECORD.AT2] [--json OUT.json] [--smoke]
+//
+// Cases, in the paper's tank (0.4 x 0.4 m, 0.1 m of water): sine05, 0.5 sin(2 pi t) m/s^2 for
+// 10 s (near the first mode, 1.13 Hz; run-up without roof contact); sine15, the same at
+// 1.5 m/s^2; elcentro, I-ELC180 scaled to 0.2457 g, 40 s (seed section 3.3). Quantities: the
+// ensemble-mean peak elevation at 0.01 m and 0.39 m from the left wall, the ensemble-mean max
+// |base shear|, and the RMS difference of the ensemble-mean elevation at 0.01 m from the finest
+// level's over the window before the finest level's members decorrelate.
+//
+// The reference scheme (each choice and its source in docs/convergence.md): Wendland C2 at
+// h = 3 dx; the symplectic integrator with the automatic step, its acoustic criterion on the
+// local sound speed c0 (rho / rho0)^3; delta-SPH density diffusion (delta 0.1) in the
+// hydrostatic form of Fourtakas et al. (2019); ghost pressures corrected by the body force
+// across the wall; 0.5 s of settling at rest.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "slosh/api/job.hpp"
+#include "slosh/api/runner.hpp"
+#include "slosh/core/ensemble.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+struct Options {
+  std::vector<std::string> cases = {"sine05", "sine15"};
+  std::vector<int> ladder = {30, 60, 120, 240};
+  int members = 8, finest_members = 4, threads = 2;
+  double duration = -1.0;  // s; -1: the case's own
+  std::string scheme = "reference", json_out;
+  std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
+};
+
+[[noreturn]] void fail(const std::string& why) {
+  std::fprintf(stderr, "bench_converge: %s\n", why.c_str());
+  std::exit(1);
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) fail(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--cases") o.cases = split(value());
+    else if (a == "--ladder") {
+      o.ladder.clear();
+      for (const std::string& s : split(value())) o.ladder.push_back(std::stoi(s));
+    } else if (a == "--members") o.members = std::stoi(value());
+    else if (a == "--finest-members") o.finest_members = std::stoi(value());
+    else if (a == "--threads") o.threads = std::stoi(value());
+    else if (a == "--duration") o.duration = std::stod(value());
+    else if (a == "--scheme") o.scheme = value();
+    else if (a == "--record") o.record = value();
+    else if (a == "--json") o.json_out = value();
+    else if (a == "--smoke") {  // seconds: the pipeline, not the figures
+      o.cases = {"sine05"};
+      o.ladder = {16, 20, 24};
+      o.members = 3;
+      o.finest_members = 2;
+      o.duration = 1.0;
+    } else {
+      fail("unknown argument " + a + " (see the comment at the top of bench/converge.cpp)");
+    }
+  }
+  for (const std::string& c : o.cases)
+    if (c != "sine05" && c != "sine15" && c != "elcentro") fail("unknown case " + c);
+  if (o.ladder.size() < 3) fail("--ladder needs at least three resolutions");
+  if (o.members < 2 || o.finest_members < 2) fail("ensembles need at least 2 members");
+  return o;
+}
+
+json case_document(const Options& o, const std::string& c) {
+  json doc = {{"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
+              {"output", {{"interval", 0.01},
+                          {"probes", json::array({{{"name", "left"}, {"x", 0.01}},
+                                                  {{"name", "right"}, {"x", 0.39}}})}}}};
+  if (c == "elcentro") {
+    std::ifstream probe(o.record);
+    if (!probe) fail("cannot read the record " + o.record + " (give --record)");
+    doc["excitation"] = {{"record", {{"path", o.record}}}, {"scale_to_pga", 0.2457}};
+    if (o.duration > 0) doc["excitation"]["end"] = o.duration;
+  } else {
+    const double amplitude = c == "sine05" ? 0.5 : 1.5;  // m/s^2
+    const double end = o.duration > 0 ? o.duration : 10.0, dt = 0.005;
+    json accel = json::array();
+    for (int k = 0; k * dt <= end + 1e-12; ++k)
+      accel.push_back(amplitude * std::sin(2.0 * M_PI * k * dt));
+    doc["excitation"] = {{"record", {{"dt", dt}, {"accel", accel}, {"units", "m/s2"}}}};
+  }
+  return doc;
+}
+
+// The numerics of a level: the reference scheme, or a preset, at particles_x across.
+slosh::core::NumericsSpec scheme_numerics(const std::string& scheme, int particles_x) {
+  slosh::core::NumericsSpec n;
+  if (scheme == "reference") {
+    n.kernel = slosh::core::KernelType::kWendlandC2;
+    n.beta = 3.0;
+    n.integrator = slosh::core::Integrator::kSymplectic;
+    n.time_step = slosh::core::TimeStepMode::kAuto;
+    n.local_sound_speed = true;
+    n.density_diffusion = 0.1;
+    n.diffusion_form = slosh::core::DiffusionForm::kFourtakas;
+    n.hydrostatic_ghosts = true;
+    n.settle_time = 0.5;
+  } else if (const auto preset = slosh::api::preset_numerics(scheme)) {
+    n = *preset;
+  } else {
+    fail("unknown scheme " + scheme);
+  }
+  n.particles_x = particles_x;
+  return n;
+}
+
+struct Level {
+  int particles_x = 0, members = 0, succeeded = 0;
+  slosh::core::EnsembleStats left, right, force;
+  std::vector<double> time, mean_left;  // s, m: the ensemble-mean elevation at 0.01 m
+  std::vector<double> low_left, high_left;
+  double wall = 0.0;
+  std::string status;
+};
+
+Level run_level(const Options& o, const json& doc, int particles_x, int members) {
+  slosh::api::JobSpec job;
+  try {
+    job = slosh::api::parse_job(doc);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  job.numerics = scheme_numerics(o.scheme, particles_x);
+  job.ensemble = slosh::core::EnsembleSpec{members, 1};
+  slosh::core::RunControl control;
+  control.threads = o.threads;
+  const slosh::core::RunResult r = slosh::api::run_job(job, control);
+  Level l;
+  l.particles_x = particles_x;
+  l.members = members;
+  l.status = slosh::core::to_string(r.status);
+  l.wall = r.diagnostics.wall_seconds;
+  const slosh::core::EnsembleResult& e = *r.ensemble;
+  l.succeeded = e.succeeded;
+  l.left = e.probe_max[0];
+  l.right = e.probe_max[1];
+  l.force = e.force_max_abs;
+  l.time = r.time;
+  l.mean_left.assign(r.time.size(), 0.0);
+  for (const slosh::core::EnsembleMember& m : e.member) {
+    if (m.status != slosh::core::RunStatus::kSucceeded) continue;
+    for (std::size_t i = 0; i < r.time.size() && i < m.elevation[0].size(); ++i)
+      l.mean_left[i] += m.elevation[0][i] / double(e.succeeded);
+  }
+  l.low_left = e.elevation_low[0];
+  l.high_left = e.elevation_high[0];
+  std::fprintf(stderr, "bench_converge: %d across, %d members: %s in %.0f s\n", particles_x,
+               members, l.status.c_str(), l.wall);
+  return l;
+}
+
+// Richardson extrapolation over three levels refined by the same ratio r (q1 coarsest): the
+// observed order p = ln((q1 - q2) / (q2 - q3)) / ln r and the error of q3, (q3 - q2) /
+// (r^p - 1). Null where the differences do not shrink monotonically (no asymptotic
+// convergence seen).
+json richardson(double q1, double q2, double q3, double r) {
+  const double d12 = q1 - q2, d23 = q2 - q3;
+  json out = {{"finest_pair_difference", std::abs(d23)}};
+  if (d12 * d23 > 0.0 && std::abs(d23) < std::abs(d12)) {
+    const double p = std::log(d12 / d23) / std::log(r);
+    out["order"] = p;
+    out["error_estimate"] = std::abs(d23) / (std::pow(r, p) - 1.0);
+    out["extrapolated"] = q3 - d23 / (std::pow(r, p) - 1.0);
+  } else {
+    out["order"] = nullptr;
+    out["error_estimate"] = nullptr;
+    out["extrapolated"] = nullptr;
+  }
+  return out;
+}
+
+json stats_json(const slosh::core::EnsembleStats& s, int n) {
+  return {{"mean", s.mean}, {"sd", s.sd}, {"standard_error", s.sd / std::sqrt(double(n))},
+          {"min", s.min}, {"max", s.max}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  json out = {{"scheme", o.scheme}, {"ladder", o.ladder}, {"members", o.members},
+              {"finest_members", o.finest_members}, {"seed", 1}};
+  for (const std::string& c : o.cases) {
+    const json doc = case_document(o, c);
+    std::vector<Level> levels;
+    for (std::size_t k = 0; k < o.ladder.size(); ++k) {
+      const bool finest = k + 1 == o.ladder.size();
+      levels.push_back(run_level(o, doc, o.ladder[k], finest ? o.finest_members : o.members));
+    }
+    // the decorrelation time of the finest level: the first sample at which its members'
+    // envelope at 0.01 m spans more than a tenth of its largest mean elevation
+    const Level& f = levels.back();
+    double peak = 0.0;
+    for (double v : f.mean_left) peak = std::max(peak, std::abs(v));
+    std::size_t t_end = f.time.size();
+    for (std::size_t i = 0; i < f.time.size(); ++i)
+      if (f.high_left[i] - f.low_left[i] > 0.1 * peak) {
+        t_end = i;
+        break;
+      }
+    json jc = {{"decorrelation_time", t_end < f.time.size() ? json(f.time[t_end]) : json(nullptr)}};
+    std::printf("%s (%s scheme): members decorrelate at t = %s s\n", c.c_str(), o.scheme.c_str(),
+                t_end < f.time.size() ? std::to_string(f.time[t_end]).c_str() : "(never)");
+    std::printf("%6s %4s %24s %24s %24s %10s %8s\n", "across", "n", "left peak (m)",
+                "right peak (m)", "max |F| (N/m)", "RMS (m)", "wall s");
+    for (const Level& l : levels) {
+      // RMS of the ensemble-mean elevation at 0.01 m against the finest, before t_end
+      double ss = 0.0;
+      std::size_t count = 0;
+      for (std::size_t i = 0; i < t_end && i < l.mean_left.size() && i < f.mean_left.size(); ++i) {
+        ss += (l.mean_left[i] - f.mean_left[i]) * (l.mean_left[i] - f.mean_left[i]);
+        ++count;
+      }
+      const double rms = count ? std::sqrt(ss / double(count)) : 0.0;
+      std::printf("%6d %4d %11.5f ± %-10.5f %11.5f ± %-10.5f %11.2f ± %-10.2f %10.5f %8.0f %s\n",
+                  l.particles_x, l.succeeded, l.left.mean, l.left.sd / std::sqrt(double(l.succeeded)),
+                  l.right.mean, l.right.sd / std::sqrt(double(l.succeeded)), l.force.mean,
+                  l.force.sd / std::sqrt(double(l.succeeded)), rms, l.wall, l.status.c_str());
+      jc["levels"].push_back({{"particles_x", l.particles_x}, {"members", l.members},
+                              {"succeeded", l.succeeded}, {"status", l.status},
+                              {"left", stats_json(l.left, l.succeeded)},
+                              {"right", stats_json(l.right, l.succeeded)},
+                              {"force", stats_json(l.force, l.succeeded)},
+                              {"rms_left_vs_finest", rms}, {"wall_seconds", l.wall}});
+    }
+    const std::size_t n = levels.size();
+    const Level &a = levels[n - 3], &b = levels[n - 2], &z = levels[n - 1];
+    for (const char* q : {"left", "right", "force"}) {
+      auto mean = [&](const Level& l) {
+        return std::string(q) == "left" ? l.left.mean : std::string(q) == "right" ? l.right.mean
+                                                                                   : l.force.mean;
+      };
+      auto se = [&](const Level& l) {
+        const auto& s = std::string(q) == "left" ? l.left : std::string(q) == "right" ? l.right
+                                                                                       : l.force;
+        return s.sd / std::sqrt(double(l.succeeded));
+      };
+      json r = richardson(mean(a), mean(b), mean(z), double(z.particles_x) / b.particles_x);
+      // the noise floor: the standard error of the difference of the two finest means
+      r["noise_floor"] = std::hypot(se(b), se(z));
+      std::printf("  %-6s order %s, error of the finest %s, finest-pair difference %.4g, noise "
+                  "floor %.3g\n", q, r["order"].is_null() ? "-" : std::to_string(r["order"].get<double>()).c_str(),
+                  r["error_estimate"].is_null() ? "-" : std::to_string(r["error_estimate"].get<double>()).c_str(),
+                  r["finest_pair_difference"].get<double>(), r["noise_floor"].get<double>());
+      jc["richardson"][q] = r;
+    }
+    out["cases"][c] = jc;
+  }
+  if (!o.json_out.empty()) {
+    std::ofstream file(o.json_out);
+    file << out.dump(2) << "\n";
+    if (!file) fail("cannot write " + o.json_out);
+  }
+  return 0;
+}
