@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <set>
 
+#include "slosh/api/numerics_table.hpp"
 #include "slosh/core/code_check.hpp"
 #include "slosh/io/record_reader.hpp"
+#include "text.hpp"
 
 namespace slosh::api {
 
@@ -60,16 +62,6 @@ core::SimParams sim_params(const JobSpec& job) {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string type_name(const json& j) {
-  return j.is_null() ? "null" : std::string(j.type_name());
-}
-
 // A JSON object at a path, read field by field; finish() rejects the keys nobody asked for.
 class Fields {
  public:
@@ -120,12 +112,6 @@ class Fields {
       throw ValidationError(at(key), "must be in [" + std::to_string(lo) + ", " +
                                          std::to_string(hi) + "], got " + v.dump());
     return static_cast<std::int64_t>(d);
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    if (!has(key)) return fallback;
-    const json& v = j_[key];
-    if (!v.is_boolean()) throw ValidationError(at(key), "must be true or false, got " + v.dump());
-    return v.get<bool>();
   }
   std::string string(const std::string& key, const std::string& fallback) {
     if (!has(key)) return fallback;
@@ -265,65 +251,43 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   return rec;
 }
 
-// The numerics block. A "resolution": "auto" request is returned in tolerance (the particle
-// spacing is chosen once the tank is known).
+// The numerics block, read through its table (numerics_table.hpp): the preset gives the
+// defaults, then each field present overrides its member. A "resolution": "auto" request is
+// returned in tolerance (the particle spacing is chosen once the tank is known).
 core::NumericsSpec parse_numerics(const json* j, std::string& preset,
                                   std::optional<double>& tolerance) {
-  preset = "paper";
-  if (!j) return core::NumericsSpec{};
+  const NumericsField& preset_field = *find_numerics_field("preset");
+  preset = preset_field.selector_default.get<std::string>();
+  if (!j) return *preset_numerics(preset);
   Fields f(*j, "numerics");
-  preset = f.string("preset", "paper");
+  // the selectors
+  preset = f.string("preset", preset);
   auto base = preset_numerics(preset);
   if (!base) {
     std::string known;
-    for (const std::string& name : preset_names()) known += (known.empty() ? "" : ", ") + name;
+    for (const std::string& name : preset_field.choices) known += (known.empty() ? "" : ", ") + name;
     throw ValidationError(f.at("preset"), "unknown preset \"" + preset + "\" (known: " + known + ")");
   }
-  core::NumericsSpec n = *base;
-  const std::string kernel = f.string("kernel", core::to_string(n.kernel));
-  if (kernel == "spiky") n.kernel = core::KernelType::kSpiky;
-  else if (kernel == "wendland_c2") n.kernel = core::KernelType::kWendlandC2;
-  else throw ValidationError(f.at("kernel"), "must be \"spiky\" or \"wendland_c2\", got \"" + kernel + "\"");
-  const std::string integrator = f.string("integrator", core::to_string(n.integrator));
-  if (integrator == "ab4") n.integrator = core::Integrator::kAdamsBashforth4;
-  else if (integrator == "symplectic") n.integrator = core::Integrator::kSymplectic;
-  else
-    throw ValidationError(f.at("integrator"),
-                          "must be \"ab4\" or \"symplectic\", got \"" + integrator + "\"");
+  const NumericsField& resolution = *find_numerics_field("resolution");
+  const NumericsField& tolerance_field = *find_numerics_field("tolerance");
   if (f.has("resolution")) {
     const json& r = f.raw("resolution");
-    if (!r.is_string() || r.get<std::string>() != "auto")
+    if (!r.is_string() || r.get<std::string>() != resolution.choices.front())
       throw ValidationError(f.at("resolution"), "must be \"auto\" (or absent, for particles_x)");
     if (f.has("particles_x"))
       throw ValidationError(f.at("particles_x"), "give either particles_x or resolution \"auto\", not both");
-    tolerance = f.bounded("tolerance", 0.05, 0.0, 1.0, true);
+    tolerance = f.has("tolerance") ? validate_numerics_value(tolerance_field, f.raw("tolerance"),
+                                                             f.at("tolerance"))
+                                         .get<double>()
+                                   : tolerance_field.selector_default.get<double>();
   } else if (f.has("tolerance")) {
     throw ValidationError(f.at("tolerance"), "applies only with \"resolution\": \"auto\"");
   }
-  n.particles_x = int(f.integer("particles_x", n.particles_x, 4, 100000));
-  n.particles_y = int(f.integer("particles_y", n.particles_y, 0, 100000));
-  n.beta = f.bounded("beta", n.beta, 1.0, 6.0, false);
-  if (f.has("dt") && f.raw("dt").is_string()) {
-    if (f.raw("dt").get<std::string>() != "auto")
-      throw ValidationError(f.at("dt"), "must be a number of seconds or \"auto\"");
-    n.time_step = core::TimeStepMode::kAuto;
-  } else if (f.has("dt")) {
-    n.dt = f.bounded("dt", n.dt, 0.0, 0.01, true);
-    n.time_step = core::TimeStepMode::kFixed;
-  }
-  n.dt_safety = f.bounded("dt_safety", n.dt_safety, 0.0, 1.0, true);
-  n.gamma = f.bounded("gamma", n.gamma, 1.0, 10.0, false);
-  n.b_coefficient = f.bounded("b_coefficient", n.b_coefficient, 0.0, 1e6, true);
-  n.restitution = f.bounded("restitution", n.restitution, 0.0, 1.0, false);
-  n.bounce_distance = f.bounded("bounce_distance", n.bounce_distance, 0.0, 1.0, false);
-  n.corner_ghosts = f.boolean("corner_ghosts", n.corner_ghosts);
-  n.hydrostatic_ghosts = f.boolean("hydrostatic_ghosts", n.hydrostatic_ghosts);
-  n.density_diffusion = f.bounded("density_diffusion", n.density_diffusion, 0.0, 1.0, false);
-  n.artificial_viscosity = f.bounded("artificial_viscosity", n.artificial_viscosity, 0.0, 10.0, false);
-  n.max_density_deviation =
-      f.bounded("max_density_deviation", n.max_density_deviation, 0.0, 10.0, true);
-  n.settle_time = f.bounded("settle_time", n.settle_time, 0.0, 60.0, false);
-  n.settle_damping_time = f.bounded("settle_damping_time", n.settle_damping_time, 0.0, 10.0, true);
+  // the members, over the preset's values
+  core::NumericsSpec n = *base;
+  for (const NumericsField& field : numerics_fields())
+    if (!field.is_selector() && f.has(field.name))
+      field.set(n, validate_numerics_value(field, f.raw(field.name), f.at(field.name)));
   f.finish();
   return n;
 }
@@ -599,24 +563,7 @@ json effective_parameters(const JobSpec& job) {
                      {"freeboard_ok", cc.freeboard_ok}};
   if (job.model != Model::kLinear) {
     e["preset"] = job.preset;
-    e["numerics"] = {{"kernel", core::to_string(n.kernel)},
-                     {"integrator", core::to_string(n.integrator)},
-                     {"particles_x", n.particles_x},
-                     {"particles_y", p.ny},
-                     {"beta", n.beta},
-                     {"dt", n.time_step == core::TimeStepMode::kAuto ? json("auto") : json(n.dt)},
-                     {"dt_safety", n.dt_safety},
-                     {"gamma", n.gamma},
-                     {"b_coefficient", n.b_coefficient},
-                     {"restitution", n.restitution},
-                     {"bounce_distance", n.bounce_distance},
-                     {"corner_ghosts", n.corner_ghosts},
-                     {"hydrostatic_ghosts", n.hydrostatic_ghosts},
-                     {"density_diffusion", n.density_diffusion},
-                     {"artificial_viscosity", n.artificial_viscosity},
-                     {"max_density_deviation", n.max_density_deviation},
-                     {"settle_time", n.settle_time},
-                     {"settle_damping_time", n.settle_damping_time}};
+    e["numerics"] = effective_numerics(p);
     e["particles"] = p.particles;
     e["dx"] = p.dx;
     e["dy"] = p.dy;
