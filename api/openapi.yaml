@@ -806,14 +806,36 @@ components:
             start: {type: number}
             end: {type: number}
         numerics:
-          type: object
-          description: "preset (\"paper\", \"accurate\" or \"fast\"), then any of particles_x,
-            particles_y, beta, dt (s, or \"auto\"), dt_safety, gamma, b_coefficient, restitution,
-            bounce_distance, corner_ghosts, hydrostatic_ghosts, density_diffusion,
-            artificial_viscosity, max_density_deviation, kernel (\"spiky\", \"wendland_c2\"),
-            integrator (\"ab4\", \"symplectic\"), settle_time, settle_damping_time; or
-            resolution \"auto\" with tolerance (default 0.05) instead of particles_x."
-          additionalProperties: true
+          # numerics schema: generated from the table in api/src/numerics_table.cpp by "cmake --build build --target openapi_numerics"; do not edit
+          {
+            "type": "object",
+            "description": "Numerical choices of the SPH model: a preset, then any field below overriding it (generated from api/src/numerics_table.cpp). Unknown keys are rejected.",
+            "additionalProperties": false,
+            "properties": {
+              "preset": {"type": "string", "enum": ["paper", "accurate", "fast"], "default": "paper", "description": "The defaults that every other field overrides: \"paper\" the seed paper's method and numbers, \"accurate\" the most accurate configuration measured, \"fast\" the cheapest whose measured error stays within 5 % (docs/accuracy.md)."},
+              "resolution": {"type": "string", "enum": ["auto"], "description": "\"auto\": particles_x becomes the coarsest measured spacing whose expected error on the peak elevation meets tolerance, for the job's kernel and beta; not with particles_x."},
+              "tolerance": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 1.0, "default": 0.05, "description": "Relative error on the peak elevation that \"resolution\": \"auto\" must meet; only with it."},
+              "kernel": {"type": "string", "enum": ["spiky", "wendland_c2"], "default": "spiky", "x-preset-defaults": {"paper": "spiky", "accurate": "wendland_c2", "fast": "wendland_c2"}, "description": "Smoothing kernel: \"spiky\" (seed eq. 4) or \"wendland_c2\" (Wendland 1995, not in the paper). Default by preset: paper spiky, accurate wendland_c2, fast wendland_c2."},
+              "integrator": {"type": "string", "enum": ["ab4", "symplectic"], "default": "ab4", "x-preset-defaults": {"paper": "ab4", "accurate": "symplectic", "fast": "symplectic"}, "description": "Time integrator: \"ab4\" (Adams-Bashforth 4, Crank-Nicolson positions, seed eqs. 16-18) or \"symplectic\" (kick-drift-kick Stormer-Verlet, not in the paper). Default by preset: paper ab4, accurate symplectic, fast symplectic."},
+              "particles_x": {"type": "integer", "minimum": 4, "maximum": 100000, "default": 60, "x-preset-defaults": {"paper": 60, "accurate": 80, "fast": 30}, "description": "Particles across the tank length: dx = length / particles_x. Default by preset: paper 60, accurate 80, fast 30."},
+              "particles_y": {"type": "integer", "minimum": 0, "maximum": 100000, "default": 0, "description": "Particles across the fill depth; 0 takes round(fill_height / dx) (15 in the paper's tank), and the effective parameters echo the count used."},
+              "beta": {"type": "number", "minimum": 1.0, "maximum": 6.0, "default": 2.0, "x-preset-defaults": {"paper": 2.0, "accurate": 4.0, "fast": 3.0}, "description": "Smoothing length over the particle spacing: h = beta max(dx, dy) (seed section 2.1). Default by preset: paper 2.0, accurate 4.0, fast 3.0."},
+              "dt": {"oneOf": [{"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 0.01}, {"type": "string", "enum": ["auto"]}], "default": 5.0e-05, "x-preset-defaults": {"paper": 5.0e-05, "accurate": "auto", "fast": "auto"}, "description": "Fixed time step (seed section 3.3), or \"auto\": the step of the stability criteria times dt_safety (docs/stability.md). Unit: s. Default by preset: paper 5e-05, accurate auto, fast auto."},
+              "dt_safety": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 1.0, "default": 1.0, "description": "Factor on the automatic time step (dt \"auto\"); below 1 is more cautious."},
+              "gamma": {"type": "number", "minimum": 1.0, "maximum": 10.0, "default": 7.0, "description": "Tait exponent (seed eq. 13)."},
+              "b_coefficient": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 1000000.0, "default": 200.0, "description": "Tait stiffness factor: B = b_coefficient rho0 g fill_height / gamma (seed eq. 13)."},
+              "restitution": {"type": "number", "minimum": 0.0, "maximum": 1.0, "default": 0.5, "description": "Coefficient of restitution e of the wall bounce-back (seed eq. 15)."},
+              "bounce_distance": {"type": "number", "minimum": 0.0, "maximum": 1.0, "default": 0.25, "description": "Distance from a wall within which bounce-back acts, in units of dx."},
+              "corner_ghosts": {"type": "boolean", "default": true, "description": "Point-mirrored ghost particles in the corners where two walls meet."},
+              "hydrostatic_ghosts": {"type": "boolean", "default": false, "description": "Ghost pressure corrected by the body force across the wall (the paper copies the inner pressure, seed eq. 14)."},
+              "density_diffusion": {"type": "number", "minimum": 0.0, "maximum": 1.0, "default": 0.0, "description": "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009); 0 = off, as in the paper."},
+              "artificial_viscosity": {"type": "number", "minimum": 0.0, "maximum": 10.0, "default": 0.0, "description": "alpha of Monaghan's (1992) artificial viscosity; 0 = off, as in the paper."},
+              "max_density_deviation": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 10.0, "default": 0.25, "description": "|rho / rho0 - 1| beyond which a run stops as diverged."},
+              "settle_time": {"type": "number", "minimum": 0.0, "maximum": 60.0, "default": 0.0, "x-preset-defaults": {"paper": 0.0, "accurate": 0.5, "fast": 0.5}, "description": "Damped settling of the liquid at rest before the record starts (Otter 1966, Underwood 1983); 0 = none, as in the paper. Unit: s. Default by preset: paper 0.0, accurate 0.5, fast 0.5."},
+              "settle_damping_time": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 10.0, "default": 0.1, "description": "e-folding time of the velocity damping while settling. Unit: s."}
+            }
+          }
+          # end of the generated numerics schema
         linear:
           type: object
           additionalProperties: false

@@ -25,6 +25,9 @@ target_compile_definitions(slosh_server_tests PRIVATE SLOSHD_PATH="$<TARGET_FILE
 # tests/support: the helpers of the tests that start a real sloshd (support/sloshd_process.hpp)
 target_include_directories(slosh_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(slosh_server_tests sloshd)
+# the numerics schema checked into api/openapi.yaml is the one the table makes
+add_test(NAME slosh_openapi_numerics_current
+         COMMAND slosh_openapi_numerics --check ${CMAKE_SOURCE_DIR}/api/openapi.yaml)
 # the examples (examples/curl, examples/screen_tanks.py, the C++ client) against a real sloshd,
 # which tests/examples/run_examples.sh starts on an ephemeral port and always stops
 foreach(example curl curl_synthetic screen_tanks cpp_client)
