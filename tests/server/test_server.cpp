@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "slosh/api/job.hpp"
+#include "slosh/api/numerics_table.hpp"
 #include "support/sloshd_process.hpp"
 
 extern char** environ;
@@ -284,6 +286,97 @@ TEST_F(ServerTest, HealthVersionOpenApiAndUnknownRoutes) {
   expect_error(c.Get("/v1/nothing"), 404, "not_found");
   expect_error(c.Get("/v1"), 404, "not_found");
   expect_error(c.Post("/v1/version", "{}", "application/json"), 404, "not_found");
+}
+
+// The numerics block of the served document is the table (api/numerics_table.hpp), row by row:
+// every field with its type, range, choices and defaults, no other field, and no other key
+// accepted. The block is JSON (a YAML flow mapping) between two marker lines, so it is read here
+// with the JSON parser.
+TEST_F(ServerTest, OpenApiNumericsSchemaIsTheTable) {
+  namespace api = slosh::api;
+  auto c = client();
+  auto r = c.Get("/v1/openapi.yaml");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const std::string& yaml = r->body;
+  const std::size_t job_document = yaml.find("\n    JobDocument:\n");
+  const std::size_t begin = yaml.find(api::kSchemaBegin);
+  const std::size_t end = yaml.find(api::kSchemaEnd);
+  ASSERT_NE(job_document, std::string::npos);
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  ASSERT_LT(job_document, begin);
+  ASSERT_LT(begin, end);
+  // the block is the value of JobDocument's "numerics" key, on the line before the marker
+  const std::size_t key = yaml.rfind("\n", yaml.rfind("\n", begin) - 1);
+  EXPECT_EQ(yaml.substr(key, yaml.rfind("\n", begin) - key), "\n        numerics:");
+  const std::size_t from = yaml.find('\n', begin) + 1;
+  const json schema = json::parse(yaml.substr(from, yaml.rfind('\n', end) - from));
+
+  EXPECT_EQ(schema["type"], "object");
+  EXPECT_EQ(schema["additionalProperties"], false);
+  const json& properties = schema["properties"];
+  ASSERT_TRUE(properties.is_object());
+  EXPECT_EQ(properties.size(), api::numerics_fields().size());
+  for (const auto& [name, property] : properties.items())
+    EXPECT_NE(api::find_numerics_field(name), nullptr) << "served, not in the table: " << name;
+  const std::string default_preset =
+      api::find_numerics_field("preset")->selector_default.get<std::string>();
+  for (const api::NumericsField& f : api::numerics_fields()) {
+    SCOPED_TRACE(f.name);
+    ASSERT_TRUE(properties.contains(f.name));
+    const json& p = properties[f.name];
+    // the type, and the range of numbers
+    json typed = p;
+    if (f.alternative) {
+      ASSERT_TRUE(p.contains("oneOf"));
+      ASSERT_EQ(p["oneOf"].size(), 2u);
+      EXPECT_EQ(p["oneOf"][1], json({{"type", "string"}, {"enum", {f.alternative}}}));
+      typed = p["oneOf"][0];
+    }
+    switch (f.type) {
+      case api::FieldType::kNumber: EXPECT_EQ(typed["type"], "number"); break;
+      case api::FieldType::kInteger: EXPECT_EQ(typed["type"], "integer"); break;
+      case api::FieldType::kBoolean: EXPECT_EQ(typed["type"], "boolean"); break;
+      case api::FieldType::kChoice:
+        EXPECT_EQ(typed["type"], "string");
+        EXPECT_EQ(typed["enum"], json(f.choices));
+        break;
+    }
+    if (f.type == api::FieldType::kNumber || f.type == api::FieldType::kInteger) {
+      EXPECT_EQ(typed["minimum"], f.range.min);
+      EXPECT_EQ(typed["maximum"], f.range.max);
+      EXPECT_EQ(typed.value("exclusiveMinimum", false), f.range.min_exclusive);
+      EXPECT_EQ(typed.value("exclusiveMaximum", false), f.range.max_exclusive);
+    } else {
+      EXPECT_FALSE(typed.contains("minimum") || typed.contains("maximum")) << typed.dump();
+    }
+    // the default: a selector's own, a member's from the default preset, and each preset's
+    // where they differ
+    if (f.is_selector()) {
+      EXPECT_EQ(p.contains("default"), !f.selector_default.is_null());
+      if (!f.selector_default.is_null()) {
+        EXPECT_EQ(p["default"], f.selector_default);
+      }
+    } else {
+      EXPECT_EQ(p["default"], f.get(*api::preset_numerics(default_preset)));
+      bool differ = false;
+      for (const std::string& preset : api::preset_names())
+        differ = differ || f.get(*api::preset_numerics(preset)) != p["default"];
+      ASSERT_EQ(p.contains("x-preset-defaults"), differ);
+      for (const std::string& preset : api::preset_names()) {
+        if (differ) {
+          EXPECT_EQ(p["x-preset-defaults"][preset], f.get(*api::preset_numerics(preset)));
+        }
+      }
+    }
+    EXPECT_EQ(p["description"].get<std::string>().rfind(f.doc, 0), 0u);
+  }
+  // and the generator's whole output, so that nothing else differs either
+  const json patch = json::diff(schema, json(api::numerics_schema()));
+  EXPECT_TRUE(patch.empty()) << "served against the table: " << patch.dump()
+                             << "\napi/openapi.yaml is stale: cmake --build build --target "
+                                "openapi_numerics";
 }
 
 // ---- records
