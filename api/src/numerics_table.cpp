@@ -178,6 +178,16 @@ std::vector<NumericsField> make_table() {
       "density_diffusion", closed(0.0, 1.0), "",
       "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009); 0 = off, as in the "
       "paper."));
+  rows.push_back(choice<&NumericsSpec::diffusion_form, core::DiffusionForm::kMolteniColagrossi,
+                        core::DiffusionForm::kFourtakas>(
+      "diffusion_form",
+      "Form of the density diffusion: \"molteni_colagrossi\" (every pair, the hydrostatic "
+      "stratification diffused too) or \"fourtakas\" (fluid pairs less the hydrostatic density "
+      "difference, Fourtakas et al. 2019)."));
+  rows.push_back(boolean<&NumericsSpec::local_sound_speed>(
+      "local_sound_speed",
+      "With dt \"auto\": the acoustic criterion on the largest local sound speed c0 "
+      "(rho / rho0)^((gamma - 1) / 2) of the last step instead of c0."));
   rows.push_back(number<&NumericsSpec::artificial_viscosity>(
       "artificial_viscosity", closed(0.0, 10.0), "",
       "alpha of Monaghan's (1992) artificial viscosity; 0 = off, as in the paper."));
