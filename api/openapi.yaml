@@ -961,6 +961,25 @@ components:
               properties:
                 max_abs: {type: number}
                 t: {type: number}
+        quality:
+          nullable: true
+          type: object
+          description: >-
+            SPH results: "ok" when every check holds, "suspect" otherwise (the run succeeded
+            but broke a premise of the method; docs/quality.md). Null for the linear model and
+            for runs that did not succeed.
+          properties:
+            verdict: {type: string, enum: [ok, suspect]}
+            checks:
+              type: array
+              items:
+                type: object
+                properties:
+                  name: {type: string, enum: [density_deviation, wave_height, particles_outside, ensemble_error]}
+                  value: {type: number}
+                  limit: {type: number}
+                  ok: {type: boolean}
+                  why: {type: string, description: "What the limit is and where it comes from."}
         ensemble:
           nullable: true
           type: object

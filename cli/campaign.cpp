@@ -421,6 +421,8 @@ int collect(const Plan& p) {
     row["wall_seconds"] = nullptr;
     row["reason"] = nullptr;
     row["members"] = nullptr;
+    row["quality"] = nullptr;  // "ok" or "suspect" (SPH), with the checks that failed
+    row["quality_failed"] = nullptr;
     row["ensemble_peaks"] = json::object();  // probe: {"mean", "sd"} of the members' maxima
     row["base_shear_max_mean_per_m"] = nullptr;
     row["base_shear_max_sd_per_m"] = nullptr;
@@ -457,6 +459,13 @@ int collect(const Plan& p) {
         if (force.is_number())
           row["base_shear_max"] = force.get<double>() * row["breadth"].get<double>();
         row["wall_seconds"] = r.at("diagnostics").at("wall_seconds");
+        if (r.contains("quality") && r["quality"].is_object()) {
+          row["quality"] = r["quality"].at("verdict");
+          std::string failed;
+          for (const json& c : r["quality"].at("checks"))
+            if (!c.at("ok").get<bool>()) failed += (failed.empty() ? "" : " ") + c.at("name").get<std::string>();
+          row["quality_failed"] = failed;
+        }
         // an ensemble: the mean and sd of the members' peaks beside member 0's
         if (r.contains("ensemble") && r["ensemble"].is_object()) {
           const json& e = r["ensemble"];
@@ -530,7 +539,7 @@ int collect(const Plan& p) {
       ",peak_m,peak_probe,base_shear_max_N_per_m,base_shear_max_N,freeboard,margin_m,"
       "wall_seconds,members";
   for (const std::string& name : probes) csv += ",peak_" + name + "_mean_m,peak_" + name + "_sd_m";
-  csv += ",base_shear_max_mean_N_per_m,base_shear_max_sd_N_per_m,reason\n";
+  csv += ",base_shear_max_mean_N_per_m,base_shear_max_sd_N_per_m,quality,quality_failed,reason\n";
   for (const json& r : rows) {
     std::string line = cell(r["task"]);
     for (const char* key : {"record", "pga_g", "scale", "tank_length", "fill_height", "freeboard",
@@ -551,7 +560,8 @@ int collect(const Plan& p) {
       const json st = r["ensemble_peaks"].value(name, json::object());
       line += ',' + cell(st.value("mean", json(nullptr))) + ',' + cell(st.value("sd", json(nullptr)));
     }
-    for (const char* key : {"base_shear_max_mean_per_m", "base_shear_max_sd_per_m", "reason"}) {
+    for (const char* key : {"base_shear_max_mean_per_m", "base_shear_max_sd_per_m", "quality",
+                            "quality_failed", "reason"}) {
       line += ',';
       line += cell(r[key]);
     }

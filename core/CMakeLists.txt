@@ -14,6 +14,7 @@ add_library(slosh_core
   src/free_surface.cpp
   src/run.cpp
   src/ensemble.cpp
+  src/quality.cpp
   src/linear_model.cpp
   src/code_check.cpp
   src/series.cpp

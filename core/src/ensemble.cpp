@@ -1,5 +1,7 @@
 #include "slosh/core/ensemble.hpp"
 
+#include "slosh/core/quality.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -167,6 +169,8 @@ RunResult run_ensemble(const SimParams& p, const Accelerogram& record, const Out
     }
   }
   out.ensemble = std::move(e);
+  // the verdict with the ensemble's own check
+  if (out.status == RunStatus::kSucceeded) assess_quality(p, out);
   out.diagnostics.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return out;
 }

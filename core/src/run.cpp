@@ -8,6 +8,7 @@
 
 #include "slosh/core/free_surface.hpp"
 #include "slosh/core/integrator.hpp"
+#include "slosh/core/quality.hpp"
 #include "slosh/core/sph.hpp"
 
 namespace slosh::core {
@@ -306,6 +307,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   compute_peaks(result);
   result.force_max_abs = force_peak;
   result.force_t_max = force_peak_t;
+  if (result.status == RunStatus::kSucceeded) assess_quality(p, result);
   diag.wall_seconds = seconds_since(start);
   return result;
 }

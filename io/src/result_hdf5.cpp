@@ -304,6 +304,20 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     w.attribute(peaks.get(), "/peaks", "force.t", result.force_t_max);
   }
 
+  // the verdict: /quality with attribute verdict and, per check, NAME.value, NAME.limit,
+  // NAME.ok and NAME.why
+  if (result.quality) {
+    Hid group = w.group(file, "/", "quality");
+    const hid_t g = group.get();
+    w.attribute(g, "/quality", "verdict", result.quality->verdict);
+    for (const core::QualityCheck& c : result.quality->checks) {
+      w.attribute(g, "/quality", c.name + ".value", c.value);
+      w.attribute(g, "/quality", c.name + ".limit", c.limit);
+      w.attribute_bool(g, "/quality", c.name + ".ok", c.ok);
+      w.attribute(g, "/quality", c.name + ".why", c.why);
+    }
+  }
+
   // an ensemble: the statistics of the peaks, and every member's peaks and series
   if (result.ensemble) {
     const core::EnsembleResult& e = *result.ensemble;

@@ -174,6 +174,14 @@ json result_to_json(const core::RunResult& result, const json& effective,
 
   const core::Diagnostics& d = result.diagnostics;
   json ensemble = result.ensemble ? ensemble_to_json(result, kept) : json(nullptr);
+  json quality = nullptr;
+  if (result.quality) {
+    json checks = json::array();
+    for (const core::QualityCheck& c : result.quality->checks)
+      checks.push_back({{"name", c.name}, {"value", number(c.value)}, {"limit", number(c.limit)},
+                        {"ok", c.ok}, {"why", c.why}});
+    quality = {{"verdict", result.quality->verdict}, {"checks", std::move(checks)}};
+  }
   return json{
       {"status", core::to_string(result.status)},
       {"model", result.model},
@@ -187,6 +195,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
       {"peaks",
        {{"probes", std::move(probe_peaks)},
         {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}}}},
+      {"quality", std::move(quality)},
       {"ensemble", std::move(ensemble)},
       {"snapshots", std::move(snapshots)},
       {"diagnostics",
@@ -390,6 +399,16 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   }
   r.force_max_abs = number(peaks.at("force").at("max_abs"));
   r.force_t_max = number(peaks.at("force").at("t"));
+  // absent from results written before the verdict existed
+  if (doc.contains("quality") && !doc.at("quality").is_null()) {
+    core::Quality q;
+    q.verdict = doc.at("quality").at("verdict").get<std::string>();
+    for (const json& c : doc.at("quality").at("checks"))
+      q.checks.push_back({c.at("name").get<std::string>(), number(c.at("value")),
+                          number(c.at("limit")), c.at("ok").get<bool>(),
+                          c.at("why").get<std::string>()});
+    r.quality = std::move(q);
+  }
   // absent from results written before ensembles existed
   if (doc.contains("ensemble") && !doc.at("ensemble").is_null())
     r.ensemble = ensemble_from_json(doc.at("ensemble"), r.probes);

@@ -558,7 +558,31 @@ function showPeaks(result) {
   at.textContent = fixed(force.t, 2);
   at.dataset.peak = "force.t";
   f.append(value, " N/m per metre of breadth, at ", at, " s");
+  showQuality(result);
   showEnsemble(result);
+}
+
+// The verdict on an SPH result and its checks, each with its value, limit and reason.
+function showQuality(result) {
+  const q = result.quality;
+  $("quality").hidden = !q;
+  if (!q) return;
+  const verdict = $("quality-verdict");
+  verdict.className = q.verdict === "ok" ? "ok" : "not-ok";
+  verdict.dataset.quality = "verdict";
+  verdict.textContent = q.verdict === "ok"
+      ? "Quality: ok (every premise of the method holds)"
+      : "Quality: suspect (the run succeeded, but see the checks marked below)";
+  const list = $("quality-checks");
+  list.replaceChildren();
+  for (const c of q.checks || []) {
+    const item = document.createElement("li");
+    item.className = c.ok ? "" : "not-ok";
+    item.dataset.quality = c.name;
+    item.textContent = `${c.ok ? "\u2713" : "\u2717"} ${c.name}: ${Number(c.value).toPrecision(3)} ` +
+        `(limit ${Number(c.limit).toPrecision(3)}) \u2013 ${c.why}`;
+    list.append(item);
+  }
 }
 
 // An ensemble's statistics of the peaks over its members, beside member 0's peaks above.

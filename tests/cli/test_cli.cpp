@@ -198,6 +198,7 @@ TEST_F(CliTest, EnsembleRunsPrintsAndCollectsItsStatistics) {
     return std::string("(no column)");
   };
   EXPECT_EQ(column("members"), "2") << header << "\n" << row;
+  EXPECT_TRUE(column("quality") == "ok" || column("quality") == "suspect") << header << "\n" << row;
   const json table = read((fs::path(plan) / "campaign.json").string());
   const json& task = table.at("tasks").at(0);
   const double mean = std::stod(column("peak_left_mean_m"));

@@ -683,6 +683,33 @@ TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   EXPECT_FALSE(result_from_json(result_to_json(make_result(), make_effective())).ensemble);
 }
 
+TEST(ResultJsonRead, RoundTripsTheQualityVerdict) {
+  core::RunResult r = make_result();
+  r.quality = core::Quality{"suspect", {{"density_deviation", 0.02, 0.01, false, "premise"},
+                                        {"wave_height", 5.0, 2.0, true, "resolved"}}};
+  const json doc = result_to_json(r, make_effective());
+  EXPECT_EQ(doc.at("quality").at("verdict"), "suspect");
+  EXPECT_EQ(doc.at("quality").at("checks")[0].at("name"), "density_deviation");
+  EXPECT_EQ(doc.at("quality").at("checks")[0].at("ok"), false);
+  const core::RunResult back = result_from_json(doc);
+  ASSERT_TRUE(back.quality);
+  EXPECT_EQ(back.quality->verdict, "suspect");
+  ASSERT_EQ(back.quality->checks.size(), 2u);
+  EXPECT_EQ(back.quality->checks[1].limit, 2.0);
+  EXPECT_EQ(back.quality->checks[1].why, "resolved");
+  EXPECT_TRUE(result_to_json(make_result(), make_effective()).at("quality").is_null());
+
+  TempDir dir;
+  const std::string path = (dir.path() / "quality.h5").string();
+  write_hdf5(path, r, make_effective(), make_record());
+  const H5 file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  const H5 group(H5Gopen2(file.get(), "/quality", H5P_DEFAULT), H5Gclose);
+  ASSERT_TRUE(group.ok());
+  EXPECT_EQ(read_string(group.get(), "verdict"), "suspect");
+  EXPECT_EQ(read_number(group.get(), "density_deviation.value"), 0.02);
+  EXPECT_EQ(read_string(group.get(), "wave_height.why"), "resolved");
+}
+
 TEST(ResultHdf5Ensemble, HoldsEveryMembersSeriesAndTheStatistics) {
   TempDir dir;
   const std::string path = (dir.path() / "ensemble.h5").string();

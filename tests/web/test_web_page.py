@@ -257,6 +257,13 @@ def run(args, tmp, started):
     check_close(shown["force.max_abs"], force["max_abs"], 0.05 + 1e-9, "max |force| (N/m)")
     check_close(shown["force.t"], force["t"], 0.005 + 1e-9, "time of max |force| (s)")
 
+    # the verdict shown is the result's
+    quality = session.execute(DATA_TEXTS, "quality")
+    check(result["quality"]["verdict"] in quality["verdict"], f"verdict shown: {quality}")
+    for c in result["quality"]["checks"]:
+        check(c["name"] in quality and ("\u2713" if c["ok"] else "\u2717") in quality[c["name"]],
+              f"check {c['name']} shown as {quality.get(c['name'])!r}")
+
     # the freeboard check shown is the result's code_check
     cc = result["effective"]["code_check"]
     checks = session.execute(DATA_TEXTS, "check")

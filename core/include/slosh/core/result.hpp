@@ -123,6 +123,22 @@ struct EnsembleResult {
   std::vector<double> force_low, force_high;
 };
 
+/// One check of a result against a premise of the method (quality.hpp).
+struct QualityCheck {
+  std::string name;   // e.g. "density_deviation"
+  double value = 0.0;
+  double limit = 0.0;
+  bool ok = true;     // value within the limit
+  std::string why;    // what the limit is and where it comes from
+};
+
+/// The verdict on a result: "ok" when every check passes, "suspect" otherwise. A suspect
+/// result still succeeded; the checks say why it should not be trusted as it is.
+struct Quality {
+  std::string verdict = "ok";
+  std::vector<QualityCheck> checks;
+};
+
 /// Everything a run produced. When status is not kSucceeded the series hold what was computed
 /// up to end_time, and reason says what went wrong and when.
 struct RunResult {
@@ -143,6 +159,7 @@ struct RunResult {
   Diagnostics diagnostics;
   // an ensemble's members and statistics; the series and peaks above are member 0's
   std::optional<EnsembleResult> ensemble;
+  std::optional<Quality> quality;  // SPH results (assess_quality(), quality.hpp)
 };
 
 /// Fills the peak fields of a result from its series (probe max/min, max |force|).
