@@ -223,12 +223,9 @@ int main(int argc, char** argv) {
   const slosh::core::RunResult result = slosh::api::run_job(job, control);
   if (!o.quiet && tty) std::fprintf(stderr, "\n");
 
-  // write what was asked
+  // write what was asked, all or nothing
   try {
-    if (!o.h5.empty()) slosh::io::write_hdf5(o.h5, result, effective, job.record);
-    if (!o.json.empty())
-      slosh::io::write_file_atomic(o.json, slosh::io::result_to_json(result, effective).dump() + "\n");
-    if (!o.csv.empty()) slosh::io::write_file_atomic(o.csv, slosh::io::result_to_csv(result));
+    slosh::io::write_results({o.h5, o.csv, o.json}, result, effective, job.record);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: %s\n", e.what());
     return kExitIo;

@@ -1,5 +1,7 @@
-# slosh_io: record files in, result files out (JSON, CSV, HDF5 + XDMF), child processes.
+# slosh_io: record files in, result files out (JSON, CSV, HDF5 + XDMF) written all or nothing,
+# child processes.
 add_library(slosh_io
+  src/atomic_files.cpp
   src/process.cpp
   src/record_reader.cpp
   src/result_json.cpp

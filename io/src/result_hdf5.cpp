@@ -1,17 +1,18 @@
 // The HDF5 result file (HDF5 C API) and its XDMF 3 companion for ParaView.
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -425,40 +426,105 @@ std::string xdmf_text(const std::string& h5_path, const core::RunResult& result)
   return out;
 }
 
-// Writes the whole HDF5 file at tmp and closes it; errors name path, the file users asked for.
-void write_temporary(const std::string& path, const std::string& tmp, const core::RunResult& result,
-                     const json& effective, const core::Accelerogram& record) {
+// The bytes of an HDF5 file that the core driver builds in memory. The driver asks these
+// callbacks for its buffer and hands it back when the file is closed, complete, instead of
+// freeing it (H5Pset_file_image_callbacks); H5Fget_file_image is not used because HDF5 1.10
+// clears the status flags of a version 2 superblock in its copy without updating the checksum.
+class MemoryImage {
+ public:
+  MemoryImage() = default;
+  MemoryImage(const MemoryImage&) = delete;
+  MemoryImage& operator=(const MemoryImage&) = delete;
+  ~MemoryImage() { std::free(closed_); }
+
+  H5FD_file_image_callbacks_t callbacks() {
+    return {&allocate, &copy, &resize, &release, &same_udata, &keep_udata, this};
+  }
+
+  // The file's bytes once it is closed: up to its end-of-file address, which the version 2
+  // superblock (the 1.8 format, HDF5 File Format Specification, section II.A) stores at byte
+  // 28 as 8 little-endian bytes; the buffer itself ends at a multiple of the driver's increment.
+  std::string_view bytes() const {
+    if (closed_ == nullptr) return {};
+    std::size_t size = closed_size_;
+    const auto* b = reinterpret_cast<const unsigned char*>(closed_);
+    if (size >= 36 && b[8] == 2 && b[13] == 8) {
+      std::uint64_t eof = 0;
+      for (int i = 7; i >= 0; --i) eof = (eof << 8) | b[28 + i];
+      if (eof > 0 && eof <= size) size = static_cast<std::size_t>(eof);
+    }
+    return {closed_, size};
+  }
+
+ private:
+  static void* allocate(std::size_t size, H5FD_file_image_op_t, void* udata) {
+    static_cast<MemoryImage*>(udata)->size_ = size;
+    return std::calloc(1, size);
+  }
+  static void* copy(void* dest, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
+    return std::memcpy(dest, src, size);
+  }
+  static void* resize(void* ptr, std::size_t size, H5FD_file_image_op_t, void* udata) {
+    auto* self = static_cast<MemoryImage*>(udata);
+    void* grown = std::realloc(ptr, size);
+    if (grown != nullptr && size > self->size_)
+      std::memset(static_cast<char*>(grown) + self->size_, 0, size - self->size_);
+    if (grown != nullptr) self->size_ = size;
+    return grown;
+  }
+  static herr_t release(void* ptr, H5FD_file_image_op_t op, void* udata) {
+    auto* self = static_cast<MemoryImage*>(udata);
+    if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && self->closed_ == nullptr) {
+      self->closed_ = static_cast<char*>(ptr);
+      self->closed_size_ = self->size_;
+    } else {
+      std::free(ptr);
+    }
+    return 0;
+  }
+  static void* same_udata(void* udata) { return udata; }
+  static herr_t keep_udata(void*) { return 0; }
+
+  std::size_t size_ = 0;        // bytes of the driver's buffer
+  char* closed_ = nullptr;      // the buffer of the closed file, owned here
+  std::size_t closed_size_ = 0;
+};
+
+// The whole HDF5 file, built in memory and handed to write, so that it reaches the disk the way
+// every other file does (FileGroup: temporary name, sync, rename) and a failing write reports
+// the system's own errno; errors name path, the file users asked for.
+void build_hdf5(const std::string& path, const core::RunResult& result, const json& effective,
+                const core::Accelerogram& record,
+                const std::function<void(std::string_view)>& write) {
+  constexpr std::size_t kImageIncrement = std::size_t(1) << 16;  // bytes the buffer grows by
   const Writer w(path);
-  // the 1.8 file format stores attributes over 64 KiB (long parameter arrays); no file locks
-  // on a name that only this call knows
-  Hid fapl = w.take(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access properties");
-  w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
-          "set the file format version");
-  w.check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "set the file close degree");
-#if H5_VERSION_GE(1, 10, 7)
-  w.check(H5Pset_file_locking(fapl.get(), false, true), "turn off file locking");
-#endif
-  Hid file = w.take(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose,
-                    "create temporary file " + tmp);
-  write_contents(w, file.get(), result, effective, record);
-  w.check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush " + tmp);
-  w.check(file.close(), "close " + tmp);
+  MemoryImage image;
+  {
+    // the 1.8 file format stores attributes over 64 KiB (long parameter arrays)
+    Hid fapl = w.take(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access properties");
+    w.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
+            "set the file format version");
+    w.check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "set the file close degree");
+    w.check(H5Pset_fapl_core(fapl.get(), kImageIncrement, false), "set up a file in memory");
+    H5FD_file_image_callbacks_t callbacks = image.callbacks();
+    w.check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "set up a file in memory");
+    // the library keeps a table of open files by name: one no other writer uses at the same time
+    Hid file = w.take(H5Fcreate(temporary_path_for(path).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
+                                fapl.get()),
+                      H5Fclose, "create the file in memory");
+    write_contents(w, file.get(), result, effective, record);
+    w.check(file.close(), "close the file in memory");
+  }
+  if (image.bytes().empty()) throw std::runtime_error(path + ": HDF5: the file in memory is empty");
+  write(image.bytes());
 }
 
-}  // namespace
-
-void write_hdf5(const std::string& path, const core::RunResult& result, const json& effective,
-                const core::Accelerogram& record) {
+// Adds the HDF5 file at path and its XDMF companion (or the removal of a stale one) to group.
+void add_hdf5(FileGroup& group, const std::string& path, const core::RunResult& result,
+              const json& effective, const core::Accelerogram& record) {
   const QuietHdf5Errors quiet;
-  const std::string tmp = temporary_path_for(path);
-  try {
-    write_temporary(path, tmp, result, effective, record);
-  } catch (...) {
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  commit_temporary(tmp, path);
-
+  build_hdf5(path, result, effective, record,
+             [&](std::string_view bytes) { group.add(path, bytes); });
   // ParaView's XDMF 2 reader crashes on a file without grids, so a run with no particles to
   // show (the linear model) gets no XDMF file, and a stale one of the same name goes
   const std::string xdmf_path = xdmf_path_for(path);
@@ -466,11 +532,30 @@ void write_hdf5(const std::string& path, const core::RunResult& result, const js
       std::any_of(result.snapshots.begin(), result.snapshots.end(),
                   [](const core::Snapshot& s) { return !s.position.empty(); });
   if (any_particles) {
-    write_file_atomic(xdmf_path, xdmf_text(path, result));
-  } else if (::unlink(xdmf_path.c_str()) != 0 && errno != ENOENT) {
-    throw std::runtime_error(xdmf_path +
-                             ": cannot remove the stale XDMF file: " + std::strerror(errno));
+    group.add(xdmf_path, xdmf_text(path, result));
+  } else {
+    group.remove_on_commit(xdmf_path);
   }
+}
+
+}  // namespace
+
+void write_hdf5(const std::string& path, const core::RunResult& result, const json& effective,
+                const core::Accelerogram& record, const WriteBytes& write) {
+  FileGroup group(write);
+  add_hdf5(group, path, result, effective, record);
+  group.commit();
+}
+
+// One file at a time is built in memory and written, so that at most one of them is held beside
+// the result itself.
+void write_results(const ResultPaths& paths, const core::RunResult& result, const json& effective,
+                   const core::Accelerogram& record, const WriteBytes& write) {
+  FileGroup group(write);
+  if (!paths.h5.empty()) add_hdf5(group, paths.h5, result, effective, record);
+  if (!paths.csv.empty()) group.add(paths.csv, result_to_csv(result));
+  if (!paths.json.empty()) group.add(paths.json, result_to_json(result, effective).dump() + "\n");
+  group.commit();
 }
 
 std::string xml_escaped(const std::string& text) {

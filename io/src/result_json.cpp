@@ -1,14 +1,8 @@
-// The JSON result document, the CSV time series and atomic file replacement.
+// The JSON result document and the CSV time series.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -54,10 +48,6 @@ json thinned(const std::vector<double>& series, const std::vector<std::size_t>& 
   json out = json::array();
   for (std::size_t i : kept) out.push_back(i < series.size() ? number(series[i]) : json(nullptr));
   return out;
-}
-
-std::runtime_error io_error(const std::string& path, const std::string& what, int err) {
-  return std::runtime_error(path + ": " + what + ": " + std::strerror(err));
 }
 
 // Shortest text that reads back to the same double; "nan", "inf", "-inf" otherwise.
@@ -169,70 +159,6 @@ std::string result_to_csv(const core::RunResult& result) {
     out.push_back('\n');
   }
   return out;
-}
-
-std::string temporary_path_for(const std::string& path) {
-  static std::atomic<unsigned long> counter{0};
-  return path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
-         std::to_string(counter.fetch_add(1));
-}
-
-void commit_temporary(const std::string& tmp, const std::string& path) {
-  // the file's data, then its new name, then the directory entry
-  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw io_error(path, "cannot reopen temporary file " + tmp, err);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw io_error(path, "cannot fsync temporary file " + tmp, err);
-  }
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw io_error(path, "cannot rename " + tmp, err);
-  }
-  // best effort: the file is in place either way, so a failing directory sync is not reported
-  const std::size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
-}
-
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = temporary_path_for(path);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw io_error(path, "cannot create temporary file " + tmp, errno);
-  const auto fail = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return io_error(path, what + " " + tmp, err);
-  };
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw fail("cannot write temporary file");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  // commit_temporary syncs the data: fsync acts on the file, whichever descriptor asks
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw io_error(path, "cannot close temporary file " + tmp, err);
-  }
-  commit_temporary(tmp, path);
 }
 
 namespace {

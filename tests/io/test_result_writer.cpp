@@ -1,16 +1,21 @@
 // Result writer tests: the JSON document (keys, values, thinning, non-finite numbers), the CSV
-// time series, atomic replacement, and the HDF5 + XDMF pair read back with the HDF5 C API.
+// time series, atomic replacement, the HDF5 + XDMF pair read back with the HDF5 C API, and
+// write failures (a full disk, injected or /dev/full): the cause reported, nothing left behind.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -615,6 +620,138 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_EQ(back.diagnostics.steps, r.diagnostics.steps);
   EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
+}
+
+}  // namespace
+}  // namespace slosh::io
+
+// ---------------------------------------------------------------------------------------------
+// Write failures: the cause is reported, and a group of files is written all or nothing
+
+namespace slosh::io {
+namespace {
+
+bool ends_with(const std::string& text, const std::string& tail) {
+  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// A WriteBytes that fails as a full disk does (ENOSPC) on the file whose final name ends in
+// name, after half of its bytes, and writes every other file as write_all does.
+WriteBytes full_disk_at(const std::string& name) {
+  return [name](int fd, std::string_view bytes, const std::string& path) {
+    if (!ends_with(path, "/" + name)) return write_all(fd, bytes, path);
+    write_all(fd, bytes.substr(0, bytes.size() / 2), path);
+    throw WriteError(path, "cannot write the temporary file", ENOSPC);
+  };
+}
+
+std::map<std::string, std::string> contents(const TempDir& dir) {
+  std::map<std::string, std::string> out;
+  for (const std::string& name : dir.entries()) out[name] = read_text(dir.path() / name);
+  return out;
+}
+
+// /dev/full answers every write with ENOSPC: the real system call, on any Linux machine
+TEST(WriteAll, AFullDeviceGivesTheCauseWithoutTheDirectory) {
+  const int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) GTEST_SKIP() << "no /dev/full here";
+  const std::string path = "/some/server/dir/result.csv";
+  try {
+    write_all(fd, std::string(100000, 'x'), path);
+    ::close(fd);
+    FAIL() << "expected WriteError";
+  } catch (const WriteError& e) {
+    ::close(fd);
+    EXPECT_EQ(e.error(), ENOSPC);
+    EXPECT_EQ(e.reason(), "no space left on device");
+    EXPECT_EQ(e.brief(), "result.csv: no space left on device");
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+class WriteResultsFullDisk : public ::testing::TestWithParam<std::string> {};
+
+// The disk fills up at one of the four files: the error names that file and the cause, none of
+// the four is left in a fresh directory, and the results of an earlier run stay as they were.
+TEST_P(WriteResultsFullDisk, LeavesNoneOfTheFilesAndKeepsTheEarlierOnes) {
+  const std::string failing = GetParam();
+  const TempDir dir;
+  const ResultPaths paths{(dir.path() / "result.h5").string(), (dir.path() / "result.csv").string(),
+                          (dir.path() / "result.json").string()};
+  const auto expect_full_disk = [&](const core::RunResult& r) {
+    try {
+      write_results(paths, r, make_effective(), make_record(), full_disk_at(failing));
+      ADD_FAILURE() << "expected WriteError";
+    } catch (const WriteError& e) {
+      EXPECT_EQ(e.error(), ENOSPC);
+      EXPECT_EQ(e.brief(), failing + ": no space left on device");
+      EXPECT_EQ(e.path(), (dir.path() / failing).string());
+    }
+  };
+
+  expect_full_disk(make_result());
+  EXPECT_TRUE(dir.entries().empty()) << ::testing::PrintToString(dir.entries());
+
+  write_results(paths, make_result(), make_effective(), make_record());
+  const std::map<std::string, std::string> earlier = contents(dir);
+  ASSERT_EQ(earlier.size(), 4u);  // .h5, .xmf, .csv, .json
+  core::RunResult later = make_result();
+  later.force[1] = 42.0;
+  later.snapshots[0].pressure[0] = 42.0;
+  expect_full_disk(later);
+  EXPECT_EQ(contents(dir), earlier);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryFile, WriteResultsFullDisk,
+                         ::testing::Values("result.h5", "result.xmf", "result.csv", "result.json"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
+
+TEST(FileGroup, OneDestroyedBeforeCommitLeavesNothing) {
+  const TempDir dir;
+  {
+    FileGroup group;
+    group.add((dir.path() / "a.txt").string(), "a");
+    group.add((dir.path() / "b.txt").string(), "b");
+    EXPECT_EQ(dir.entries().size(), 2u);  // the two temporaries
+  }
+  EXPECT_TRUE(dir.entries().empty()) << ::testing::PrintToString(dir.entries());
+}
+
+// The second rename fails (its final name is a directory): the first file, already renamed,
+// goes too, and the directory is untouched.
+TEST(FileGroup, ARenameThatFailsRemovesTheFilesAlreadyRenamed) {
+  const TempDir dir;
+  fs::create_directory(dir.path() / "b.txt");
+  std::ofstream(dir.path() / "b.txt" / "inside") << "kept";
+  FileGroup group;
+  group.add((dir.path() / "a.txt").string(), "a");
+  group.add((dir.path() / "b.txt").string(), "b");
+  try {
+    group.commit();
+    FAIL() << "expected WriteError";
+  } catch (const WriteError& e) {
+    EXPECT_EQ(e.path(), (dir.path() / "b.txt").string());
+    EXPECT_EQ(e.error(), EISDIR) << e.what();
+  }
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"b.txt"}));
+  EXPECT_EQ(read_text(dir.path() / "b.txt" / "inside"), "kept");
+}
+
+TEST(FileGroup, CommitPutsEveryFileInPlace) {
+  const TempDir dir;
+  std::ofstream(dir.path() / "stale.xmf") << "old";
+  FileGroup group;
+  group.add((dir.path() / "a.txt").string(), "a");
+  group.add((dir.path() / "b.txt").string(), "b");
+  group.remove_on_commit((dir.path() / "stale.xmf").string());
+  group.remove_on_commit((dir.path() / "never-there.xmf").string());
+  group.commit();
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.txt", "b.txt"}));
+  EXPECT_EQ(read_text(dir.path() / "b.txt"), "b");
 }
 
 }  // namespace

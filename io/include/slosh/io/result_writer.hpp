@@ -8,6 +8,7 @@
 
 #include "slosh/core/accelerogram.hpp"
 #include "slosh/core/result.hpp"
+#include "slosh/io/atomic_files.hpp"
 
 namespace slosh::io {
 
@@ -42,7 +43,7 @@ nlohmann::json snapshot_to_json(const core::Snapshot& snapshot);
 /// holding a comma, quote or line break are quoted as RFC 4180 says.
 std::string result_to_csv(const core::RunResult& result);
 
-/// Writes the HDF5 file: root attributes status, model, reason, end_time and effective_json (the
+/// The HDF5 result file: root attributes status, model, reason, end_time and effective_json (the
 /// effective parameters as JSON text); /parameters (attributes from effective, flattened with
 /// '.' in nested names: doubles, int64, uint8 for bools, UTF-8 strings, 1-D doubles for arrays of
 /// numbers, JSON text for other arrays, an empty attribute for null), /record/{time,accel},
@@ -50,30 +51,34 @@ std::string result_to_csv(const core::RunResult& result);
 /// .t_min, force.max_abs, force.t), /diagnostics (attributes, dataset kinetic_energy),
 /// /snapshots/<index>/{position,velocity,density,pressure,surface,connectivity} with attribute
 /// t (connectivity: particle indices 0..N-1 for the XDMF topology). Datasets carry a units
-/// attribute. Writes a temporary file beside path (temporary_path_for), fsyncs and renames, so
-/// a reader never sees a partial file. Also writes the XDMF 3 companion (path with ".xmf" in
-/// place of ".h5", or path + ".xmf") the same way; it refers to the HDF5 file by its base name,
-/// so the pair can be moved together. A run without particle snapshots (the linear model) has
-/// nothing for ParaView to show and gets no XDMF file (a stale one is removed). Throws
-/// std::runtime_error naming the path and the HDF5 object on failure; no temporary file is
-/// left behind.
+/// attribute. Writes path with its XDMF 3 companion (path with ".xmf" in place of ".h5", or
+/// path + ".xmf"), which refers to the HDF5 file by its base name so that the pair can be moved
+/// together; both are one FileGroup, so a reader never sees a partial file and a failure leaves
+/// neither. A run without particle snapshots (the linear model) has nothing for ParaView to
+/// show and gets no XDMF file (a stale one is removed). Throws std::runtime_error naming the
+/// path and the HDF5 object when the file cannot be built, WriteError when it cannot be written.
 void write_hdf5(const std::string& path, const core::RunResult& result,
-                const nlohmann::json& effective, const core::Accelerogram& record);
+                const nlohmann::json& effective, const core::Accelerogram& record,
+                const WriteBytes& write = write_all);
 
-/// Writes text to path atomically (temporary file, fsync, rename). Throws std::runtime_error
-/// naming the path; no temporary file is left behind.
-void write_file_atomic(const std::string& path, const std::string& text);
+/// Where write_results puts the files of a run; an empty path is not written.
+struct ResultPaths {
+  std::string h5;    // write_hdf5's file, its XDMF companion beside it
+  std::string csv;   // result_to_csv
+  std::string json;  // result_to_json with every snapshot
+};
+
+/// Writes the result files of a run as one FileGroup: each is built in memory and written under
+/// a temporary name, and only once all are complete are they renamed into place. On failure
+/// throws (WriteError when a file could not be written, naming it and the system's reason) and
+/// leaves none of the files it was to write; the files of those names from before are kept,
+/// unless the failure came after the first rename.
+void write_results(const ResultPaths& paths, const core::RunResult& result,
+                   const nlohmann::json& effective, const core::Accelerogram& record,
+                   const WriteBytes& write = write_all);
 
 /// text with & < > " ' written as XML character entities, for attribute values and text nodes
 /// (the XDMF file beside an HDF5 result; the benches' SVG charts).
 std::string xml_escaped(const std::string& text);
-
-/// A name for a temporary file in the directory of path, unique among the writers of all
-/// processes on the host: path + ".tmp.<pid>.<counter>".
-std::string temporary_path_for(const std::string& path);
-
-/// Makes the complete, closed file tmp durable (fsync), renames it to path and syncs the
-/// directory. On failure removes tmp and throws std::runtime_error naming path.
-void commit_temporary(const std::string& tmp, const std::string& path);
 
 }  // namespace slosh::io
