@@ -1,6 +1,7 @@
 #include "slosh/server/executor.hpp"
 
 #include "slosh/api/runner.hpp"
+#include "slosh/io/atomic_files.hpp"
 
 namespace slosh::server {
 
@@ -31,6 +32,9 @@ ExecutionOutcome LocalExecutor::execute(const ExecutionRequest& request) {
     try {
       request.files->write_results(request.id, outcome.result, request.effective,
                                    request.spec->record);
+    } catch (const io::WriteError& e) {
+      // the cause and the file's name; the directory is the server's business
+      outcome.failure = "the results could not be written: " + e.brief();
     } catch (const std::exception& e) {
       outcome.failure = std::string("the results could not be written: ") + e.what();
     }

@@ -38,7 +38,15 @@ void remove_temporary_files(const fs::path& dir) {
   for (const fs::path& path : stale) fs::remove(path, ec);
 }
 
-JobFiles::JobFiles(fs::path dir) : dir_(std::move(dir)) {}
+namespace {
+
+// the files of a job's results, as write_results puts them (io::write_results)
+constexpr const char* kResultFiles[] = {"result.h5", "result.xmf", "result.csv", "result.json"};
+
+}  // namespace
+
+JobFiles::JobFiles(fs::path dir, io::WriteBytes write)
+    : dir_(std::move(dir)), write_(write ? std::move(write) : io::WriteBytes(io::write_all)) {}
 
 fs::path JobFiles::path(const std::string& id, const std::string& file) const {
   return dir_ / id / file;
@@ -47,12 +55,12 @@ fs::path JobFiles::path(const std::string& id, const std::string& file) const {
 void JobFiles::create(const std::string& id, const json& document) {
   fs::create_directories(dir_ / id);
   sync_directory(dir_);
-  io::write_file_atomic(path(id, "job.json").string(), document.dump(2) + "\n");
+  io::write_file_atomic(path(id, "job.json").string(), document.dump(2) + "\n", write_);
 }
 
 void JobFiles::write_status(const JobState& state) {
   io::write_file_atomic(path(state.id, "status.json").string(),
-                        state_to_json(state).dump(2) + "\n");
+                        state_to_json(state).dump(2) + "\n", write_);
 }
 
 json JobFiles::read_document(const std::string& id) const {
@@ -61,10 +69,21 @@ json JobFiles::read_document(const std::string& id) const {
 
 void JobFiles::write_results(const std::string& id, const core::RunResult& result,
                              const json& effective, const core::Accelerogram& record) {
-  io::write_hdf5(path(id, "result.h5").string(), result, effective, record);
-  io::write_file_atomic(path(id, "result.csv").string(), io::result_to_csv(result));
-  io::write_file_atomic(path(id, "result.json").string(),
-                        io::result_to_json(result, effective).dump() + "\n");
+  try {
+    io::write_results({path(id, "result.h5").string(), path(id, "result.csv").string(),
+                       path(id, "result.json").string()},
+                      result, effective, record, write_);
+  } catch (...) {
+    // what an earlier attempt left (one a crash cut short between its renames) belongs to no
+    // finished run either
+    remove_results(id);
+    throw;
+  }
+}
+
+void JobFiles::remove_results(const std::string& id) {
+  std::error_code ec;
+  for (const char* file : kResultFiles) fs::remove(path(id, file), ec);
 }
 
 core::RunResult JobFiles::read_result(const std::string& id) const {
@@ -87,6 +106,11 @@ std::vector<JobState> JobFiles::load(std::vector<std::string>& warnings) {
           state_from_json(json::parse(io::read_text_file((entry.path() / "status.json").string())));
       if (state.id != id) throw std::runtime_error("status.json names another id");
       if (!fs::exists(entry.path() / "job.json")) throw std::runtime_error("job.json is missing");
+      // a job that ended without results has no result files: a crash may have cut short their
+      // removal after a failed write
+      if (!is_active(state.status) && !has_results(state.status) &&
+          !fs::exists(entry.path() / "slurm"))
+        remove_results(id);
       states.push_back(std::move(state));
     } catch (const std::exception& e) {
       warnings.push_back("job " + id + " left out: " + e.what());

@@ -64,7 +64,8 @@ json record_to_json(const RecordMeta& m) {
               {"csv_dt", m.dt ? json(*m.dt) : json(nullptr)}};
 }
 
-RecordStore::RecordStore(fs::path dir) : dir_(std::move(dir)) {}
+RecordStore::RecordStore(fs::path dir, io::WriteBytes write)
+    : dir_(std::move(dir)), write_(write ? std::move(write) : io::WriteBytes(io::write_all)) {}
 
 std::vector<std::string> RecordStore::load() {
   std::vector<std::string> warnings;
@@ -109,9 +110,17 @@ ParsedRecord RecordStore::parse(const RecordUpload& upload) {
 
 void RecordStore::save(const ParsedRecord& record) {
   const fs::path dir = dir_ / record.meta.id;
-  fs::create_directories(dir);
-  io::write_file_atomic((dir / "record.txt").string(), record.text);
-  io::write_file_atomic((dir / "meta.json").string(), record_to_json(record.meta).dump(2) + "\n");
+  try {
+    fs::create_directories(dir);
+    io::FileGroup group(write_);
+    group.add((dir / "record.txt").string(), record.text);
+    group.add((dir / "meta.json").string(), record_to_json(record.meta).dump(2) + "\n");
+    group.commit();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    throw;
+  }
   std::lock_guard lock(mutex_);
   index_[record.meta.id] = record.meta;
 }

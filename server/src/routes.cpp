@@ -313,6 +313,9 @@ void answer(Service& service, Response& res, const std::function<void()>& handle
       case ServiceError::Kind::kUnavailable:
         send_error(res, 503, "unavailable", e.what());
         break;
+      case ServiceError::Kind::kInsufficientStorage:
+        send_error(res, 507, "insufficient_storage", e.what());
+        break;
     }
   }
 }
@@ -820,8 +823,10 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       what = e.what();
     } catch (...) {
     }
+    // the details (a path of the server, a library's message) go to the log, not the client
     if (log) log("error: " + req.method + " " + printable(req.path) + ": " + what);
-    send_error(res, 500, "internal_error", what);
+    send_error(res, 500, "internal_error",
+               "the server could not answer this request (the server's log has the details)");
   });
 
   // ---- one log line per request, whose clock starts here; then the bearer token, checked

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -35,6 +36,21 @@ std::string referenced_record(const json& document) {
   return record["id"].get<std::string>();
 }
 
+// Rethrows the exception being handled, a write to the data directory that failed, as the
+// service answers it: kInsufficientStorage with what could not be stored and the cause, and no
+// path. Other exceptions pass unchanged.
+[[noreturn]] void rethrow_as_storage_error(const std::string& what) {
+  try {
+    throw;
+  } catch (const io::WriteError& e) {
+    throw ServiceError(ServiceError::Kind::kInsufficientStorage, what + ": " + e.reason());
+  } catch (const fs::filesystem_error& e) {
+    std::string cause = e.code().message();
+    if (!cause.empty()) cause[0] = char(std::tolower(static_cast<unsigned char>(cause[0])));
+    throw ServiceError(ServiceError::Kind::kInsufficientStorage, what + ": " + cause);
+  }
+}
+
 std::string percent(double fraction) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * fraction);
@@ -57,8 +73,8 @@ struct Service::Job {
 Service::Service(ServiceOptions options, LogSink log)
     : options_(std::move(options)),
       log_(std::move(log)),
-      records_(options_.data_dir / "records"),
-      files_(options_.data_dir / "jobs"),
+      records_(options_.data_dir / "records", options_.write_bytes),
+      files_(options_.data_dir / "jobs", options_.write_bytes),
       queue_(options_.queue_size),
       executor_(options_.executor ? options_.executor : std::make_shared<LocalExecutor>()) {}
 
@@ -69,6 +85,21 @@ Service::~Service() {
 
 void Service::log(const std::string& line) const {
   if (log_) log_(line);
+}
+
+// Texts served to clients name no directory of the server: the data directory's part of a path
+// is cut (an executor's message, a read error), leaving the path inside it (jobs/<id>/...).
+std::string Service::without_data_dir(std::string text) const {
+  std::error_code ec;
+  for (fs::path dir : {options_.data_dir, fs::absolute(options_.data_dir, ec),
+                       fs::weakly_canonical(options_.data_dir, ec)}) {
+    std::string prefix = dir.lexically_normal().string();
+    if (prefix.empty() || prefix == "." || prefix == "/") continue;
+    if (prefix.back() != '/') prefix += '/';
+    for (std::size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at))
+      text.erase(at, prefix.size());
+  }
+  return text;
 }
 
 void Service::start() {
@@ -142,7 +173,12 @@ ParsedRecord Service::prepare_record(const RecordUpload& upload) const {
 }
 
 RecordMeta Service::add_record(const ParsedRecord& record) {
-  records_.save(record);
+  try {
+    records_.save(record);
+  } catch (const std::exception& e) {
+    log("record " + record.meta.id + " not stored: " + e.what());
+    rethrow_as_storage_error("the record could not be stored");
+  }
   log("record " + record.meta.id + " stored (" + record.meta.name + ", " +
       std::to_string(record.meta.info.npts) + " samples)");
   return record.meta;
@@ -215,9 +251,10 @@ JobState Service::submit(const json& document, const json& effective, const Pars
   try {
     files_.create(state.id, document);
     files_.write_status(state);
-  } catch (...) {
+  } catch (const std::exception& e) {
+    log("job " + state.id + " not stored: " + e.what());
     undo();
-    throw;
+    rethrow_as_storage_error("the job could not be stored");
   }
   // the state as accepted: once queued, a worker may start it at any moment
   const JobState accepted = state;
@@ -503,7 +540,7 @@ void Service::run(Job& job) {
       s.eta_seconds = 0.0;
       if (!failure.empty()) {
         s.status = JobStatus::kFailed;
-        s.error = failure;
+        s.error = without_data_dir(failure);
         line = "job " + id + " failed: " + failure;
       } else {
         s.sim_time = result.end_time;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/io/atomic_files.hpp"
 #include "slosh/io/record_reader.hpp"
 
 namespace slosh::server {
@@ -51,8 +52,9 @@ struct ParsedRecord {
 /// threads.
 class RecordStore {
  public:
-  /// dir: <data>/records, created by load() if missing.
-  explicit RecordStore(std::filesystem::path dir);
+  /// dir: <data>/records, created by load() if missing; write: how every file's bytes are
+  /// written (io::write_all; tests substitute one that fails like a full disk).
+  explicit RecordStore(std::filesystem::path dir, io::WriteBytes write = io::write_all);
 
   /// Reads the index from disk (every <id>/meta.json). Returns a warning for each directory that
   /// could not be read; those records are left out. Removes the temporary files of writes a
@@ -63,8 +65,9 @@ class RecordStore {
   /// the text is not a record, api::ValidationError(field "units") for unknown units.
   static ParsedRecord parse(const RecordUpload& upload);
 
-  /// Stores a parsed record (record.txt, then meta.json, each written atomically) and adds it to
-  /// the index. Throws std::runtime_error naming the file when writing fails.
+  /// Stores a parsed record (record.txt and meta.json, written as one io::FileGroup) and adds it
+  /// to the index. When writing fails throws (io::WriteError naming the file, or
+  /// std::filesystem::filesystem_error for the directory) and leaves nothing of the record.
   void save(const ParsedRecord& record);
 
   /// The summary of a record, nullopt when there is none with that id.
@@ -82,6 +85,7 @@ class RecordStore {
 
  private:
   std::filesystem::path dir_;
+  io::WriteBytes write_;
   mutable std::mutex mutex_;
   std::map<std::string, RecordMeta> index_;
 };

@@ -20,6 +20,7 @@
 
 #include "slosh/api/job.hpp"
 #include "slosh/core/result.hpp"
+#include "slosh/io/atomic_files.hpp"
 #include "slosh/server/executor.hpp"
 #include "slosh/server/job_files.hpp"
 #include "slosh/server/job_queue.hpp"
@@ -36,6 +37,9 @@ struct ServiceOptions {
   api::Limits limits;              // applied to every job document
   // runs the jobs the workers take from the queue; nullptr: a LocalExecutor (in this process)
   std::shared_ptr<Executor> executor;
+  // how the bytes of every file in the data directory are written; empty: io::write_all (tests
+  // substitute one that fails like a full disk)
+  io::WriteBytes write_bytes;
 };
 
 /// One line of log (no trailing newline); the caller decides where it goes.
@@ -50,6 +54,7 @@ class ServiceError : public std::runtime_error {
     kNotReady,     // results asked for before the job has any
     kQueueFull,    // the queue holds queue_size jobs already
     kUnavailable,  // shutting down
+    kInsufficientStorage,  // the data directory cannot take what was to be stored (full disk)
   };
   ServiceError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
@@ -103,7 +108,9 @@ class Service {
   /// Throws io::RecordParseError, or api::ValidationError (field "record") over the limit.
   ParsedRecord prepare_record(const RecordUpload& upload) const;
 
-  /// Stores a prepared record and returns its summary.
+  /// Stores a prepared record and returns its summary. Throws ServiceError kInsufficientStorage
+  /// (the message names the cause, e.g. "no space left on device", and no path) when it cannot
+  /// be written; nothing of it is then left.
   RecordMeta add_record(const ParsedRecord& record);
 
   std::vector<RecordMeta> records() const;
@@ -123,8 +130,10 @@ class Service {
   /// Accepts a validated job: writes job.json and status.json and queues it. document is the job
   /// as submitted (with an uploaded record already replaced by {"id": pending->meta.id}),
   /// effective its api::effective_parameters, pending the record uploaded with it (stored
-  /// here). Throws ServiceError kQueueFull or kUnavailable, or api::ValidationError when the
-  /// record it names was deleted meanwhile.
+  /// here). Throws ServiceError kQueueFull or kUnavailable, kInsufficientStorage when its files
+  /// cannot be written (nothing of it, or of pending, is then left), or api::ValidationError
+  /// when the record it names was deleted meanwhile. A job whose results cannot be written
+  /// later ends failed, with the cause in its error and no result file left.
   JobState submit(const nlohmann::json& document, const nlohmann::json& effective,
                   const ParsedRecord* pending);
 
@@ -162,6 +171,7 @@ class Service {
   void persist(const JobState& state);
   nlohmann::json standalone_document(const std::string& id) const;
   void log(const std::string& line) const;
+  std::string without_data_dir(std::string text) const;
   std::shared_ptr<const core::RunResult> cached_result(const std::string& id);
   void cache_result(const std::string& id, std::shared_ptr<const core::RunResult> result);
   void forget_result(const std::string& id);
