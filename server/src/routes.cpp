@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <regex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -511,6 +512,39 @@ json samples_view(const core::Accelerogram& record, std::size_t max_points) {
           {"accel", accel_out}};
 }
 
+// ---- the methods of each resource, for the 405 answer to a method a resource does not have
+
+class RouteTable {
+ public:
+  void add(const std::string& method, const std::string& pattern) {
+    routes_.emplace_back(method, std::regex(pattern));
+  }
+
+  // The methods of the routes whose pattern matches path (httplib matches whole paths), HEAD
+  // with GET as httplib serves it, in a fixed order; empty when no route has that path.
+  std::vector<std::string> methods_for(const std::string& path) const {
+    std::vector<std::string> out;
+    for (const char* method : {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE"}) {
+      const std::string routed = std::string(method) == "HEAD" ? "GET" : method;
+      for (const auto& [m, pattern] : routes_)
+        if (m == routed && std::regex_match(path, pattern)) {
+          out.push_back(method);
+          break;
+        }
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::regex>> routes_;
+};
+
+std::string joined(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
 // ---- request log timing: the pre-routing handler and the logger run on the request's thread
 
 thread_local std::chrono::steady_clock::time_point request_start{};
@@ -529,9 +563,25 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   http.set_payload_max_length(max_body_bytes);
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
 
+  // every route is registered through these, so that the table knows each resource's methods
+  const auto routes = std::make_shared<RouteTable>();
+  const auto get = [&](const std::string& pattern, httplib::Server::Handler handler) {
+    routes->add("GET", pattern);
+    http.Get(pattern, std::move(handler));
+  };
+  const auto post = [&](const std::string& pattern,
+                        httplib::Server::HandlerWithContentReader handler) {
+    routes->add("POST", pattern);
+    http.Post(pattern, std::move(handler));
+  };
+  const auto del = [&](const std::string& pattern, httplib::Server::Handler handler) {
+    routes->add("DELETE", pattern);
+    http.Delete(pattern, std::move(handler));
+  };
+
   // ---- service
 
-  http.Get("/healthz", [&](const Request&, Response& res) {
+  get("/healthz", [&](const Request&, Response& res) {
     const Health h = service.health();
     send_json(res, 200,
               {{"status", "ok"},
@@ -539,18 +589,18 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
                {"running", h.running},
                {"workers", h.workers}});
   });
-  http.Get("/v1/version", [](const Request&, Response& res) {
+  get("/v1/version", [](const Request&, Response& res) {
     send_json(res, 200, {{"version", std::string(server_version())}, {"api", "v1"}});
   });
-  http.Get("/v1/openapi.yaml", [](const Request&, Response& res) {
+  get("/v1/openapi.yaml", [](const Request&, Response& res) {
     const std::string_view yaml = openapi_yaml();
     res.set_content(yaml.data(), yaml.size(), "application/yaml");
   });
 
   // ---- the web page (open without a token; see is_page_request)
 
-  http.Get("/", [](const Request&, Response& res) { send_asset(res, *find_asset("index.html")); });
-  http.Get(R"(/web/([^/]+))", [](const Request& req, Response& res) {
+  get("/", [](const Request&, Response& res) { send_asset(res, *find_asset("index.html")); });
+  get(R"(/web/([^/]+))", [](const Request& req, Response& res) {
     const WebAsset* asset = find_asset(std::string(req.matches[1]));
     if (!asset) return send_error(res, 404, "not_found", "no such file of the web page");
     send_asset(res, *asset);
@@ -558,7 +608,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
 
   // ---- records
 
-  http.Post("/v1/records", [&, max_body_bytes](const Request& req, Response& res,
+  post("/v1/records", [&, max_body_bytes](const Request& req, Response& res,
                                                const ContentReader& reader) {
     answer(service, res, [&] {
       const std::optional<Body> body = read_body(req, res, reader, max_body_bytes);
@@ -579,12 +629,12 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 201, record_view(meta));
     });
   });
-  http.Get("/v1/records", [&](const Request&, Response& res) {
+  get("/v1/records", [&](const Request&, Response& res) {
     json list = json::array();
     for (const RecordMeta& meta : service.records()) list.push_back(record_view(meta));
     send_json(res, 200, {{"records", list}, {"count", list.size()}});
   });
-  http.Get(R"(/v1/records/([^/]+))", [&](const Request& req, Response& res) {
+  get(R"(/v1/records/([^/]+))", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "record");
       const std::optional<RecordMeta> meta = service.record(id);
@@ -592,7 +642,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, record_view(*meta));
     });
   });
-  http.Get(R"(/v1/records/([^/]+)/samples)", [&](const Request& req, Response& res) {
+  get(R"(/v1/records/([^/]+)/samples)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "record");
       std::size_t max_points = kDefaultPoints;
@@ -605,7 +655,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, doc);
     });
   });
-  http.Delete(R"(/v1/records/([^/]+))", [&](const Request& req, Response& res) {
+  del(R"(/v1/records/([^/]+))", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       service.delete_record(id_param(req, "record"));
       res.status = 204;
@@ -614,7 +664,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
 
   // ---- jobs
 
-  http.Post("/v1/jobs", [&, max_body_bytes](const Request& req, Response& res,
+  post("/v1/jobs", [&, max_body_bytes](const Request& req, Response& res,
                                             const ContentReader& reader) {
     answer(service, res, [&] {
       if (!job_content_type(req.get_header_value("Content-Type")))
@@ -675,7 +725,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
                  {"links", job_links(state.id)}});
     });
   });
-  http.Get("/v1/jobs", [&](const Request& req, Response& res) {
+  get("/v1/jobs", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       std::optional<JobStatus> filter;
       if (const auto status = param(req, "status")) {
@@ -691,7 +741,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, {{"jobs", list}, {"count", list.size()}});
     });
   });
-  http.Get(R"(/v1/jobs/([^/]+))", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+))", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       const std::optional<JobState> state = service.job(id);
@@ -699,7 +749,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, job_view(*state));
     });
   });
-  http.Delete(R"(/v1/jobs/([^/]+))", [&](const Request& req, Response& res) {
+  del(R"(/v1/jobs/([^/]+))", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const auto [outcome, state] = service.delete_job(id_param(req, "job"));
       if (outcome == DeleteOutcome::kDeleted) {
@@ -712,7 +762,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
 
   // ---- results
 
-  http.Get(R"(/v1/jobs/([^/]+)/result)", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/result)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       const io::JsonOptions options = thinning_options(req);
@@ -725,19 +775,19 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, doc);
     });
   });
-  http.Get(R"(/v1/jobs/([^/]+)/result\.csv)", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/result\.csv)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       send_file(res, service.result_file(id_param(req, "job"), "result.csv"), "text/csv");
     });
   });
-  http.Get(R"(/v1/jobs/([^/]+)/result\.h5)", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/result\.h5)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       send_file(res, service.result_file(id, "result.h5"), "application/x-hdf5");
       res.set_header("Content-Disposition", "attachment; filename=\"" + id + ".h5\"");
     });
   });
-  http.Get(R"(/v1/jobs/([^/]+)/snapshots)", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/snapshots)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       const std::shared_ptr<const core::RunResult> result = service.result(id);
@@ -753,7 +803,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       send_json(res, 200, {{"job", id}, {"count", list.size()}, {"snapshots", list}});
     });
   });
-  http.Get(R"(/v1/jobs/([^/]+)/snapshots/([^/]+))", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/snapshots/([^/]+))", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       const std::shared_ptr<const core::RunResult> result = service.result(id);
@@ -774,7 +824,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
     });
   });
 
-  http.Get(R"(/v1/jobs/([^/]+)/frames)", [&](const Request& req, Response& res) {
+  get(R"(/v1/jobs/([^/]+)/frames)", [&](const Request& req, Response& res) {
     answer(service, res, [&] {
       const std::string id = id_param(req, "job");
       std::size_t max_frames = kDefaultFrames;
@@ -830,21 +880,34 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   });
 
   // ---- one log line per request, whose clock starts here; then the bearer token, checked
-  // before any route runs or any body is read
+  // before any route runs or any body is read; then the method: one the resource does not
+  // have is answered 405 with the methods it has in Allow (RFC 9110, 15.5.6), not 404
 
-  http.set_pre_routing_handler([token = std::move(token)](const Request& req, Response& res) {
+  http.set_pre_routing_handler([token = std::move(token), routes](const Request& req,
+                                                                   Response& res) {
     request_start = std::chrono::steady_clock::now();
-    if (token.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    if (req.path == "/healthz" && (req.method == "GET" || req.method == "HEAD"))
+    const bool open = token.empty() ||
+                      (req.path == "/healthz" && (req.method == "GET" || req.method == "HEAD")) ||
+                      is_page_request(req);
+    if (!open) {
+      if (const std::optional<std::string> refused =
+              check_bearer(req.get_header_value("Authorization"), token)) {
+        // the body of a refused request is never read, so the connection cannot carry another
+        res.set_header("WWW-Authenticate", "Bearer realm=\"sloshd\"");
+        res.set_header("Connection", "close");
+        send_error(res, 401, "unauthorized", *refused);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    const std::vector<std::string> allowed = routes->methods_for(req.path);
+    if (allowed.empty() ||
+        std::find(allowed.begin(), allowed.end(), req.method) != allowed.end())
       return httplib::Server::HandlerResponse::Unhandled;
-    if (is_page_request(req)) return httplib::Server::HandlerResponse::Unhandled;
-    const std::optional<std::string> refused =
-        check_bearer(req.get_header_value("Authorization"), token);
-    if (!refused) return httplib::Server::HandlerResponse::Unhandled;
-    // the body of a refused request is never read, so the connection cannot carry another one
-    res.set_header("WWW-Authenticate", "Bearer realm=\"sloshd\"");
-    res.set_header("Connection", "close");
-    send_error(res, 401, "unauthorized", *refused);
+    res.set_header("Allow", joined(allowed, ", "));
+    res.set_header("Connection", "close");  // as above: the body is not read
+    send_error(res, 405, "method_not_allowed",
+               req.method.substr(0, 20) + " is not a method of " + printable(req.path) +
+                   "; it has " + joined(allowed, ", "));
     return httplib::Server::HandlerResponse::Handled;
   });
   http.set_logger([log](const Request& req, const Response& res) {

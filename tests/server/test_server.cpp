@@ -2,7 +2,7 @@
 // and a fresh data directory, driven through httplib::Client. Records, JSON and multipart jobs
 // run to completion, every result form (JSON, CSV, HDF5 opened with the HDF5 C API, snapshots),
 // cancellation, deletion, a restart on the same data directory, every error answer (400, 401,
-// 404, 409, 413, 422, 429) with its JSON body, and the bearer token (SLOSH_TOKEN, --token-file).
+// 404, 405, 409, 413, 422, 429) with its JSON body, and the bearer token (SLOSH_TOKEN, --token-file).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -283,7 +283,58 @@ TEST_F(ServerTest, HealthVersionOpenApiAndUnknownRoutes) {
 
   expect_error(c.Get("/v1/nothing"), 404, "not_found");
   expect_error(c.Get("/v1"), 404, "not_found");
-  expect_error(c.Post("/v1/version", "{}", "application/json"), 404, "not_found");
+  expect_error(c.Put("/v1/nothing", "{}", "application/json"), 404, "not_found");
+}
+
+// A method the resource does not have: 405 with the methods it has in Allow (RFC 9110,
+// 15.5.6), for every kind of route, before any body is read; an unknown path stays 404.
+TEST_F(ServerTest, AMethodTheResourceDoesNotHaveIs405WithAllow) {
+  auto c = client();
+  const std::string id(32, 'a');  // a well-formed id: the route matches, whether or not it exists
+  const std::string body(4096, 'x');
+  struct Case {
+    std::function<httplib::Result()> request;
+    std::string what, allow;
+  };
+  const std::vector<Case> cases = {
+      {[&] { return c.Post("/healthz", body, "text/plain"); }, "POST /healthz", "GET, HEAD"},
+      {[&] { return c.Delete("/v1/version"); }, "DELETE /v1/version", "GET, HEAD"},
+      {[&] { return c.Put("/v1/openapi.yaml", body, "text/plain"); }, "PUT /v1/openapi.yaml",
+       "GET, HEAD"},
+      {[&] { return c.Post("/", body, "text/plain"); }, "POST /", "GET, HEAD"},
+      {[&] { return c.Delete("/web/app.js"); }, "DELETE /web/app.js", "GET, HEAD"},
+      {[&] { return c.Put("/v1/records", body, "text/plain"); }, "PUT /v1/records",
+       "GET, HEAD, POST"},
+      {[&] { return c.Patch("/v1/records/" + id, body, "application/json"); },
+       "PATCH /v1/records/{id}", "GET, HEAD, DELETE"},
+      {[&] { return c.Post("/v1/records/" + id + "/samples", body, "text/plain"); },
+       "POST /v1/records/{id}/samples", "GET, HEAD"},
+      {[&] { return c.Delete("/v1/jobs"); }, "DELETE /v1/jobs", "GET, HEAD, POST"},
+      {[&] { return c.Put("/v1/jobs/" + id, body, "application/json"); }, "PUT /v1/jobs/{id}",
+       "GET, HEAD, DELETE"},
+      {[&] { return c.Post("/v1/jobs/" + id, body, "application/json"); }, "POST /v1/jobs/{id}",
+       "GET, HEAD, DELETE"},
+      {[&] { return c.Delete("/v1/jobs/" + id + "/result.csv"); }, "DELETE .../result.csv",
+       "GET, HEAD"},
+      {[&] { return c.Post("/v1/jobs/" + id + "/snapshots/0", body, "text/plain"); },
+       "POST .../snapshots/0", "GET, HEAD"},
+      {[&] { return c.Options("/v1/jobs/" + id + "/frames"); }, "OPTIONS .../frames",
+       "GET, HEAD"},
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.what);
+    const httplib::Result r = k.request();
+    const std::string message = expect_error(r, 405, "method_not_allowed");
+    if (!r) continue;
+    EXPECT_EQ(r->get_header_value("Allow"), k.allow);
+    EXPECT_NE(message.find(k.allow), std::string::npos) << message;
+  }
+  const auto head = c.Head("/v1/jobs/" + id);
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 404);  // the route has HEAD; that job does not exist
+  const auto health = c.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
 }
 
 // ---- records
@@ -820,7 +871,15 @@ TEST_F(ServerTest, UnknownAndPathLikeIdsAre404) {
       if (bad.find("%2F") == std::string::npos) {  // the others match no route at all
         EXPECT_NE(message.find("32 lowercase hexadecimal digits"), std::string::npos) << message;
       }
-      expect_error(c.Delete(path), 404, "not_found");
+      // jobs and records have DELETE (the id is then refused: 404); results have none (405),
+      // whatever the id, where the path is one of theirs ([^/]+ in place of the id)
+      const bool result_route = path.find("/result") != std::string::npos &&
+                                bad.find("%2F") == std::string::npos;
+      if (result_route) {
+        expect_error(c.Delete(path), 405, "method_not_allowed");
+      } else {
+        expect_error(c.Delete(path), 404, "not_found");
+      }
     }
   }
   expect_error(c.Get("/v1/jobs/../../etc/passwd"), 404, "not_found");
@@ -1138,6 +1197,14 @@ TEST(ServerAuth, TokenFromTheEnvironmentGuardsEveryEndpointButHealthz) {
     expect_unauthorized(c.Post("/v1/jobs", short_job(synthetic(1.0)).dump(), "application/json"),
                         "POST /v1/jobs");
     expect_unauthorized(c.Post("/healthz", "{}", "application/json"), "POST /healthz");
+    expect_unauthorized(c.Put("/v1/jobs", "{}", "application/json"), "PUT /v1/jobs");
+    // with the token, a method the resource lacks is 405 (the token is checked first)
+    const auto lacking = c.Put("/v1/jobs", authorization("Bearer " + token), "{}",
+                               "application/json");
+    expect_error(lacking, 405, "method_not_allowed");
+    if (lacking) {
+      EXPECT_EQ(lacking->get_header_value("Allow"), "GET, HEAD, POST");
+    }
 
     // the right token
     r = c.Get("/v1/version", authorization(bearer));

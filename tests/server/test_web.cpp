@@ -174,7 +174,7 @@ TEST(WebPage, ServesTheEmbeddedPageAndItsFiles) {
   expect_error(c.Get("/web/"), 404, "not_found");
   expect_error(c.Get("/web/../../CMakeLists.txt"), 404, "not_found");
   expect_error(c.Get("/index.html"), 404, "not_found");
-  expect_error(c.Post("/", "{}", "application/json"), 404, "not_found");
+  expect_error(c.Post("/", "{}", "application/json"), 405, "method_not_allowed");
 }
 
 TEST(WebPage, WithATokenThePageIsOpenAndTheApiIsNot) {

@@ -16,7 +16,9 @@ namespace slosh::server {
 /// per request (method, path, status, milliseconds; never a header) to log, and the embedded web
 /// page (GET / and GET /web/{name}). With a non-empty token every request but GET (or HEAD)
 /// /healthz and the page's own files must carry "Authorization: Bearer <token>"; the others are
-/// answered 401 unauthorized with WWW-Authenticate: Bearer before any route runs.
+/// answered 401 unauthorized with WWW-Authenticate: Bearer before any route runs. A method that
+/// a route's path does not have is answered 405 method_not_allowed with the methods it has in
+/// Allow, before its body is read; a path no route has is 404.
 void install_routes(httplib::Server& http, Service& service, std::size_t max_body_bytes,
                     LogSink log, std::string token = {});
 
