@@ -31,6 +31,7 @@ add_library(slosh_server
   src/config.cpp
   src/executor.cpp
   src/executor_slurm.cpp
+  src/http_server.cpp
   src/ids.cpp
   src/jobs.cpp
   src/job_files.cpp

@@ -6,6 +6,7 @@
 #include <httplib.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <atomic>
@@ -24,6 +25,7 @@
 #include "slosh/io/process.hpp"
 #include "slosh/server/auth.hpp"
 #include "slosh/server/config.hpp"
+#include "slosh/server/http_server.hpp"
 #include "slosh/server/routes.hpp"
 #include "slosh/server/service.hpp"
 
@@ -156,7 +158,22 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
 
-  httplib::Server http;
+  // each open connection takes a file descriptor: the soft limit is raised to the hard one
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+    ::getrlimit(RLIMIT_NOFILE, &files);
+  }
+  constexpr rlim_t kFilesBesideConnections = 64;  // data files, the log, the listener
+  if (files.rlim_cur != RLIM_INFINITY &&
+      files.rlim_cur < rlim_t(config->connections.max_connections) + kFilesBesideConnections)
+    log_line("warning: the limit of open files (" + std::to_string(files.rlim_cur) +
+             ") is below --max-connections (" +
+             std::to_string(config->connections.max_connections) + ") plus " +
+             std::to_string(kFilesBesideConnections) + "; raise it (ulimit -n)");
+
+  slosh::server::HttpServer http(config->connections, log_line);
   http.set_keep_alive_timeout(2);
   // httplib 0.11 listens with a backlog of 5, so a burst of new connections overflows it and the
   // kernel drops SYNs that clients resend only after a second; the listening socket is kept
@@ -183,6 +200,14 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   log_line(std::to_string(config->workers) + " workers, queue of " +
            std::to_string(config->queue_size) + ", data in " + config->data_dir);
+  const slosh::server::ConnectionLimits& limits = config->connections;
+  char connections[160];
+  std::snprintf(connections, sizeof connections,
+                "connections: at most %d, %d per client address; headers within %g s, bodies "
+                "within %g s",
+                limits.max_connections, limits.max_connections_per_client, limits.header_timeout,
+                limits.body_timeout);
+  log_line(connections);
   log_line(config->token.empty() ? "no token: every request is served (keep --host on loopback)"
                                  : "a bearer token is required on every request but GET /healthz");
 

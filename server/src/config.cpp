@@ -31,13 +31,18 @@ double parse_positive(const std::string& flag, const std::string& text) {
   return value;
 }
 
+constexpr double kMaxTimeout = 86400.0;      // s, a day: the longest header or body timeout
+constexpr std::int64_t kMaxConnections = 100000;  // an open file each, and a thread
+
 constexpr const char* kFlags[] = {"--host",          "--port",         "--data-dir",
                                   "--workers",       "--queue-size",   "--max-body-bytes",
                                   "--max-particles", "--max-duration", "--max-record-points",
                                   "--max-steps",     "--token-file",   "--drain-seconds",
                                   "--executor",      "--slurm-partition", "--slurm-account",
                                   "--slurm-time",    "--slurm-option", "--slurm-setup",
-                                  "--slurm-poll",    "--slosh"};
+                                  "--slurm-poll",    "--slosh",
+                                  "--header-timeout", "--body-timeout", "--max-connections",
+                                  "--max-connections-per-client"};
 
 bool is_flag(const std::string& name) {
   return std::find(std::begin(kFlags), std::end(kFlags), name) != std::end(kFlags);
@@ -96,6 +101,18 @@ void apply(ServerConfig& c, const std::string& flag, const std::string& value) {
   } else if (flag == "--slosh") {
     if (value.empty()) throw ConfigError("--slosh must not be empty");
     c.slurm.slosh = value;
+  } else if (flag == "--header-timeout" || flag == "--body-timeout") {
+    const double seconds = parse_positive(flag, value);
+    if (seconds > kMaxTimeout)
+      throw ConfigError(flag + " must be at most " + std::to_string(int(kMaxTimeout)) +
+                        " s, got " + value);
+    (flag == "--header-timeout" ? c.connections.header_timeout : c.connections.body_timeout) =
+        seconds;
+  } else if (flag == "--max-connections") {
+    c.connections.max_connections = int(parse_integer(flag, value, 1, kMaxConnections));
+  } else if (flag == "--max-connections-per-client") {
+    c.connections.max_connections_per_client =
+        int(parse_integer(flag, value, 1, kMaxConnections));
   } else if (flag == "--drain-seconds") {
     c.drain_seconds = value == "0" ? 0.0 : parse_positive(flag, value);
   } else {
@@ -115,6 +132,8 @@ std::string usage_text() {
          "              [--executor local|slurm] [--slurm-partition P] [--slurm-account A]\n"
          "              [--slurm-time T] [--slurm-option ARG]... [--slurm-setup FILE]\n"
          "              [--slurm-poll S] [--slosh PATH]\n"
+         "              [--header-timeout S] [--body-timeout S] [--max-connections N]\n"
+         "              [--max-connections-per-client N]\n"
          "\n"
          "The sloshing simulation service (HTTP API v1, see GET /v1/openapi.yaml).\n"
          "\n"
@@ -150,6 +169,16 @@ std::string usage_text() {
          "  --slurm-poll S           seconds between squeue calls per job (2)\n"
          "  --slosh PATH             the slosh program as the nodes see it (the slosh beside\n"
          "                           sloshd, else slosh on the PATH)\n"
+         "  --header-timeout S       a request's line and headers must arrive within S seconds\n"
+         "                           of its connection opening (or of the previous answer on\n"
+         "                           it); else 408 and the connection is closed (10)\n"
+         "  --body-timeout S         a request's body must arrive within S seconds of its\n"
+         "                           headers; else 408 and the connection is closed (60)\n"
+         "  --max-connections N      connections open at once; more are answered 503 (512)\n"
+         "  --max-connections-per-client N\n"
+         "                           connections open at once from one address; more are\n"
+         "                           answered 429 (32; behind a reverse proxy every client has\n"
+         "                           the proxy's address: raise it to --max-connections)\n"
          "\n"
          "Without a token anyone who can reach the port may use the API: keep the default\n"
          "--host 127.0.0.1 unless a token is set. The token is never logged.\n"
@@ -198,6 +227,11 @@ std::optional<ServerConfig> parse_config(
     if (!is_flag(flag)) throw ConfigError("unknown option " + flag);
     apply(c, flag, value);
   }
+  if (c.connections.max_connections_per_client > c.connections.max_connections)
+    throw ConfigError("--max-connections-per-client (" +
+                      std::to_string(c.connections.max_connections_per_client) +
+                      ") must not exceed --max-connections (" +
+                      std::to_string(c.connections.max_connections) + ")");
   return c;
 }
 

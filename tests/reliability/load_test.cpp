@@ -1,5 +1,6 @@
 // A bounded load test of sloshd on loopback: a real sloshd on a fresh data directory, N client
-// threads that each submit a short SPH job, poll its status until it ends, fetch its result and
+// threads (each connecting from a loopback address of its own, 127.0.1.x, as distinct clients
+// do) that each submit a short SPH job, poll its status until it ends, fetch its result and
 // start over, for a given time; a 429 (full queue) is honoured by waiting its Retry-After. Then
 // the clients stop submitting, the jobs in flight finish, and the run is checked:
 //
@@ -35,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/clients.hpp"
 #include "support/sloshd_process.hpp"
 
 namespace {
@@ -104,6 +106,8 @@ double percentile(const std::vector<double>& sorted, double p) {
 void client_loop(const Options& o, int port, int index, Clock::time_point stop_at,
                  Clock::time_point drain_until, ClientStats& st) {
   httplib::Client c("127.0.0.1", port);
+  // from an address of its own, as distinct clients are (sloshd limits connections per address)
+  c.set_socket_options(slosh::test_support::bind_to(slosh::test_support::client_address(index)));
   c.set_keep_alive(o.keep_alive);
   c.set_connection_timeout(10, 0);
   c.set_read_timeout(30, 0);

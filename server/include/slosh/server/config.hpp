@@ -10,6 +10,7 @@
 
 #include "slosh/api/job.hpp"
 #include "slosh/server/executor_slurm.hpp"
+#include "slosh/server/http_server.hpp"
 
 namespace slosh::server {
 
@@ -28,6 +29,8 @@ struct ServerConfig {
   SlurmOptions slurm;              // --slurm-* and --slosh, for --executor slurm
   std::string slurm_setup_file;    // --slurm-setup: read by sloshd into slurm.setup
   double drain_seconds = 0.0;  // s that SIGINT/SIGTERM waits for running jobs before re-queueing
+  // --header-timeout, --body-timeout, --max-connections, --max-connections-per-client
+  ConnectionLimits connections;
 };
 
 /// A command line that cannot be used; what() says why.
@@ -47,7 +50,8 @@ std::string usage_text();
 /// nullopt when unset)
 /// apply first, so a flag wins over its variable; SLOSH_TOKEN sets token. The --token-file is
 /// only named here, not read. Returns nullopt when --help was asked for.
-/// Throws ConfigError for an unknown flag, a missing value or a value out of range.
+/// Throws ConfigError for an unknown flag, a missing value, a value out of range, or
+/// --max-connections-per-client above --max-connections.
 std::optional<ServerConfig> parse_config(
     const std::vector<std::string>& args,
     const std::function<std::optional<std::string>(const std::string&)>& getenv);
