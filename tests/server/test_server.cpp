@@ -1117,6 +1117,26 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
   EXPECT_EQ(run_sloshd({"--port", "http"}, output), 2);
   EXPECT_EQ(run_sloshd({"--max-duration"}, output), 2);
   EXPECT_NE(output.find("needs a value"), std::string::npos) << output;
+
+  // the connection limits: each flag in --help, a bad value named, the share within the whole
+  for (const char* flag : {"--header-timeout S", "--body-timeout S", "--max-connections N",
+                           "--max-connections-per-client N"}) {
+    EXPECT_EQ(run_sloshd({"--help"}, output), 0);
+    EXPECT_NE(output.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_EQ(run_sloshd({"--header-timeout", "0"}, output), 2);
+  EXPECT_NE(output.find("--header-timeout must be a positive number, got '0'"),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(run_sloshd({"--body-timeout", "1e9"}, output), 2);
+  EXPECT_NE(output.find("--body-timeout must be at most 86400 s"), std::string::npos) << output;
+  EXPECT_EQ(run_sloshd({"--max-connections", "0"}, output), 2);
+  EXPECT_NE(output.find("--max-connections must be in [1, 100000]"), std::string::npos) << output;
+  EXPECT_EQ(run_sloshd({"--max-connections", "16", "--max-connections-per-client", "32"}, output),
+            2);
+  EXPECT_NE(output.find("--max-connections-per-client (32) must not exceed --max-connections (16)"),
+            std::string::npos)
+      << output;
 }
 
 // --executor slurm without Slurm's tools on PATH stops at start, saying why, instead of taking
