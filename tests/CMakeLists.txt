@@ -49,8 +49,9 @@ set_tests_properties(slosh_long_free_decay PROPERTIES LABELS long ENVIRONMENT SL
 # Reliability (docs/reliability.md), in the default run: a bounded load test of a real sloshd
 # (tests/reliability/load_test.cpp; 20 s of load here, the documented figures come from
 # --duration 60), the fault tests (kill -9 during a run and during the result write, restart,
-# SIGTERM drain) in tests/reliability/test_faults.cpp, and slow and idle clients (header and
-# body timeouts, connection limits) in tests/reliability/test_slow_clients.cpp.
+# SIGTERM drain) in tests/reliability/test_faults.cpp, slow and idle clients (header and body
+# timeouts, connection limits) in tests/reliability/test_slow_clients.cpp, and a full disk (a
+# tmpfs the test mounts as root; skipped elsewhere) in tests/reliability/test_full_disk.cpp.
 add_executable(slosh_load_test ${CMAKE_CURRENT_SOURCE_DIR}/reliability/load_test.cpp)
 target_link_libraries(slosh_load_test PRIVATE httplib::httplib nlohmann_json::nlohmann_json
                       Threads::Threads)
@@ -61,7 +62,8 @@ add_test(NAME slosh_reliability_load
          COMMAND slosh_load_test --sloshd $<TARGET_FILE:sloshd> --duration 20 --clients 200)
 set_tests_properties(slosh_reliability_load PROPERTIES LABELS reliability TIMEOUT 120)
 add_executable(slosh_reliability_tests ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_faults.cpp
-                                       ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_slow_clients.cpp)
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_slow_clients.cpp
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_full_disk.cpp)
 target_link_libraries(slosh_reliability_tests PRIVATE httplib::httplib
                       nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} GTest::gtest
                       GTest::gtest_main)
