@@ -61,6 +61,19 @@ add_dependencies(slosh_load_test sloshd)
 add_test(NAME slosh_reliability_load
          COMMAND slosh_load_test --sloshd $<TARGET_FILE:sloshd> --duration 20 --clients 200)
 set_tests_properties(slosh_reliability_load PROPERTIES LABELS reliability TIMEOUT 120)
+# status latency while 256 slow connections are open (docs/reliability.md has the figures of
+# the default 10 s header timeout); here with a 4 s one, so that it takes about 12 s, and the
+# bound checked (every status request under header_timeout / 2)
+add_executable(slosh_slow_clients ${CMAKE_CURRENT_SOURCE_DIR}/reliability/slow_clients.cpp)
+target_link_libraries(slosh_slow_clients PRIVATE httplib::httplib nlohmann_json::nlohmann_json
+                      Threads::Threads)
+target_include_directories(slosh_slow_clients PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+slosh_warnings(slosh_slow_clients)
+add_dependencies(slosh_slow_clients sloshd)
+add_test(NAME slosh_reliability_slow_clients
+         COMMAND slosh_slow_clients --sloshd $<TARGET_FILE:sloshd> --slow 256 --header-timeout 4
+                 --requests 100 --check)
+set_tests_properties(slosh_reliability_slow_clients PROPERTIES LABELS reliability TIMEOUT 120)
 add_executable(slosh_reliability_tests ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_faults.cpp
                                        ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_slow_clients.cpp
                                        ${CMAKE_CURRENT_SOURCE_DIR}/reliability/test_full_disk.cpp)
