@@ -28,6 +28,31 @@ info:
     Limits (request body size, record samples, particles, simulated duration, time steps) are set
     when the server starts; a request over one is answered 413 (the body) or 422 (the others)
     with a message that names the limit.
+
+    Connections (`x-connection-limits` below gives each flag and default): a request's line and
+    headers must arrive within `header_timeout` of its connection opening (or of the previous
+    answer on a kept-alive connection), and its body within `body_timeout` of the headers, with
+    no more than 5 s between two bytes; otherwise it is answered 408 `request_timeout` (when
+    part of it arrived) and the connection is closed. Headers over 64 KiB are answered 431. At
+    most `max_connections` connections are open at once, and `max_connections_per_client` from
+    one client address; a connection over either is answered at once, 503 or 429
+    `too_many_connections` with `Retry-After: 1`, and closed. Every open connection is served
+    by a thread of its own, so slow clients do not delay the others. Behind a reverse proxy all
+    clients have the proxy's address: the server is then started with
+    `max_connections_per_client` equal to `max_connections`.
+
+    A method that a path does not have is answered 405 `method_not_allowed` with an `Allow`
+    header listing those it has (every path listed here), before its body is read; a path
+    that is not listed is 404. A record or job that the server cannot store (a full disk) is
+    answered 507 `insufficient_storage`, the message naming the cause (`no space left on
+    device`); nothing of it is kept. A job whose results cannot be written ends `failed`, its
+    `error` naming the cause and the file, and keeps no result file. No message holds a path
+    of the server.
+  x-connection-limits:
+    header_timeout: {flag: --header-timeout, default: 10, unit: s}
+    body_timeout: {flag: --body-timeout, default: 60, unit: s}
+    max_connections: {flag: --max-connections, default: 512}
+    max_connections_per_client: {flag: --max-connections-per-client, default: 32}
   license:
     name: see the repository
 servers:
@@ -186,6 +211,7 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "422": {$ref: "#/components/responses/Unprocessable"}
+        "507": {$ref: "#/components/responses/InsufficientStorage"}
         "401": {$ref: "#/components/responses/Unauthorized"}
     get:
       tags: [records]
@@ -336,6 +362,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Error"}
+        "507": {$ref: "#/components/responses/InsufficientStorage"}
         "401": {$ref: "#/components/responses/Unauthorized"}
     get:
       tags: [jobs]
@@ -624,6 +651,41 @@ components:
       content:
         application/json:
           schema: {$ref: "#/components/schemas/Error"}
+    MethodNotAllowed:
+      description: |
+        The path has no such method (`method_not_allowed`); `Allow` lists those it has. Any
+        path of this document may answer it.
+      headers:
+        Allow:
+          schema: {type: string, example: "GET, HEAD, DELETE"}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    InsufficientStorage:
+      description: |
+        The server cannot store it (`insufficient_storage`; the message names the cause, such
+        as `no space left on device`); nothing of the request was kept.
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    RequestTimeout:
+      description: |
+        The request's headers did not arrive within header_timeout, or its body within
+        body_timeout (`request_timeout`); the connection is closed. Any path may answer it.
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    TooManyConnections:
+      description: |
+        The client address (429) or the server (503) has as many connections open as it may
+        (`too_many_connections`, `Retry-After: 1`); the connection is closed. Any path may
+        answer it.
+      headers:
+        Retry-After:
+          schema: {type: integer}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
 
   schemas:
     Error:
@@ -638,7 +700,8 @@ components:
               type: string
               enum: [invalid_json, invalid_multipart, invalid_parameter, invalid_request,
                      invalid_field, invalid_record, not_found, not_ready, conflict, queue_full,
-                     too_large, unavailable, internal_error, unauthorized]
+                     too_large, unavailable, internal_error, unauthorized, method_not_allowed,
+                     request_timeout, too_many_connections, insufficient_storage]
             message: {type: string}
             field:
               type: string

@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "slosh/server/http_server.hpp"
 #include "support/sloshd_process.hpp"
 
 extern char** environ;
@@ -1137,6 +1138,35 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
   EXPECT_NE(output.find("--max-connections-per-client (32) must not exceed --max-connections (16)"),
             std::string::npos)
       << output;
+}
+
+// Each connection limit is stated with its flag and its default where users look: the README's
+// command line, OpenAPI's x-connection-limits and --help.
+TEST(ServerCommandLine, ConnectionLimitsAreStatedWithTheirDefaults) {
+  const slosh::server::ConnectionLimits defaults;
+  const std::string readme = read_file(fs::path(SLOSH_SOURCE_DIR) / "README.md");
+  const std::string openapi = read_file(fs::path(SLOSH_SOURCE_DIR) / "api/openapi.yaml");
+  std::string help;
+  ASSERT_EQ(run_sloshd({"--help"}, help), 0);
+  const auto text = [](double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  };
+  const std::pair<std::string, std::string> limits[] = {
+      {"--header-timeout", text(defaults.header_timeout)},
+      {"--body-timeout", text(defaults.body_timeout)},
+      {"--max-connections", text(defaults.max_connections)},
+      {"--max-connections-per-client", text(defaults.max_connections_per_client)}};
+  for (const auto& [flag, value] : limits) {
+    EXPECT_NE(readme.find("[" + flag + " " + value + "]"), std::string::npos) << flag;
+    EXPECT_NE(openapi.find("{flag: " + flag + ", default: " + value), std::string::npos) << flag;
+    const std::size_t at = help.find("  " + flag + " ");
+    ASSERT_NE(at, std::string::npos) << flag;
+    EXPECT_NE(help.find("(" + value + (flag == "--max-connections-per-client" ? ";" : ")"), at),
+              std::string::npos)
+        << flag << " in --help:\n" << help;
+  }
 }
 
 // --executor slurm without Slurm's tools on PATH stops at start, saying why, instead of taking
