@@ -485,8 +485,8 @@ class MemoryImage {
   static void* same_udata(void* udata) { return udata; }
   static herr_t keep_udata(void*) { return 0; }
 
-  std::size_t size_ = 0;        // bytes of the driver's buffer
-  char* closed_ = nullptr;      // the buffer of the closed file, owned here
+  std::size_t size_ = 0;    // bytes of the driver's buffer
+  char* closed_ = nullptr;  // the buffer of the closed file, owned here
   std::size_t closed_size_ = 0;
 };
 
@@ -509,9 +509,9 @@ void build_hdf5(const std::string& path, const core::RunResult& result, const js
     H5FD_file_image_callbacks_t callbacks = image.callbacks();
     w.check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "set up a file in memory");
     // the library keeps a table of open files by name: one no other writer uses at the same time
-    Hid file = w.take(H5Fcreate(temporary_path_for(path).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
-                                fapl.get()),
-                      H5Fclose, "create the file in memory");
+    Hid file =
+        w.take(H5Fcreate(temporary_path_for(path).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+               H5Fclose, "create the file in memory");
     write_contents(w, file.get(), result, effective, record);
     w.check(file.close(), "close the file in memory");
   }

@@ -31,7 +31,7 @@ double parse_positive(const std::string& flag, const std::string& text) {
   return value;
 }
 
-constexpr double kMaxTimeout = 86400.0;      // s, a day: the longest header or body timeout
+constexpr double kMaxTimeout = 86400.0;           // s, a day: the longest header or body timeout
 constexpr std::int64_t kMaxConnections = 100000;  // an open file each, and a thread
 
 constexpr const char* kFlags[] = {"--host",          "--port",         "--data-dir",
@@ -40,8 +40,8 @@ constexpr const char* kFlags[] = {"--host",          "--port",         "--data-d
                                   "--max-steps",     "--token-file",   "--drain-seconds",
                                   "--executor",      "--slurm-partition", "--slurm-account",
                                   "--slurm-time",    "--slurm-option", "--slurm-setup",
-                                  "--slurm-poll",    "--slosh",
-                                  "--header-timeout", "--body-timeout", "--max-connections",
+                                  "--slurm-poll",    "--slosh",        "--header-timeout",
+                                  "--body-timeout",  "--max-connections",
                                   "--max-connections-per-client"};
 
 bool is_flag(const std::string& name) {
@@ -104,15 +104,14 @@ void apply(ServerConfig& c, const std::string& flag, const std::string& value) {
   } else if (flag == "--header-timeout" || flag == "--body-timeout") {
     const double seconds = parse_positive(flag, value);
     if (seconds > kMaxTimeout)
-      throw ConfigError(flag + " must be at most " + std::to_string(int(kMaxTimeout)) +
-                        " s, got " + value);
+      throw ConfigError(flag + " must be at most " + std::to_string(int(kMaxTimeout)) + " s, got " +
+                        value);
     (flag == "--header-timeout" ? c.connections.header_timeout : c.connections.body_timeout) =
         seconds;
   } else if (flag == "--max-connections") {
     c.connections.max_connections = int(parse_integer(flag, value, 1, kMaxConnections));
   } else if (flag == "--max-connections-per-client") {
-    c.connections.max_connections_per_client =
-        int(parse_integer(flag, value, 1, kMaxConnections));
+    c.connections.max_connections_per_client = int(parse_integer(flag, value, 1, kMaxConnections));
   } else if (flag == "--drain-seconds") {
     c.drain_seconds = value == "0" ? 0.0 : parse_positive(flag, value);
   } else {

@@ -308,8 +308,8 @@ class DeadlineStream : public httplib::Stream {
       if (listener_ == INVALID_SOCKET) return false;  // the server stops
       const auto wait = std::min({deadline - now, quiet_until - now, Clock::duration(kStopCheck)});
       pollfd p{sock_, POLLIN, 0};
-      const int ready = ::poll(
-          &p, 1, int(std::ceil(std::chrono::duration<double, std::milli>(wait).count())));
+      const int ready =
+          ::poll(&p, 1, int(std::ceil(std::chrono::duration<double, std::milli>(wait).count())));
       if (ready < 0 && errno != EINTR) return false;
       if (ready <= 0) continue;
       const ssize_t n = ::recv(sock_, buffer_.data(), buffer_.size(), 0);
@@ -410,8 +410,8 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
                      "Retry-After: 1\r\n");
       return false;
     case Admission::kServerFull:
-      log_limited("server-full", "connection from " + address + " refused: " +
-                                     std::to_string(limits_.max_connections) +
+      log_limited("server-full", "connection from " + address +
+                                     " refused: " + std::to_string(limits_.max_connections) +
                                      " open (--max-connections)");
       send_and_close(sock, 503, "Service Unavailable", "too_many_connections",
                      "the server has " + std::to_string(limits_.max_connections) +
@@ -420,12 +420,12 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
       return false;
   }
 
-  DeadlineStream stream(sock, limits_, std::chrono::seconds(read_timeout_sec_) +
-                                           std::chrono::microseconds(read_timeout_usec_),
-                        int(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000), svr_sock_);
+  DeadlineStream stream(
+      sock, limits_,
+      std::chrono::seconds(read_timeout_sec_) + std::chrono::microseconds(read_timeout_usec_),
+      int(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000), svr_sock_);
   bool ok = false;
-  for (std::size_t left = keep_alive_max_count_; left > 0 && svr_sock_ != INVALID_SOCKET;
-       --left) {
+  for (std::size_t left = keep_alive_max_count_; left > 0 && svr_sock_ != INVALID_SOCKET; --left) {
     stream.begin_request(Clock::now());
     // the wait for a request's first byte is bounded by the keep-alive timeout
     if (!stream.wait_for_request(std::chrono::seconds(keep_alive_timeout_sec_))) break;
@@ -440,10 +440,9 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
 
   const DeadlineStream::Missed missed = stream.missed();
   if (missed == DeadlineStream::Missed::kHeaders && stream.received()) {
-    log_limited("header-timeout", "connection from " + address +
-                                      " closed: request headers not complete within " +
-                                      seconds_text(limits_.header_timeout) +
-                                      " s (--header-timeout)");
+    log_limited("header-timeout",
+                "connection from " + address + " closed: request headers not complete within " +
+                    seconds_text(limits_.header_timeout) + " s (--header-timeout)");
     send_and_close(sock, 408, "Request Timeout", "request_timeout",
                    "the request line and headers did not arrive within header_timeout = " +
                        seconds_text(limits_.header_timeout) + " s");
@@ -455,9 +454,9 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
                    "the request body did not arrive within body_timeout = " +
                        seconds_text(limits_.body_timeout) + " s");
   } else if (missed == DeadlineStream::Missed::kHeadersTooLarge) {
-    send_and_close(sock, 431, "Request Header Fields Too Large", "too_large",
-                   "the request line and headers exceed " + std::to_string(kMaxHeaderBytes) +
-                       " bytes");
+    send_and_close(
+        sock, 431, "Request Header Fields Too Large", "too_large",
+        "the request line and headers exceed " + std::to_string(kMaxHeaderBytes) + " bytes");
   } else {
     ::shutdown(sock, SHUT_RDWR);
     ::close(sock);

@@ -59,8 +59,8 @@ void JobFiles::create(const std::string& id, const json& document) {
 }
 
 void JobFiles::write_status(const JobState& state) {
-  io::write_file_atomic(path(state.id, "status.json").string(),
-                        state_to_json(state).dump(2) + "\n", write_);
+  io::write_file_atomic(path(state.id, "status.json").string(), state_to_json(state).dump(2) + "\n",
+                        write_);
 }
 
 json JobFiles::read_document(const std::string& id) const {

@@ -609,7 +609,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   // ---- records
 
   post("/v1/records", [&, max_body_bytes](const Request& req, Response& res,
-                                               const ContentReader& reader) {
+                                          const ContentReader& reader) {
     answer(service, res, [&] {
       const std::optional<Body> body = read_body(req, res, reader, max_body_bytes);
       if (!body) return;
@@ -665,7 +665,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   // ---- jobs
 
   post("/v1/jobs", [&, max_body_bytes](const Request& req, Response& res,
-                                            const ContentReader& reader) {
+                                       const ContentReader& reader) {
     answer(service, res, [&] {
       if (!job_content_type(req.get_header_value("Content-Type")))
         return send_error(res, 415, "unsupported_media_type",
@@ -884,7 +884,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
   // have is answered 405 with the methods it has in Allow (RFC 9110, 15.5.6), not 404
 
   http.set_pre_routing_handler([token = std::move(token), routes](const Request& req,
-                                                                   Response& res) {
+                                                                  Response& res) {
     request_start = std::chrono::steady_clock::now();
     const bool open = token.empty() ||
                       (req.path == "/healthz" && (req.method == "GET" || req.method == "HEAD")) ||
@@ -900,8 +900,7 @@ void install_routes(httplib::Server& http, Service& service, std::size_t max_bod
       }
     }
     const std::vector<std::string> allowed = routes->methods_for(req.path);
-    if (allowed.empty() ||
-        std::find(allowed.begin(), allowed.end(), req.method) != allowed.end())
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), req.method) != allowed.end())
       return httplib::Server::HandlerResponse::Unhandled;
     res.set_header("Allow", joined(allowed, ", "));
     res.set_header("Connection", "close");  // as above: the body is not read

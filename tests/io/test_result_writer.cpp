@@ -632,7 +632,8 @@ namespace slosh::io {
 namespace {
 
 bool ends_with(const std::string& text, const std::string& tail) {
-  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+  return text.size() >= tail.size() &&
+         text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 // A WriteBytes that fails as a full disk does (ENOSPC) on the file whose final name ends in

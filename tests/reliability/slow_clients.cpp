@@ -255,15 +255,24 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--sloshd") o.sloshd = value();
-      else if (a == "--slow") o.slow = std::stoi(value());
-      else if (a == "--header-timeout") o.header_timeout = std::stod(value());
-      else if (a == "--requests") o.requests = std::stoi(value());
-      else if (a == "--interval-ms") o.interval_ms = std::stoi(value());
-      else if (a == "--spread") o.spread = value();
-      else if (a == "--check") o.check = true;
-      else if (a == "--report") o.report = value();
-      else return usage();
+      if (a == "--sloshd")
+        o.sloshd = value();
+      else if (a == "--slow")
+        o.slow = std::stoi(value());
+      else if (a == "--header-timeout")
+        o.header_timeout = std::stod(value());
+      else if (a == "--requests")
+        o.requests = std::stoi(value());
+      else if (a == "--interval-ms")
+        o.interval_ms = std::stoi(value());
+      else if (a == "--spread")
+        o.spread = value();
+      else if (a == "--check")
+        o.check = true;
+      else if (a == "--report")
+        o.report = value();
+      else
+        return usage();
     } catch (const std::exception&) {
       return usage();
     }
@@ -280,9 +289,10 @@ int main(int argc, char** argv) {
     std::vector<std::string> args;
     if (o.header_timeout > 0.0) args = {"--header-timeout", std::to_string(o.header_timeout)};
     SloshdProcess server(o.sloshd, root / "var", args, root / "sloshd.log");
-    std::printf("sloshd %d on port %d, header timeout %g s; %d slow connections, each sending "
-                "half its headers and then a byte a second\n",
-                int(server.pid()), server.port(), header_timeout, o.slow);
+    std::printf(
+        "sloshd %d on port %d, header timeout %g s; %d slow connections, each sending "
+        "half its headers and then a byte a second\n",
+        int(server.pid()), server.port(), header_timeout, o.slow);
 
     // one finished job, whose status is asked for
     httplib::Client c = server.client();

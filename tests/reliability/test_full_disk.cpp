@@ -111,7 +111,9 @@ class FullDisk : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(root_, ec);
   }
-  void start() { server_.emplace(SLOSHD_PATH, data_, std::vector<std::string>{}, root_ / "sloshd.log"); }
+  void start() {
+    server_.emplace(SLOSHD_PATH, data_, std::vector<std::string>{}, root_ / "sloshd.log");
+  }
 
   json wait_finished(httplib::Client& c, const std::string& id) {
     const auto deadline = Clock::now() + std::chrono::seconds(120);

@@ -124,8 +124,8 @@ class SlowClients : public ::testing::Test {
 TEST_F(SlowClients, OneAddressGetsItsShareOthersAreServedAndTheSlowOnesAreCutOnTime) {
   constexpr double kHeaderTimeout = 3.0;  // s, --header-timeout
   constexpr int kPerClient = 16;          // --max-connections-per-client
-  start({"--header-timeout", "3", "--max-connections-per-client", "16", "--max-connections",
-         "128"});
+  start(
+      {"--header-timeout", "3", "--max-connections-per-client", "16", "--max-connections", "128"});
 
   // 64 connections from one address: half a request line each
   for (int i = 0; i < 64; ++i) open_slow(client_address(0), "GET /healthz HTT");

@@ -2,7 +2,8 @@
 // and a fresh data directory, driven through httplib::Client. Records, JSON and multipart jobs
 // run to completion, every result form (JSON, CSV, HDF5 opened with the HDF5 C API, snapshots),
 // cancellation, deletion, a restart on the same data directory, every error answer (400, 401,
-// 404, 405, 409, 413, 422, 429) with its JSON body, and the bearer token (SLOSH_TOKEN, --token-file).
+// 404, 405, 409, 413, 422, 429) with its JSON body, and the bearer token (SLOSH_TOKEN,
+// --token-file).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -319,8 +320,7 @@ TEST_F(ServerTest, AMethodTheResourceDoesNotHaveIs405WithAllow) {
        "GET, HEAD"},
       {[&] { return c.Post("/v1/jobs/" + id + "/snapshots/0", body, "text/plain"); },
        "POST .../snapshots/0", "GET, HEAD"},
-      {[&] { return c.Options("/v1/jobs/" + id + "/frames"); }, "OPTIONS .../frames",
-       "GET, HEAD"},
+      {[&] { return c.Options("/v1/jobs/" + id + "/frames"); }, "OPTIONS .../frames", "GET, HEAD"},
   };
   for (const Case& k : cases) {
     SCOPED_TRACE(k.what);
@@ -874,8 +874,8 @@ TEST_F(ServerTest, UnknownAndPathLikeIdsAre404) {
       }
       // jobs and records have DELETE (the id is then refused: 404); results have none (405),
       // whatever the id, where the path is one of theirs ([^/]+ in place of the id)
-      const bool result_route = path.find("/result") != std::string::npos &&
-                                bad.find("%2F") == std::string::npos;
+      const bool result_route =
+          path.find("/result") != std::string::npos && bad.find("%2F") == std::string::npos;
       if (result_route) {
         expect_error(c.Delete(path), 405, "method_not_allowed");
       } else {
@@ -1126,8 +1126,7 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
     EXPECT_NE(output.find(flag), std::string::npos) << flag;
   }
   EXPECT_EQ(run_sloshd({"--header-timeout", "0"}, output), 2);
-  EXPECT_NE(output.find("--header-timeout must be a positive number, got '0'"),
-            std::string::npos)
+  EXPECT_NE(output.find("--header-timeout must be a positive number, got '0'"), std::string::npos)
       << output;
   EXPECT_EQ(run_sloshd({"--body-timeout", "1e9"}, output), 2);
   EXPECT_NE(output.find("--body-timeout must be at most 86400 s"), std::string::npos) << output;
@@ -1165,7 +1164,8 @@ TEST(ServerCommandLine, ConnectionLimitsAreStatedWithTheirDefaults) {
     ASSERT_NE(at, std::string::npos) << flag;
     EXPECT_NE(help.find("(" + value + (flag == "--max-connections-per-client" ? ";" : ")"), at),
               std::string::npos)
-        << flag << " in --help:\n" << help;
+        << flag << " in --help:\n"
+        << help;
   }
 }
 
@@ -1249,8 +1249,8 @@ TEST(ServerAuth, TokenFromTheEnvironmentGuardsEveryEndpointButHealthz) {
     expect_unauthorized(c.Post("/healthz", "{}", "application/json"), "POST /healthz");
     expect_unauthorized(c.Put("/v1/jobs", "{}", "application/json"), "PUT /v1/jobs");
     // with the token, a method the resource lacks is 405 (the token is checked first)
-    const auto lacking = c.Put("/v1/jobs", authorization("Bearer " + token), "{}",
-                               "application/json");
+    const auto lacking =
+        c.Put("/v1/jobs", authorization("Bearer " + token), "{}", "application/json");
     expect_error(lacking, 405, "method_not_allowed");
     if (lacking) {
       EXPECT_EQ(lacking->get_header_value("Allow"), "GET, HEAD, POST");

@@ -39,8 +39,7 @@ class WriteError : public std::runtime_error {
 
 /// Writes all of bytes to the open file descriptor fd, or throws WriteError for path (the final
 /// name of the file being written) with the errno of the failing call.
-using WriteBytes =
-    std::function<void(int fd, std::string_view bytes, const std::string& path)>;
+using WriteBytes = std::function<void(int fd, std::string_view bytes, const std::string& path)>;
 
 /// The WriteBytes of every writer by default: write(2) until every byte is written (EINTR is
 /// retried, a short write continues).

@@ -2,9 +2,8 @@
 // Writing run results: the JSON result document, CSV time series, and HDF5 with an XDMF file
 // beside it so ParaView opens the snapshots. All three carry the same content.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "slosh/core/accelerogram.hpp"
 #include "slosh/core/result.hpp"

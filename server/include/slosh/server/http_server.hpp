@@ -23,8 +23,8 @@ struct ConnectionLimits {
   // until its request line and headers are complete; also: no more than httplib's read timeout
   // (5 s) between two bytes
   double header_timeout = 10.0;
-  double body_timeout = 60.0;  // s from the end of the headers until the body is complete
-  int max_connections = 512;   // connections open at once, from all clients
+  double body_timeout = 60.0;           // s from the end of the headers until the body is complete
+  int max_connections = 512;            // connections open at once, from all clients
   int max_connections_per_client = 32;  // connections open at once from one client address
 };
 

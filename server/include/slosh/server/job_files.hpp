@@ -16,8 +16,8 @@
 namespace slosh::server {
 
 /// Removes the files in dir whose names mark them as temporary (io::FileGroup writes
-/// <file>.tmp.<pid>.<n> and renames it): what a crash left of interrupted writes. Only while no other process writes there (the service holds the data directory's
-/// lock). Errors are ignored.
+/// <file>.tmp.<pid>.<n> and renames it): what a crash left of interrupted writes. Only while no
+/// other process writes there (the service holds the data directory's lock). Errors are ignored.
 void remove_temporary_files(const std::filesystem::path& dir);
 
 /// The jobs directory. Ids must have passed is_valid_id(); nothing here checks them again.

@@ -49,11 +49,11 @@ using LogSink = std::function<void(const std::string& line)>;
 class ServiceError : public std::runtime_error {
  public:
   enum class Kind {
-    kNotFound,     // no such record or job
-    kConflict,     // e.g. deleting a record that queued or running jobs use
-    kNotReady,     // results asked for before the job has any
-    kQueueFull,    // the queue holds queue_size jobs already
-    kUnavailable,  // shutting down
+    kNotFound,             // no such record or job
+    kConflict,             // e.g. deleting a record that queued or running jobs use
+    kNotReady,             // results asked for before the job has any
+    kQueueFull,            // the queue holds queue_size jobs already
+    kUnavailable,          // shutting down
     kInsufficientStorage,  // the data directory cannot take what was to be stored (full disk)
   };
   ServiceError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
