@@ -442,13 +442,14 @@ class MemoryImage {
   }
 
   // The file's bytes once it is closed: up to its end-of-file address, which the version 2
-  // superblock (the 1.8 format, HDF5 File Format Specification, section II.A) stores at byte
-  // 28 as 8 little-endian bytes; the buffer itself ends at a multiple of the driver's increment.
+  // superblock (the 1.8 format, HDF5 File Format Specification, section II.A: the version at
+  // byte 8, the size of addresses at byte 9) stores at byte 28 as 8 little-endian bytes; the
+  // buffer itself ends at a multiple of the driver's increment.
   std::string_view bytes() const {
     if (closed_ == nullptr) return {};
     std::size_t size = closed_size_;
     const auto* b = reinterpret_cast<const unsigned char*>(closed_);
-    if (size >= 36 && b[8] == 2 && b[13] == 8) {
+    if (size >= 36 && b[8] == 2 && b[9] == 8) {
       std::uint64_t eof = 0;
       for (int i = 7; i >= 0; --i) eof = (eof << 8) | b[28 + i];
       if (eof > 0 && eof <= size) size = static_cast<std::size_t>(eof);

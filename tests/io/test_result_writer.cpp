@@ -503,6 +503,17 @@ TEST_F(ResultHdf5, LeavesNoTemporaryFiles) {
   EXPECT_EQ(dir_.entries(), (std::vector<std::string>{"run.h5", "run.xmf"}));
 }
 
+// The file is built in memory in blocks; what is written ends where the file's data ends (its
+// end-of-allocation address), with no padding of the last block.
+TEST_F(ResultHdf5, TheFileEndsWhereItsDataEnds) {
+  const H5 file(H5Fopen(h5_path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  haddr_t eoa = 0;
+  ASSERT_GE(H5Fget_eoa(file.get(), &eoa), 0);
+  EXPECT_EQ(fs::file_size(h5_path()), eoa);
+  EXPECT_LT(eoa, 65536u);  // far less than one block of the in-memory file
+}
+
 TEST_F(ResultHdf5, XdmfDescribesTheSnapshotsByBaseName) {
   const fs::path xmf = dir_.path() / "run.xmf";
   ASSERT_TRUE(fs::exists(xmf));
