@@ -118,10 +118,16 @@ add_test(NAME slosh_bench_ensemble_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_bench.sh
                  $<TARGET_FILE:bench_ensemble>)
 set_tests_properties(slosh_bench_ensemble_smoke PROPERTIES LABELS bench TIMEOUT 120)
+add_test(NAME slosh_bench_converge_smoke
+         COMMAND $<TARGET_FILE:bench_converge> --smoke)
+set_tests_properties(slosh_bench_converge_smoke PROPERTIES LABELS bench TIMEOUT 120)
 # the ensemble tables of docs/ensembles.md are the files bench_ensemble wrote (default run); an
 # ensemble of another seed agrees with them within its sampling error (label long, minutes)
 add_test(NAME slosh_ensemble_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_docs.py ${CMAKE_SOURCE_DIR})
+# the convergence tables of docs/convergence.md are the file bench_converge wrote
+add_test(NAME slosh_convergence_docs
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_convergence_docs.py ${CMAKE_SOURCE_DIR})
 add_test(NAME slosh_ensemble_rerun
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_docs.py ${CMAKE_SOURCE_DIR}
                  --rerun $<TARGET_FILE:bench_ensemble>)
