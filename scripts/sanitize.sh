@@ -117,7 +117,7 @@ for stage in "${stages[@]}"; do
       run_gtest "$dir/sanitize-server" "$dir/tests/slosh_server_tests" || status=1
       # the engine's second thread (pair rows and particle loops handed to a helper)
       run_gtest "$dir/sanitize-core-threads" "$dir/tests/slosh_core_tests" \
-        --gtest_filter='SphStep.RunIsDeterministicForAnyThreadCount:SphStep.VariableStep*' || status=1
+        --gtest_filter='SphStep.RunIsDeterministicForAnyThreadCount:SphStep.VariableStep*:SphStep.CopiedState*' || status=1
       unset TSAN_OPTIONS
       check_reports $dir || status=1
       echo "sanitize: tsan tests ran in $((SECONDS - run_start)) s"

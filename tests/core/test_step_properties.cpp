@@ -1,11 +1,12 @@
-// Properties of the time-step loop: it allocates nothing, and a run is deterministic whatever
-// the number of pair-loop threads.
+// Properties of the time-step loop: it allocates nothing, a run is deterministic whatever the
+// number of pair-loop threads, and a copied state runs on threads of its own.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <thread>
 
 #include "slosh/core/run.hpp"
 #include "slosh/core/sph.hpp"
@@ -84,6 +85,52 @@ TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
     }
   }
   EXPECT_GT(r1.probes[0].peak.max, 0.001);  // the liquid moved: the comparison means something
+}
+
+// A copy of a two-thread state holds no thread of the original's (an assignment keeps the
+// target's own), so copies can run side by side: the original and two copies, stepped at once
+// on threads of their own, each end where a fresh one-thread state stepped alike ends.
+TEST(SphStep, CopiedStateRunsOnThreadsOfItsOwn) {
+  const SimParams p = paper_params();
+  auto shake = [&](std::int64_t k) { return 3.0 * std::sin(2.0 * M_PI * 1.13 * double(k) * p.dt); };
+  auto run = [&](SimState& s, std::int64_t from, std::int64_t to) {
+    bool ok = true;
+    for (std::int64_t k = from; k < to; ++k) ok = ok && step(p, s, shake(k)).ok;
+    return ok;
+  };
+  SimState reference = make_initial_state(p);
+  ASSERT_TRUE(run(reference, 0, 3000));
+
+  SimState original = make_initial_state(p);
+  set_threads(original, 2);
+  ASSERT_TRUE(run(original, 0, 1000));
+  ASSERT_NE(original.worker.get(), nullptr);
+  const std::int64_t rebuilds_at_copy = original.rebuilds;
+  SimState copy = original;
+  EXPECT_EQ(copy.worker.get(), nullptr);
+  SimState assigned = make_initial_state(p);
+  set_threads(assigned, 2);
+  const PairWorker* own = assigned.worker.get();
+  assigned = original;
+  EXPECT_EQ(assigned.worker.get(), own);
+  set_threads(copy, 2);
+  EXPECT_NE(copy.worker.get(), original.worker.get());
+
+  bool ok[3] = {false, false, false};
+  SimState* states[3] = {&original, &copy, &assigned};
+  std::thread runners[3];
+  for (int r = 0; r < 3; ++r)
+    runners[r] = std::thread([&, r] { ok[r] = run(*states[r], 1000, 3000); });
+  for (std::thread& t : runners) t.join();
+  for (int r = 0; r < 3; ++r) {
+    ASSERT_TRUE(ok[r]) << r;
+    EXPECT_EQ(states[r]->x, reference.x) << r;
+    EXPECT_EQ(states[r]->y, reference.y) << r;
+    EXPECT_EQ(states[r]->u, reference.u) << r;
+    EXPECT_EQ(states[r]->v, reference.v) << r;
+    EXPECT_EQ(states[r]->rho, reference.rho) << r;
+    EXPECT_GT(states[r]->rebuilds, rebuilds_at_copy) << r;  // the copies rebuilt their lists
+  }
 }
 
 // The first progress report comes at the first check, step 256, with an estimate of the time

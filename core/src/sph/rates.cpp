@@ -43,9 +43,10 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
     auto* part = static_cast<Chunk1*>(c);
     part->wall = sph::pair_rows(part->job, kPass, part->begin, part->end);
   };
-  if (s.worker) s.worker->start(run_chunk1, &chunk1);
+  PairWorker* const worker = s.worker.get();
+  if (worker) worker->start(run_chunk1, &chunk1);
   const double wall0 = sph::pair_rows(job, kPass, s.chunk_start[0], s.chunk_start[1]);
-  if (s.worker) s.worker->wait();
+  if (worker) worker->wait();
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) s.pair_cache_valid = true;
   if constexpr (kMomentum) s.wall_force = wall0 + chunk1.wall;

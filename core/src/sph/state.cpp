@@ -46,10 +46,17 @@ StepStatus finish_step(const SimParams& p, SimState& s, const StepCheck& c) {
 
 }  // namespace sph
 
-void set_threads(SimState& s, int threads) {
-  if (threads >= 2 && !s.worker) s.worker = std::make_shared<PairWorker>();
-  if (threads < 2) s.worker.reset();
+PairThread::PairThread() noexcept = default;
+PairThread::PairThread(PairThread&&) noexcept = default;
+PairThread& PairThread::operator=(PairThread&&) noexcept = default;
+PairThread::~PairThread() = default;
+
+void PairThread::enable(bool on) {
+  if (on && !worker_) worker_ = std::make_unique<PairWorker>();
+  if (!on) worker_.reset();
 }
+
+void set_threads(SimState& s, int threads) { s.worker.enable(threads >= 2); }
 
 SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed) {
   SimState s;

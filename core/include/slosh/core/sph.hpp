@@ -37,6 +37,27 @@ struct CacheAligned {
 };
 using AlignedDoubles = std::vector<double, CacheAligned<double>>;
 
+/// The helper thread of one state's pair loop (set_threads()), or none. It belongs to its
+/// state alone: a copy of a state starts without one (it runs on one thread until
+/// set_threads() gives it its own), an assignment keeps the target's own, a move takes it
+/// along. Results do not depend on it.
+class PairThread {
+ public:
+  PairThread() noexcept;
+  PairThread(const PairThread&) noexcept : PairThread() {}
+  PairThread& operator=(const PairThread&) noexcept { return *this; }
+  PairThread(PairThread&&) noexcept;
+  PairThread& operator=(PairThread&&) noexcept;
+  ~PairThread();
+  /// Starts the thread (on) or stops it (off); nothing when it already is so.
+  void enable(bool on);
+  /// The worker, or null when the pair loop runs on the calling thread only.
+  PairWorker* get() const { return worker_.get(); }
+
+ private:
+  std::unique_ptr<PairWorker> worker_;
+};
+
 /// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
 /// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
 /// never grows afterwards, so the time-step loop does not allocate.
@@ -99,7 +120,7 @@ struct SimState {
   static constexpr int kChunks = 2;
   std::array<int, kChunks + 1> chunk_start{};
   std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
-  std::shared_ptr<PairWorker> worker;   // runs chunk 1 on a second thread; null = one thread
+  PairThread worker;                    // runs chunk 1 on a second thread; none = one thread
 
   // run bookkeeping
   double time = 0.0;                     // s
