@@ -221,7 +221,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
 
   // the state at t0, with the wall force of the initial rates
   refresh_neighbours(p, s);
-  compute_rates(p, s, record.at(s.time));
+  ParticleRates initial_rates;
+  compute_rates(p, s, record.at(s.time), initial_rates);
   force.start(t0, s.wall_force, output.force_window, p.dt);
   double force_peak = std::abs(s.wall_force), force_peak_t = t0;  // N/m, s
   sample(view_of(s));

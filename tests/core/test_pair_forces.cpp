@@ -74,7 +74,8 @@ TEST_P(PairForces, MatchTheDirectSum) {
   SimState s = jittered_state(p, 2024u);  // the paper tank at 40 across
   const double a_g = 0.7;
   refresh_neighbours(p, s);
-  compute_rates(p, s, a_g);
+  ParticleRates rates;
+  compute_rates(p, s, a_g, rates);
   set_isa(before);
 
   const std::vector<Point> all = particles_and_images(p, s);
@@ -118,9 +119,9 @@ TEST_P(PairForces, MatchTheDirectSum) {
       scale_r = std::max(scale_r, std::abs(dr));
       if (b.ghost) wall += m * fx;
     }
-    err_a = std::max({err_a, std::abs(s.du[s.head][i] - (ax - a_g)),
-                      std::abs(s.dv[s.head][i] - (ay - kGravity))});
-    err_r = std::max(err_r, std::abs(s.drho[s.head][i] - ar));
+    err_a = std::max({err_a, std::abs(rates.du[i] - (ax - a_g)),
+                      std::abs(rates.dv[i] - (ay - kGravity))});
+    err_r = std::max(err_r, std::abs(rates.drho[i] - ar));
   }
   EXPECT_LT(err_a, 1e-11 * scale_a);
   EXPECT_LT(err_r, 1e-11 * scale_r);
@@ -167,12 +168,13 @@ TEST(DensityDiffusion, HydrostaticFormKeepsTheColumnAtRest) {
     const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
     SimState s = make_initial_state(p);
     refresh_neighbours(p, s);
-    compute_rates(p, s, 0.0);
+    ParticleRates rates;
+    compute_rates(p, s, 0.0, rates);
     double worst = 0.0;
     for (int i = 0; i < p.particles; ++i) {
       const bool interior = s.x[i] > p.h && s.x[i] < p.tank.length - p.h && s.y[i] > p.h &&
                             s.y[i] < p.tank.fill_height - p.h;
-      if (interior) worst = std::max(worst, std::abs(s.drho[s.head][i]));
+      if (interior) worst = std::max(worst, std::abs(rates.drho[i]));
     }
     return worst;  // kg/m^3/s
   };

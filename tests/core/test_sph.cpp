@@ -277,9 +277,10 @@ TEST_P(SphPairForces, InternalForcesCancel) {
     const SimParams p = params_for(n);
     SimState s = jittered_state(p, 12345u);
     refresh_neighbours(p, s);
-    compute_rates(p, s, a_g);
+    ParticleRates rates;
+    compute_rates(p, s, a_g, rates);
     ASSERT_GT(s.ghosts, 0);
-    const std::vector<double>& du = s.du[s.head];
+    const std::vector<double>& du = rates.du;
     double sum = 0.0, scale = 0.0;
     for (int k = 0; k < p.particles; ++k) {
       sum += p.mass * (du[k] + a_g);
@@ -303,10 +304,11 @@ TEST_P(SphPairForces, InternalForcesCancel) {
       s.y[k] += 0.4;
     }
     refresh_neighbours(p, s);
-    compute_rates(p, s, a_g);
+    ParticleRates rates;
+    compute_rates(p, s, a_g, rates);
     ASSERT_EQ(s.ghosts, 0);
-    const std::vector<double>& du = s.du[s.head];
-    const std::vector<double>& dv = s.dv[s.head];
+    const std::vector<double>& du = rates.du;
+    const std::vector<double>& dv = rates.dv;
     double fx = 0.0, fy = 0.0, scale = 0.0;
     for (int k = 0; k < p.particles; ++k) {
       fx += p.mass * (du[k] + a_g);

@@ -22,34 +22,35 @@ constexpr double kAB[4][4] = {
 
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
 // (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
-// Crank-Nicolson for the positions (eq. 18). The history ring is SimState::du, dv, drho.
-StepStatus step_ab4(const SimParams& p, SimState& s, double a_g) {
+// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History.
+StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) {
   update_neighbours(p, s);
   // rates F (acceleration) and G (density rate) at step k
-  s.head = (s.head + 1) & 3;
-  compute_rates(p, s, a_g);
-  s.history = std::min(s.history + 1, 4);
+  h.head = (h.head + 1) & 3;
+  run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
+                         h.slot[h.head].drho.data());
+  h.count = std::min(h.count + 1, 4);
 
   // integrate: AB4 for velocity and density (seed eqs. 16-17; lower order while the history
   // fills), bounce-back (eq. 15) on the new velocity, Crank-Nicolson for position (eq. 18)
   // (unused history slots have zero coefficients, so the four-term sum holds at every order)
-  const double* c = kAB[s.history - 1];
-  const int slot0 = s.head, slot1 = (s.head + 3) & 3, slot2 = (s.head + 2) & 3,
-            slot3 = (s.head + 1) & 3;
+  const double* c = kAB[h.count - 1];
+  const ParticleRates &r0 = h.slot[h.head], &r1 = h.slot[(h.head + 3) & 3],
+                      &r2 = h.slot[(h.head + 2) & 3], &r3 = h.slot[(h.head + 1) & 3];
   // everything the loop reads, as locals: a store through the byte array `bounced` may alias
   // anything, and would otherwise make the compiler reload each value read through s or p
-  const double* __restrict du0 = s.du[slot0].data();
-  const double* __restrict du1 = s.du[slot1].data();
-  const double* __restrict du2 = s.du[slot2].data();
-  const double* __restrict du3 = s.du[slot3].data();
-  const double* __restrict dv0 = s.dv[slot0].data();
-  const double* __restrict dv1 = s.dv[slot1].data();
-  const double* __restrict dv2 = s.dv[slot2].data();
-  const double* __restrict dv3 = s.dv[slot3].data();
-  const double* __restrict dr0 = s.drho[slot0].data();
-  const double* __restrict dr1 = s.drho[slot1].data();
-  const double* __restrict dr2 = s.drho[slot2].data();
-  const double* __restrict dr3 = s.drho[slot3].data();
+  const double* __restrict du0 = r0.du.data();
+  const double* __restrict du1 = r1.du.data();
+  const double* __restrict du2 = r2.du.data();
+  const double* __restrict du3 = r3.du.data();
+  const double* __restrict dv0 = r0.dv.data();
+  const double* __restrict dv1 = r1.dv.data();
+  const double* __restrict dv2 = r2.dv.data();
+  const double* __restrict dv3 = r3.dv.data();
+  const double* __restrict dr0 = r0.drho.data();
+  const double* __restrict dr1 = r1.drho.data();
+  const double* __restrict dr2 = r2.drho.data();
+  const double* __restrict dr3 = r3.drho.data();
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
   double* __restrict u = s.u.data();
@@ -120,13 +121,21 @@ StepStatus step_ab4(const SimParams& p, SimState& s, double a_g) {
 // inside.
 class Ab4CrankNicolson final : public TimeIntegrator {
  public:
+  // the history, zero, in its own alternative of the state's data
+  static Ab4History& history(const SimParams& p, SimState& s) {
+    if (Ab4History* h = std::get_if<Ab4History>(&s.integrator)) return *h;
+    Ab4History& h = s.integrator.emplace<Ab4History>();
+    for (ParticleRates& r : h.slot) r.resize(p.particles);
+    return h;
+  }
   const char* name() const override { return "ab4"; }
   double courant() const override { return 0.1; }
   bool variable_step(const SimParams&) const override { return false; }
   double step_size(const SimParams& p, const SimState&, double) const override { return p.dt; }
+  void prepare(const SimParams& p, SimState& s) const override { history(p, s); }
   StepStatus advance(const SimParams& p, SimState& s, double, double a_start,
                      double) const override {
-    return step_ab4(p, s, a_start);
+    return step_ab4(p, s, history(p, s), a_start);
   }
 };
 

@@ -47,7 +47,7 @@ StepStatus settle(const SimParams& p, SimState& s, const std::atomic<bool>* canc
   // restart at rest from the settled positions and densities
   std::fill(s.u.begin(), s.u.end(), 0.0);
   std::fill(s.v.begin(), s.v.end(), 0.0);
-  s.history = 0;
+  std::visit([](auto& data) { data.restart(); }, s.integrator);
   s.time = 0.0;
   s.step = 0;
   s.max_density_deviation = 0.0;

@@ -71,9 +71,10 @@ template void run_pass<Pass::kForce>(const SimParams&, SimState&, double, double
 
 }  // namespace sph
 
-void compute_rates(const SimParams& p, SimState& s, double a_g) {
-  sph::run_pass<sph::Pass::kFused>(p, s, a_g, s.du[s.head].data(), s.dv[s.head].data(),
-                         s.drho[s.head].data());
+void compute_rates(const SimParams& p, SimState& s, double a_g, ParticleRates& rates) {
+  rates.resize(p.particles);
+  sph::run_pass<sph::Pass::kFused>(p, s, a_g, rates.du.data(), rates.dv.data(),
+                                   rates.drho.data());
 }
 
 }  // namespace slosh::core

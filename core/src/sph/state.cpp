@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
 #include "sph/worker.hpp"
 
@@ -62,11 +63,7 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   SimState s;
   const int n = p.particles;
   for (auto* f : {&s.x, &s.y, &s.u, &s.v, &s.rho, &s.p, &s.x_build, &s.y_build}) f->assign(n, 0.0);
-  for (int k = 0; k < 4; ++k) {
-    s.du[k].assign(n, 0.0);
-    s.dv[k].assign(n, 0.0);
-    s.drho[k].assign(n, 0.0);
-  }
+  integrator_for(p.numerics.integrator).prepare(p, s);
   s.skin = sph::kSkinFraction * p.h;
   s.cell_size = p.h + s.skin;
   const int gcap = sph::ghost_capacity(p, s.cell_size);

@@ -9,9 +9,23 @@
 #include "sph/walls.hpp"
 
 namespace slosh::core {
+namespace sph {
+namespace {
+
+// The integrator's rates, zero and not current, in its own alternative of the state's data.
+SymplecticRates& rates_of(const SimParams& p, SimState& s) {
+  if (SymplecticRates* r = std::get_if<SymplecticRates>(&s.integrator)) return *r;
+  SymplecticRates& r = s.integrator.emplace<SymplecticRates>();
+  for (auto* f : {&r.du, &r.dv, &r.drho_start, &r.drho_end}) f->assign(p.particles, 0.0);
+  return r;
+}
+
+}  // namespace
+}  // namespace sph
 
 StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_g_start,
                            double a_g_end) {
+  SymplecticRates& rates = sph::rates_of(p, s);
   const int n = p.particles;
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
@@ -19,16 +33,15 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   double* __restrict v = s.v.data();
   double* __restrict rho = s.rho.data();
   double* __restrict pres = s.p.data();
-  double* __restrict fu = s.du[0].data();  // acceleration of the current state
-  double* __restrict fv = s.dv[0].data();
-  double* __restrict g0 = s.drho[0].data();  // density rates at x_n and at x_n+1
-  double* __restrict g1 = s.drho[1].data();
-  if (s.history == 0) {  // no rates of the current state yet: the first step, or after settling
+  double* __restrict fu = rates.du.data();  // acceleration of the current state
+  double* __restrict fv = rates.dv.data();
+  double* __restrict g0 = rates.drho_start.data();  // density rates at x_n and at x_n+1
+  double* __restrict g1 = rates.drho_end.data();
+  if (!rates.current) {  // no rates of the current state yet: the first step, or after settling
     sph::update_neighbours(p, s);
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_start, fu, fv, nullptr);
-    s.head = 0;
-    s.history = 1;
+    rates.current = true;
   } else if (!s.pair_cache_valid) {  // the lists were rebuilt since the last step
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
   }
@@ -131,6 +144,7 @@ class StormerVerlet final : public TimeIntegrator {
     if (limit < 1e-3 * p.dt) return limit;
     return left < 2.0 * limit ? left / std::ceil(left / limit - 1e-9) : limit;
   }
+  void prepare(const SimParams& p, SimState& s) const override { rates_of(p, s); }
   StepStatus advance(const SimParams& p, SimState& s, double dt, double a_start,
                      double a_end) const override {
     return step_symplectic(p, s, dt, a_start, a_end);

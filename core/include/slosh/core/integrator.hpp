@@ -9,9 +9,10 @@
 
 namespace slosh::core {
 
-/// An integrator: its time-step rule and its step. Integrators are stateless; what they carry
-/// from one step to the next (the Adams-Bashforth history, the rates of the current state)
-/// lives in SimState, so that a state is a value that can be copied or restarted.
+/// An integrator: its time-step rule, its step and its own data. The integrator objects are
+/// stateless; what one carries from one step to the next (the Adams-Bashforth history, the
+/// rates of the current state) is its alternative of the state's IntegratorData, so that a
+/// state is a value that can be copied or restarted.
 class TimeIntegrator {
  public:
   virtual ~TimeIntegrator() = default;
@@ -26,6 +27,9 @@ class TimeIntegrator {
   /// The next step (s) from the state, `left` seconds before the end of the record (left > 0).
   /// A step below 1e-3 params.dt means the flow has become too violent for the criteria.
   virtual double step_size(const SimParams& params, const SimState& state, double left) const = 0;
+  /// Gives the state this integrator's own data, sized for params.particles and empty, unless
+  /// it holds them already (advance() does so too, before its first step).
+  virtual void prepare(const SimParams& params, SimState& state) const = 0;
   /// Advances the state by dt under the ground acceleration a_start (m/s^2) at the start of
   /// the step and a_end at its end, with the end-of-step checks of step() (sph.hpp).
   virtual StepStatus advance(const SimParams& params, SimState& state, double dt, double a_start,

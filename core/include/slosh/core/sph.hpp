@@ -14,6 +14,7 @@
 #include <new>
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "slosh/core/params.hpp"
@@ -58,6 +59,49 @@ class PairThread {
   std::unique_ptr<PairWorker> worker_;
 };
 
+/// The rates of the fluid particles, in particle order: one evaluation of the SPH equations.
+struct ParticleRates {
+  std::vector<double> du, dv;  // m/s^2, acceleration F (seed eqs. 10, 12 and the body force)
+  std::vector<double> drho;    // kg/m^3/s, density rate G (seed eq. 9)
+  /// Sizes the three to n particles (allocating only when they are smaller).
+  void resize(int n) {
+    du.resize(n);
+    dv.resize(n);
+    drho.resize(n);
+  }
+};
+
+/// The Adams-Bashforth integrator's own data (core/src/sph/ab4_crank_nicolson.cpp): the history
+/// of the rates, a ring of four slots (seed eqs. 16-17).
+struct Ab4History {
+  std::array<ParticleRates, 4> slot;
+  int count = 0;  // valid slots, 0..4
+  int head = 0;   // slot holding the most recent rates
+  /// Forgets the history (the next step starts again at first order).
+  void restart() { count = 0; }
+};
+
+/// The symplectic integrator's own data (core/src/sph/symplectic.cpp): the accelerations of
+/// the current state, kept from the end of the last step, and the density rates of a step.
+struct SymplecticRates {
+  std::vector<double> du, dv;      // m/s^2, acceleration F of the current state
+  std::vector<double> drho_start;  // kg/m^3/s, density rate G at x_n (of the half-step velocity)
+  std::vector<double> drho_end;    // kg/m^3/s, density rate G at x_n+1
+  bool current = false;            // whether du, dv hold the rates of the current state
+  /// Forgets the kept rates (the next step evaluates them first).
+  void restart() { current = false; }
+};
+
+/// The data of no integrator: a state that no integrator has prepared.
+struct NoIntegratorData {
+  void restart() {}
+};
+
+/// What the integrator that steps a state carries from one step to the next: one alternative
+/// per integrator, which that integrator alone chooses (TimeIntegrator::prepare, integrator.hpp)
+/// and touches.
+using IntegratorData = std::variant<NoIntegratorData, Ab4History, SymplecticRates>;
+
 /// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
 /// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
 /// never grows afterwards, so the time-step loop does not allocate.
@@ -68,13 +112,8 @@ struct SimState {
   std::vector<double> rho;    // kg/m^3, density (integrated by continuity, seed eq. 9)
   std::vector<double> p;      // Pa, pressure from the Tait equation (seed eq. 13)
 
-  // Adams-Bashforth history of the rates, a ring of four slots (seed eqs. 16-17). The
-  // symplectic integrator keeps the rates of the current state in slot 0 and its half-step
-  // velocity and density in slot 1.
-  std::array<std::vector<double>, 4> du, dv;  // m/s^2, acceleration F
-  std::array<std::vector<double>, 4> drho;    // kg/m^3/s, density rate G
-  int history = 0;  // valid slots, 0..4 (symplectic: 1 once slot 0 holds the current rates)
-  int head = 0;     // slot holding the most recent rates
+  // the data of the integrator of params.numerics, prepared by make_initial_state()
+  IntegratorData integrator;
 
   // ghost particles (seed eq. 14): mirror images of the fluid particles near a wall. The set
   // is fixed between neighbour-list rebuilds; each ghost's position and velocity follow its
@@ -137,7 +176,8 @@ struct SimState {
 
 /// Creates the initial state: particles at the centres of a regular nx x ny lattice filling
 /// the still liquid, at rest, with hydrostatic density from the Tait equation inverted for
-/// p = rho0 g (h_l - y). Allocates every buffer the run needs. A non-zero perturbation_seed
+/// p = rho0 g (h_l - y). Allocates every buffer the run needs, the data of the integrator of
+/// params.numerics included. A non-zero perturbation_seed
 /// moves each particle by a pseudo-random amount drawn from it (splitmix64), uniform within
 /// 1e-6 of the spacing along each axis: the members of an ensemble, which differ only by it.
 SimState make_initial_state(const SimParams& params, std::uint64_t perturbation_seed = 0);
@@ -173,11 +213,11 @@ StepStatus step_symplectic(const SimParams& params, SimState& state, double dt, 
 
 /// Settles a fresh state at rest (params.numerics.settle_time; nothing when 0): steps it with
 /// a_g = 0 while multiplying the velocities by exp(-dt / settle_damping_time) after each step,
-/// then sets the velocities, the Adams-Bashforth history, time, step count, density-deviation
-/// maximum and bounce counters to zero, keeping the settled positions and densities. Returns the
-/// failing step's status (reason prefixed "while settling: ") if the state diverges, or a
-/// status with reason "cancelled while settling" when *cancel becomes true (checked every 256
-/// steps).
+/// then sets the velocities, time, step count, density-deviation maximum and bounce counters to
+/// zero and restarts the integrator's data (the restart() of its IntegratorData), keeping the
+/// settled positions and densities. Returns the failing step's status (reason prefixed "while
+/// settling: ") if the state diverges, or a status with reason "cancelled while settling" when
+/// *cancel becomes true (checked every 256 steps).
 StepStatus settle(const SimParams& params, SimState& state,
                   const std::atomic<bool>* cancel = nullptr);
 
@@ -185,10 +225,11 @@ StepStatus settle(const SimParams& params, SimState& state,
 /// by compute_rates(). step() rebuilds by itself when needed.
 void refresh_neighbours(const SimParams& params, SimState& state);
 
-/// Evaluates the rates of the current state (accelerations, density rates, wall force) into
-/// the newest history slot without advancing time; exposed for tests of the discretisation.
+/// Evaluates the rates of the current state into `rates` (resized to the particle count) and
+/// the wall force into state.wall_force, without advancing time or touching the integrator's
+/// data; for the run's initial wall force and for tests of the discretisation.
 /// Precondition: refresh_neighbours() was called for the current positions.
-void compute_rates(const SimParams& params, SimState& state, double a_g);
+void compute_rates(const SimParams& params, SimState& state, double a_g, ParticleRates& rates);
 
 /// Runs the pair loop on `threads` threads (1 or 2; more are capped at kChunks): starts a
 /// helper thread owned by the state, which it stops when the state is destroyed. Results do not
