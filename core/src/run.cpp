@@ -32,7 +32,8 @@ struct StateView {
 };
 
 StateView view_of(const SimState& s) {
-  return {s.time, s.x.data(), s.y.data(), s.u.data(), s.v.data(), s.rho.data(), s.p.data()};
+  const Particles& f = s.particles;
+  return {s.time, f.x.data(), f.y.data(), f.u.data(), f.v.data(), f.rho.data(), f.p.data()};
 }
 
 // Reads the state at output instants without touching it. With a variable step the steps do
@@ -47,11 +48,12 @@ class Sampler {
   }
   void keep(const SimState& s) {
     t_before_ = s.time;
-    std::copy(s.x.begin(), s.x.end(), bx_.begin());
-    std::copy(s.y.begin(), s.y.end(), by_.begin());
-    std::copy(s.u.begin(), s.u.end(), bu_.begin());
-    std::copy(s.v.begin(), s.v.end(), bv_.begin());
-    std::copy(s.rho.begin(), s.rho.end(), brho_.begin());
+    const Particles& f = s.particles;
+    std::copy(f.x.begin(), f.x.end(), bx_.begin());
+    std::copy(f.y.begin(), f.y.end(), by_.begin());
+    std::copy(f.u.begin(), f.u.end(), bu_.begin());
+    std::copy(f.v.begin(), f.v.end(), bv_.begin());
+    std::copy(f.rho.begin(), f.rho.end(), brho_.begin());
     kept_ = true;
   }
   // The state at t, with t_before <= t <= s.time for a kept step; the stepped state itself
@@ -59,12 +61,13 @@ class Sampler {
   StateView at(const SimParams& p, const SimState& s, double t, double eps) {
     if (!kept_ || t >= s.time - eps || s.time <= t_before_) return view_of(s);
     const double w = std::clamp((t - t_before_) / (s.time - t_before_), 0.0, 1.0), w0 = 1.0 - w;
+    const Particles& f = s.particles;
     for (int i = 0; i < p.particles; ++i) {
-      ix_[i] = w0 * bx_[i] + w * s.x[i];
-      iy_[i] = w0 * by_[i] + w * s.y[i];
-      iu_[i] = w0 * bu_[i] + w * s.u[i];
-      iv_[i] = w0 * bv_[i] + w * s.v[i];
-      irho_[i] = w0 * brho_[i] + w * s.rho[i];
+      ix_[i] = w0 * bx_[i] + w * f.x[i];
+      iy_[i] = w0 * by_[i] + w * f.y[i];
+      iu_[i] = w0 * bu_[i] + w * f.u[i];
+      iv_[i] = w0 * bv_[i] + w * f.v[i];
+      irho_[i] = w0 * brho_[i] + w * f.rho[i];
       ip_[i] = tait_pressure(p, irho_[i]);
     }
     return {t, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data()};
@@ -223,8 +226,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   refresh_neighbours(p, s);
   ParticleRates initial_rates;
   compute_rates(p, s, record.at(s.time), initial_rates);
-  force.start(t0, s.wall_force, output.force_window, p.dt);
-  double force_peak = std::abs(s.wall_force), force_peak_t = t0;  // N/m, s
+  force.start(t0, s.diagnostics.wall_force, output.force_window, p.dt);
+  double force_peak = std::abs(s.diagnostics.wall_force), force_peak_t = t0;  // N/m, s
   sample(view_of(s));
   while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));
 
@@ -241,7 +244,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       std::snprintf(why, sizeof why,
                     "time step %.3g s below %.3g s (speed %.3g m/s, acceleration %.3g m/s^2) "
                     "at t = %.5f s",
-                    dt, dt_floor, s.max_speed, s.max_acceleration, s.time);
+                    dt, dt_floor, s.diagnostics.max_speed, s.diagnostics.max_acceleration,
+                    s.time);
       result.status = RunStatus::kDiverged;
       result.reason = why;
       break;
@@ -253,8 +257,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     if (observed) sampler.keep(s);
     const StepStatus status =
         integrator.advance(p, s, dt, record.at(s.time), record.at(s.time + dt));
-    force.add_step(s.time, s.wall_force);
-    diag.max_speed = std::max(diag.max_speed, s.max_speed);
+    force.add_step(s.time, s.diagnostics.wall_force);
+    diag.max_speed = std::max(diag.max_speed, s.diagnostics.max_speed);
     if (!status.ok) {
       result.status = RunStatus::kDiverged;
       result.reason = status.reason;
@@ -295,13 +299,15 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
 
   result.end_time = s.time;
   diag.steps = s.step;
-  diag.max_density_deviation = s.max_density_deviation;
-  diag.bounce_events = s.bounce_events;
-  diag.bounced_particles = std::count(s.bounced.begin(), s.bounced.end(), std::uint8_t{1});
+  diag.max_density_deviation = s.diagnostics.max_density_deviation;
+  diag.bounce_events = s.diagnostics.bounce_events;
+  const std::vector<std::uint8_t>& bounced = s.diagnostics.bounced;
+  diag.bounced_particles = std::count(bounced.begin(), bounced.end(), std::uint8_t{1});
+  const Particles& fluid = s.particles;
   int inside = 0;
   for (int i = 0; i < p.particles; ++i)
-    inside += (s.x[i] >= 0.0 && s.x[i] <= p.tank.length && s.y[i] >= 0.0 &&
-               s.y[i] <= p.tank.height);
+    inside += (fluid.x[i] >= 0.0 && fluid.x[i] <= p.tank.length && fluid.y[i] >= 0.0 &&
+               fluid.y[i] <= p.tank.height);
   diag.mass_final = p.mass * inside;
   diag.pairs_per_step = result.time.empty() ? 0.0 : pairs_sum / double(result.time.size());
   compute_peaks(result);

@@ -17,12 +17,12 @@ inline SimState jittered_state(const SimParams& p, std::uint32_t seed) {
     return double(seed >> 8) / double(1u << 24) * 2.0 - 1.0;  // in [-1, 1)
   };
   for (int k = 0; k < p.particles; ++k) {
-    s.x[k] += 0.3 * p.dx * next();
-    s.y[k] += 0.3 * p.dy * next();
-    s.u[k] = 0.1 * next();
-    s.v[k] = 0.1 * next();
-    s.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
-    s.p[k] = tait_pressure(p, s.rho[k]);
+    s.particles.x[k] += 0.3 * p.dx * next();
+    s.particles.y[k] += 0.3 * p.dy * next();
+    s.particles.u[k] = 0.1 * next();
+    s.particles.v[k] = 0.1 * next();
+    s.particles.rho[k] = p.fluid.density * (1.0 + 0.01 * next());
+    s.particles.p[k] = tait_pressure(p, s.particles.rho[k]);
   }
   return s;
 }

@@ -37,9 +37,10 @@ struct Point {
 // than h from every fluid particle contribute nothing, so all of them may be listed).
 std::vector<Point> particles_and_images(const SimParams& p, const SimState& s) {
   const double L = p.tank.length, H = p.tank.height;
+  const Particles& f = s.particles;
   std::vector<Point> all;
   for (int i = 0; i < p.particles; ++i) {
-    const double x = s.x[i], y = s.y[i], u = s.u[i], v = s.v[i], rho = s.rho[i], pr = s.p[i];
+    const double x = f.x[i], y = f.y[i], u = f.u[i], v = f.v[i], rho = f.rho[i], pr = f.p[i];
     all.push_back({x, y, u, v, rho, pr, false});
     for (double mx : {0.0, -1.0, 2.0 * L})
       for (double my : {0.0, -1.0, 2.0 * H}) {
@@ -83,8 +84,9 @@ TEST_P(PairForces, MatchTheDirectSum) {
   const WendlandC2Kernel wendland(p.h);
   const double h = p.h, eta2 = 0.01 * h * h, m = p.mass, mu = p.fluid.viscosity;
   double err_a = 0.0, scale_a = 0.0, err_r = 0.0, scale_r = 0.0, wall = 0.0;
+  const Particles& f = s.particles;
   for (int i = 0; i < p.particles; ++i) {
-    const Point a{s.x[i], s.y[i], s.u[i], s.v[i], s.rho[i], s.p[i], false};
+    const Point a{f.x[i], f.y[i], f.u[i], f.v[i], f.rho[i], f.p[i], false};
     double ax = 0.0, ay = 0.0, ar = 0.0;
     for (const Point& b : all) {
       const double rx = a.x - b.x, ry = a.y - b.y, r = std::hypot(rx, ry);
@@ -125,7 +127,7 @@ TEST_P(PairForces, MatchTheDirectSum) {
   }
   EXPECT_LT(err_a, 1e-11 * scale_a);
   EXPECT_LT(err_r, 1e-11 * scale_r);
-  EXPECT_NEAR(s.wall_force, wall, 1e-11 * std::abs(wall) + 1e-11 * m * scale_a);
+  EXPECT_NEAR(s.diagnostics.wall_force, wall, 1e-11 * std::abs(wall) + 1e-11 * m * scale_a);
   EXPECT_GT(std::abs(wall), 0.0);
 }
 
@@ -172,8 +174,9 @@ TEST(DensityDiffusion, HydrostaticFormKeepsTheColumnAtRest) {
     compute_rates(p, s, 0.0, rates);
     double worst = 0.0;
     for (int i = 0; i < p.particles; ++i) {
-      const bool interior = s.x[i] > p.h && s.x[i] < p.tank.length - p.h && s.y[i] > p.h &&
-                            s.y[i] < p.tank.fill_height - p.h;
+      const double x = s.particles.x[i], y = s.particles.y[i];
+      const bool interior =
+          x > p.h && x < p.tank.length - p.h && y > p.h && y < p.tank.fill_height - p.h;
       if (interior) worst = std::max(worst, std::abs(rates.drho[i]));
     }
     return worst;  // kg/m^3/s

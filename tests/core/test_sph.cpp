@@ -206,13 +206,14 @@ class SphSymmetry : public ::testing::TestWithParam<KernelType> {};
 TEST_P(SphSymmetry, MirrorSymmetricStateStaysSymmetric) {
   const SimParams p = params_for(numerics_at(60, GetParam()));
   SimState s = make_initial_state(p);
+  Particles& f = s.particles;
   const double L = p.tank.length;
   for (int j = 0; j < p.ny; ++j) {
     for (int i = 0; i < p.nx; ++i) {
       const int k = j * p.nx + i;
-      const double x = s.x[k], y = s.y[k];
-      s.u[k] = 0.02 * std::sin(2 * kPi * x / L) * (y / p.tank.fill_height);
-      s.v[k] = 0.01 * std::cos(2 * kPi * x / L) * std::sin(kPi * y / p.tank.fill_height);
+      const double x = f.x[k], y = f.y[k];
+      f.u[k] = 0.02 * std::sin(2 * kPi * x / L) * (y / p.tank.fill_height);
+      f.v[k] = 0.01 * std::cos(2 * kPi * x / L) * std::sin(kPi * y / p.tank.fill_height);
     }
   }
   const int steps = static_cast<int>(std::lround(0.3 / p.dt));
@@ -224,10 +225,10 @@ TEST_P(SphSymmetry, MirrorSymmetricStateStaysSymmetric) {
   for (int j = 0; j < p.ny; ++j) {
     for (int i = 0; i < p.nx; ++i) {
       const int k = j * p.nx + i, m = j * p.nx + (p.nx - 1 - i);
-      dx_sym = std::max(dx_sym, std::abs(s.x[k] + s.x[m] - L));
-      dy_sym = std::max(dy_sym, std::abs(s.y[k] - s.y[m]));
-      du_sym = std::max(du_sym, std::abs(s.u[k] + s.u[m]) + std::abs(s.v[k] - s.v[m]));
-      moved = std::max(moved, std::abs(s.x[k] - (i + 0.5) * p.dx));
+      dx_sym = std::max(dx_sym, std::abs(f.x[k] + f.x[m] - L));
+      dy_sym = std::max(dy_sym, std::abs(f.y[k] - f.y[m]));
+      du_sym = std::max(du_sym, std::abs(f.u[k] + f.u[m]) + std::abs(f.v[k] - f.v[m]));
+      moved = std::max(moved, std::abs(f.x[k] - (i + 0.5) * p.dx));
     }
   }
   std::printf(
@@ -279,15 +280,15 @@ TEST_P(SphPairForces, InternalForcesCancel) {
     refresh_neighbours(p, s);
     ParticleRates rates;
     compute_rates(p, s, a_g, rates);
-    ASSERT_GT(s.ghosts, 0);
+    ASSERT_GT(s.ghosts.count, 0);
     const std::vector<double>& du = rates.du;
     double sum = 0.0, scale = 0.0;
     for (int k = 0; k < p.particles; ++k) {
       sum += p.mass * (du[k] + a_g);
       scale += p.mass * std::abs(du[k] + a_g);
     }
-    EXPECT_GT(std::abs(s.wall_force), 1e-6 * scale);  // the walls do push
-    EXPECT_NEAR(sum, s.wall_force, 1e-12 * scale);
+    EXPECT_GT(std::abs(s.diagnostics.wall_force), 1e-6 * scale);  // the walls do push
+    EXPECT_NEAR(sum, s.diagnostics.wall_force, 1e-12 * scale);
   }
   // a blob in the middle of a large tank: no ghosts at all
   {
@@ -300,13 +301,13 @@ TEST_P(SphPairForces, InternalForcesCancel) {
     SimState s = jittered_state(p, 777u);
     for (int k = 0; k < p.particles; ++k) {
       // squeeze into x in [0.3, 0.7], lift to y in [0.4, 0.5]
-      s.x[k] = 0.3 + 0.4 * s.x[k];
-      s.y[k] += 0.4;
+      s.particles.x[k] = 0.3 + 0.4 * s.particles.x[k];
+      s.particles.y[k] += 0.4;
     }
     refresh_neighbours(p, s);
     ParticleRates rates;
     compute_rates(p, s, a_g, rates);
-    ASSERT_EQ(s.ghosts, 0);
+    ASSERT_EQ(s.ghosts.count, 0);
     const std::vector<double>& du = rates.du;
     const std::vector<double>& dv = rates.dv;
     double fx = 0.0, fy = 0.0, scale = 0.0;
@@ -316,7 +317,7 @@ TEST_P(SphPairForces, InternalForcesCancel) {
       scale += p.mass * (std::abs(du[k] + a_g) + std::abs(dv[k] + kGravity));
     }
     EXPECT_GT(scale, 1.0);  // the forces are not trivially zero
-    EXPECT_EQ(s.wall_force, 0.0);
+    EXPECT_EQ(s.diagnostics.wall_force, 0.0);
     EXPECT_NEAR(fx, 0.0, 1e-12 * scale);
     EXPECT_NEAR(fy, 0.0, 1e-12 * scale);
   }

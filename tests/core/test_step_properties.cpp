@@ -47,14 +47,14 @@ TEST(SphStep, AllocatesNothing) {
   SimState s = make_initial_state(p);
   auto shake = [&](std::int64_t k) { return 3.0 * std::sin(2.0 * M_PI * 1.13 * double(k) * p.dt); };
   for (std::int64_t k = 0; k < 2000; ++k) ASSERT_TRUE(step(p, s, shake(k)).ok);
-  const std::int64_t rebuilds_before = s.rebuilds;
+  const std::int64_t rebuilds_before = s.neighbours.rebuilds;
   g_allocations = 0;
   g_counting = true;
   bool ok = true;
   for (std::int64_t k = 2000; k < 6000; ++k) ok = ok && step(p, s, shake(k)).ok;
   g_counting = false;
   ASSERT_TRUE(ok);
-  EXPECT_GT(s.rebuilds, rebuilds_before);
+  EXPECT_GT(s.neighbours.rebuilds, rebuilds_before);
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 4000 steps";
 }
 
@@ -105,7 +105,7 @@ TEST(SphStep, CopiedStateRunsOnThreadsOfItsOwn) {
   set_threads(original, 2);
   ASSERT_TRUE(run(original, 0, 1000));
   ASSERT_NE(original.worker.get(), nullptr);
-  const std::int64_t rebuilds_at_copy = original.rebuilds;
+  const std::int64_t rebuilds_at_copy = original.neighbours.rebuilds;
   SimState copy = original;
   EXPECT_EQ(copy.worker.get(), nullptr);
   SimState assigned = make_initial_state(p);
@@ -124,12 +124,12 @@ TEST(SphStep, CopiedStateRunsOnThreadsOfItsOwn) {
   for (std::thread& t : runners) t.join();
   for (int r = 0; r < 3; ++r) {
     ASSERT_TRUE(ok[r]) << r;
-    EXPECT_EQ(states[r]->x, reference.x) << r;
-    EXPECT_EQ(states[r]->y, reference.y) << r;
-    EXPECT_EQ(states[r]->u, reference.u) << r;
-    EXPECT_EQ(states[r]->v, reference.v) << r;
-    EXPECT_EQ(states[r]->rho, reference.rho) << r;
-    EXPECT_GT(states[r]->rebuilds, rebuilds_at_copy) << r;  // the copies rebuilt their lists
+    EXPECT_EQ(states[r]->particles.x, reference.particles.x) << r;
+    EXPECT_EQ(states[r]->particles.y, reference.particles.y) << r;
+    EXPECT_EQ(states[r]->particles.u, reference.particles.u) << r;
+    EXPECT_EQ(states[r]->particles.v, reference.particles.v) << r;
+    EXPECT_EQ(states[r]->particles.rho, reference.particles.rho) << r;
+    EXPECT_GT(states[r]->neighbours.rebuilds, rebuilds_at_copy) << r;  // they rebuilt their lists
   }
 }
 
@@ -165,14 +165,14 @@ TEST(SphStep, SymplecticAllocatesNothing) {
   SimState s = make_initial_state(p);
   auto shake = [&](std::int64_t k) { return 3.0 * std::sin(2.0 * M_PI * 1.13 * double(k) * p.dt); };
   for (std::int64_t k = 0; k < 500; ++k) ASSERT_TRUE(step(p, s, shake(k)).ok);
-  const std::int64_t rebuilds_before = s.rebuilds;
+  const std::int64_t rebuilds_before = s.neighbours.rebuilds;
   g_allocations = 0;
   g_counting = true;
   bool ok = true;
   for (std::int64_t k = 500; k < 1500; ++k) ok = ok && step(p, s, shake(k)).ok;
   g_counting = false;
   ASSERT_TRUE(ok);
-  EXPECT_GT(s.rebuilds, rebuilds_before);
+  EXPECT_GT(s.neighbours.rebuilds, rebuilds_before);
   EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 1000 symplectic steps";
 }
 

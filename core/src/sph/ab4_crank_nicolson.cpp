@@ -51,15 +51,15 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) 
   const double* __restrict dr1 = r1.drho.data();
   const double* __restrict dr2 = r2.drho.data();
   const double* __restrict dr3 = r3.drho.data();
-  double* __restrict x = s.x.data();
-  double* __restrict y = s.y.data();
-  double* __restrict u = s.u.data();
-  double* __restrict v = s.v.data();
-  double* __restrict rho = s.rho.data();
-  double* __restrict pres = s.p.data();
-  std::uint8_t* __restrict bounced = s.bounced.data();
-  const double* __restrict xb = s.x_build.data();
-  const double* __restrict yb = s.y_build.data();
+  double* __restrict x = s.particles.x.data();
+  double* __restrict y = s.particles.y.data();
+  double* __restrict u = s.particles.u.data();
+  double* __restrict v = s.particles.v.data();
+  double* __restrict rho = s.particles.rho.data();
+  double* __restrict pres = s.particles.p.data();
+  std::uint8_t* __restrict bounced = s.diagnostics.bounced.data();
+  const double* __restrict xb = s.neighbours.x_build.data();
+  const double* __restrict yb = s.neighbours.y_build.data();
   const double dt = p.dt, L = p.tank.length, H = p.tank.height, br = p.bounce_range;
   const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density;
   const double rho0 = p.fluid.density, b_tait = p.b_tait, gamma = p.numerics.gamma;
@@ -69,7 +69,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) 
   auto outside_tank = [L, H](double xn, double yn) {
     return !(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H);
   };
-  double max_dev = 0.0, disp2 = s.max_displacement2, speed2 = 0.0;
+  double max_dev = 0.0, disp2 = s.neighbours.max_displacement2, speed2 = 0.0;
   std::int64_t bounces = 0;
   bool nonfinite = false, outside = false;
   // a straight loop: flags and maxima only; which particle failed is found below, when one did
@@ -107,9 +107,9 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) 
       else if (first_outside < 0 && outside_tank(x[i], y[i])) first_outside = i;
     }
   }
-  s.bounce_events += bounces;
-  s.max_displacement2 = disp2;
-  s.max_speed = std::sqrt(speed2);
+  s.diagnostics.bounce_events += bounces;
+  s.neighbours.max_displacement2 = disp2;
+  s.diagnostics.max_speed = std::sqrt(speed2);
   s.time = t_new;
   ++s.step;
   return finish_step(p, s, {max_dev, worst, bad, first_outside});

@@ -40,19 +40,19 @@ StepStatus settle(const SimParams& p, SimState& s, const std::atomic<bool>* canc
       return status;
     }
     for (int i = 0; i < p.particles; ++i) {
-      s.u[i] *= damping;
-      s.v[i] *= damping;
+      s.particles.u[i] *= damping;
+      s.particles.v[i] *= damping;
     }
   }
   // restart at rest from the settled positions and densities
-  std::fill(s.u.begin(), s.u.end(), 0.0);
-  std::fill(s.v.begin(), s.v.end(), 0.0);
+  std::fill(s.particles.u.begin(), s.particles.u.end(), 0.0);
+  std::fill(s.particles.v.begin(), s.particles.v.end(), 0.0);
   std::visit([](auto& data) { data.restart(); }, s.integrator);
   s.time = 0.0;
   s.step = 0;
-  s.max_density_deviation = 0.0;
-  s.bounce_events = 0;
-  std::fill(s.bounced.begin(), s.bounced.end(), std::uint8_t{0});
+  s.diagnostics.max_density_deviation = 0.0;
+  s.diagnostics.bounce_events = 0;
+  std::fill(s.diagnostics.bounced.begin(), s.diagnostics.bounced.end(), std::uint8_t{0});
   return {};
 }
 

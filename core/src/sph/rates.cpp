@@ -12,13 +12,15 @@ namespace sph {
 template <Pass kPass>
 void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, double* dv_out,
               double* drho_out) {
-  static_assert(SimState::kChunks == 2);
-  const int n = p.particles, total = n + s.ghosts;
+  static_assert(NeighbourLists::kChunks == 2);
+  NeighbourLists& nl = s.neighbours;
+  const int n = p.particles, total = n + s.ghosts.count;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   if constexpr (kMomentum) MirroredGhosts::gather_pressure(p, s, a_g);
-  sph::PairJob job{s.kin.data(),  s.mat.data(),    s.neighbour_start.data(), s.neighbours.data(),
-                   s.pair_fac.data(), s.pair_w.data(), s.sax.data(), s.say.data(), s.sdrho.data()};
+  sph::PairJob job{nl.kin.data(),      nl.mat.data(),    nl.row_start.data(),
+                   nl.entries.data(),  nl.kept_fac.data(), nl.kept_w.data(),
+                   nl.sax.data(),      nl.say.data(),    nl.sdrho.data()};
   job.kernel = p.numerics.kernel;
   job.h = p.h;
   job.mass = p.mass;
@@ -38,28 +40,28 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
     const sph::PairJob& job;
     int begin, end;
     double wall = 0.0;
-  } chunk1{job, s.chunk_start[1], s.chunk_start[2]};
+  } chunk1{job, nl.chunk_start[1], nl.chunk_start[2]};
   auto run_chunk1 = [](void* c) {
     auto* part = static_cast<Chunk1*>(c);
     part->wall = sph::pair_rows(part->job, kPass, part->begin, part->end);
   };
   PairWorker* const worker = s.worker.get();
   if (worker) worker->start(run_chunk1, &chunk1);
-  const double wall0 = sph::pair_rows(job, kPass, s.chunk_start[0], s.chunk_start[1]);
+  const double wall0 = sph::pair_rows(job, kPass, nl.chunk_start[0], nl.chunk_start[1]);
   if (worker) worker->wait();
   else run_chunk1(&chunk1);
-  if constexpr (kPass == Pass::kGradient) s.pair_cache_valid = true;
-  if constexpr (kMomentum) s.wall_force = wall0 + chunk1.wall;
+  if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
+  if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
   // from sorted into fluid order, with the body force per unit mass in the tank frame
   // (inertial -a_g along x, gravity along -y)
   for (int a = 0; a < total; ++a) {
-    const int k = s.order[a];
+    const int k = nl.order[a];
     if (k >= n) continue;
     if constexpr (kMomentum) {
-      du_out[k] = s.sax[a] - a_g;
-      dv_out[k] = s.say[a] - kGravity;
+      du_out[k] = nl.sax[a] - a_g;
+      dv_out[k] = nl.say[a] - kGravity;
     }
-    if constexpr (kDensity) drho_out[k] = s.sdrho[a];
+    if constexpr (kDensity) drho_out[k] = nl.sdrho[a];
   }
 }
 

@@ -18,7 +18,7 @@ namespace {
 std::string describe(const char* what, double t, int i, const SimState& s) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s at t = %.5f s (particle %d at x = %.5g m, y = %.5g m)", what,
-                t, i, s.x[i], s.y[i]);
+                t, i, s.particles.x[i], s.particles.y[i]);
   return buf;
 }
 
@@ -26,8 +26,8 @@ std::string describe(const char* what, double t, int i, const SimState& s) {
 
 // Records the step's density deviation and turns its check into a status.
 StepStatus finish_step(const SimParams& p, SimState& s, const StepCheck& c) {
-  s.max_density_deviation = std::max(s.max_density_deviation, c.max_dev);
-  s.step_density_deviation = c.max_dev;
+  s.diagnostics.max_density_deviation = std::max(s.diagnostics.max_density_deviation, c.max_dev);
+  s.diagnostics.step_density_deviation = c.max_dev;
   StepStatus status;
   if (c.bad >= 0) {
     status.ok = false;
@@ -61,49 +61,53 @@ void set_threads(SimState& s, int threads) { s.worker.enable(threads >= 2); }
 
 SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed) {
   SimState s;
+  Particles& fluid = s.particles;
+  NeighbourLists& nl = s.neighbours;
   const int n = p.particles;
-  for (auto* f : {&s.x, &s.y, &s.u, &s.v, &s.rho, &s.p, &s.x_build, &s.y_build}) f->assign(n, 0.0);
+  for (auto* f : {&fluid.x, &fluid.y, &fluid.u, &fluid.v, &fluid.rho, &fluid.p}) f->assign(n, 0.0);
   integrator_for(p.numerics.integrator).prepare(p, s);
-  s.skin = sph::kSkinFraction * p.h;
-  s.cell_size = p.h + s.skin;
-  const int gcap = sph::ghost_capacity(p, s.cell_size);
-  s.ghost_source.assign(gcap, 0);
-  for (auto* f : {&s.ghost_sign_x, &s.ghost_offset_x, &s.ghost_sign_y, &s.ghost_offset_y})
+  nl.skin = sph::kSkinFraction * p.h;
+  nl.cell_size = p.h + nl.skin;
+  const int gcap = sph::ghost_capacity(p, nl.cell_size);
+  s.ghosts.source.assign(gcap, 0);
+  for (auto* f : {&s.ghosts.sign_x, &s.ghosts.offset_x, &s.ghosts.sign_y, &s.ghosts.offset_y})
     f->assign(gcap, 0.0);
-  s.ncx = static_cast<int>(std::ceil((p.tank.length + 2.0 * s.cell_size) / s.cell_size)) + 1;
-  s.ncy = static_cast<int>(std::ceil((p.tank.height + 2.0 * s.cell_size) / s.cell_size)) + 1;
-  s.cell_start.assign(static_cast<std::size_t>(s.ncx) * s.ncy + 1, 0);
+  nl.ncx = static_cast<int>(std::ceil((p.tank.length + 2.0 * nl.cell_size) / nl.cell_size)) + 1;
+  nl.ncy = static_cast<int>(std::ceil((p.tank.height + 2.0 * nl.cell_size) / nl.cell_size)) + 1;
+  nl.cell_start.assign(static_cast<std::size_t>(nl.ncx) * nl.ncy + 1, 0);
   const int total = n + gcap;
-  s.cell_of.assign(total, 0);
-  s.order.assign(total, 0);
-  s.neighbour_start.assign(total + 1, 0);
+  nl.cell_of.assign(total, 0);
+  nl.order.assign(total, 0);
+  nl.row_start.assign(total + 1, 0);
   // reserve: a lattice has about pi (1.1 beta)^2 = 15 neighbours per particle within h + skin
   // at beta = 2, plus up to three padding entries; 2x that margin covers any weakly
   // compressible state
-  const double per_particle = 2.0 * std::numbers::pi * std::pow(s.cell_size, 2) / (p.dx * p.dy);
-  s.neighbours.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
-  s.pair_fac.assign(s.neighbours.size(), 0.0);
-  s.pair_w.assign(s.neighbours.size(), 0.0);
+  const double per_particle = 2.0 * std::numbers::pi * std::pow(nl.cell_size, 2) / (p.dx * p.dy);
+  nl.entries.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
+  nl.kept_fac.assign(nl.entries.size(), 0.0);
+  nl.kept_w.assign(nl.entries.size(), 0.0);
   // the sorted arrays have one slot more, far outside every support: the padding of the rows
-  s.pad_index = total;
-  s.kin.assign(4 * (total + 1), 0.0);
-  s.mat.assign(4 * (total + 1), 0.0);
-  for (auto* f : {&s.sax, &s.say, &s.sdrho}) f->assign(total + 1, 0.0);
-  s.kin[4 * total] = s.kin[4 * total + 1] = 1e10;  // m
-  s.mat[4 * total] = p.fluid.density;
-  s.mat[4 * total + 1] = 1.0 / p.fluid.density;
-  s.bounced.assign(n, 0);
+  nl.pad_index = total;
+  nl.kin.assign(4 * (total + 1), 0.0);
+  nl.mat.assign(4 * (total + 1), 0.0);
+  for (auto* f : {&nl.sax, &nl.say, &nl.sdrho}) f->assign(total + 1, 0.0);
+  nl.kin[4 * total] = nl.kin[4 * total + 1] = 1e10;  // m
+  nl.mat[4 * total] = p.fluid.density;
+  nl.mat[4 * total + 1] = 1.0 / p.fluid.density;
+  nl.x_build.assign(n, 0.0);
+  nl.y_build.assign(n, 0.0);
+  s.diagnostics.bounced.assign(n, 0);
   // lattice of the still liquid with hydrostatic density: p = rho0 g (h_l - y) inverted through
   // the Tait equation (seed eq. 13)
   const double rho0 = p.fluid.density;
   for (int j = 0; j < p.ny; ++j) {
     for (int i = 0; i < p.nx; ++i) {
       const int k = j * p.nx + i;
-      s.x[k] = (i + 0.5) * p.dx;
-      s.y[k] = (j + 0.5) * p.dy;
-      const double ph = rho0 * kGravity * (p.tank.fill_height - s.y[k]);
-      s.rho[k] = rho0 * std::pow(1.0 + ph / p.b_tait, 1.0 / p.numerics.gamma);
-      s.p[k] = tait_pressure(p, s.rho[k]);
+      fluid.x[k] = (i + 0.5) * p.dx;
+      fluid.y[k] = (j + 0.5) * p.dy;
+      const double ph = rho0 * kGravity * (p.tank.fill_height - fluid.y[k]);
+      fluid.rho[k] = rho0 * std::pow(1.0 + ph / p.b_tait, 1.0 / p.numerics.gamma);
+      fluid.p[k] = tait_pressure(p, fluid.rho[k]);
     }
   }
   // an ensemble member's perturbation of the lattice: splitmix64 (Steele, Lea & Flood 2014)
@@ -118,8 +122,8 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
       return 2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0;
     };
     for (int i = 0; i < n; ++i) {
-      s.x[i] += 1e-6 * p.dx * uniform();
-      s.y[i] += 1e-6 * p.dy * uniform();
+      fluid.x[i] += 1e-6 * p.dx * uniform();
+      fluid.y[i] += 1e-6 * p.dy * uniform();
     }
   }
   return s;
@@ -132,7 +136,7 @@ double kinetic_energy(const SimParams& p, const double* u, const double* v) {
 }
 
 double kinetic_energy(const SimParams& p, const SimState& s) {
-  return kinetic_energy(p, s.u.data(), s.v.data());
+  return kinetic_energy(p, s.particles.u.data(), s.particles.v.data());
 }
 
 }  // namespace slosh::core

@@ -27,12 +27,12 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
                            double a_g_end) {
   SymplecticRates& rates = sph::rates_of(p, s);
   const int n = p.particles;
-  double* __restrict x = s.x.data();
-  double* __restrict y = s.y.data();
-  double* __restrict u = s.u.data();
-  double* __restrict v = s.v.data();
-  double* __restrict rho = s.rho.data();
-  double* __restrict pres = s.p.data();
+  double* __restrict x = s.particles.x.data();
+  double* __restrict y = s.particles.y.data();
+  double* __restrict u = s.particles.u.data();
+  double* __restrict v = s.particles.v.data();
+  double* __restrict rho = s.particles.rho.data();
+  double* __restrict pres = s.particles.p.data();
   double* __restrict fu = rates.du.data();  // acceleration of the current state
   double* __restrict fv = rates.dv.data();
   double* __restrict g0 = rates.drho_start.data();  // density rates at x_n and at x_n+1
@@ -42,21 +42,21 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_start, fu, fv, nullptr);
     rates.current = true;
-  } else if (!s.pair_cache_valid) {  // the lists were rebuilt since the last step
+  } else if (!s.neighbours.kept_valid) {  // the lists were rebuilt since the last step
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
   }
   const double L = p.tank.length, H = p.tank.height, br = p.bounce_range;
   const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density, half = 0.5 * dt;
-  const double* __restrict xb = s.x_build.data();
-  const double* __restrict yb = s.y_build.data();
+  const double* __restrict xb = s.neighbours.x_build.data();
+  const double* __restrict yb = s.neighbours.y_build.data();
 
   // half kick; bounce-back (seed eq. 15) on the half-step velocity
   for (int i = 0; i < n; ++i) {
     double un = u[i] + half * fu[i], vn = v[i] + half * fv[i];
     const double xi = x[i], yi = y[i];
     if (sph::MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn)) {
-      ++s.bounce_events;
-      s.bounced[i] = 1;
+      ++s.diagnostics.bounce_events;
+      s.diagnostics.bounced[i] = 1;
     }
     u[i] = un;
     v[i] = vn;
@@ -65,14 +65,14 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   sph::gather(p, s);
   sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
   // drift
-  double disp2 = s.max_displacement2;
+  double disp2 = s.neighbours.max_displacement2;
   for (int i = 0; i < n; ++i) {
     x[i] += dt * u[i];
     y[i] += dt * v[i];
     const double mx = x[i] - xb[i], my = y[i] - yb[i];
     disp2 = std::max(disp2, mx * mx + my * my);
   }
-  s.max_displacement2 = disp2;
+  s.neighbours.max_displacement2 = disp2;
   // density rate of the half-step velocity at x_n+1 (and the gradients there), then the density
   // by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) + G(x_n+1)). With the
   // density as a function of the positions, as continuity makes it, this is the drift of a
@@ -107,8 +107,8 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
     else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && check.outside < 0)
       check.outside = i;
   }
-  s.max_speed = std::sqrt(speed2);
-  s.max_acceleration = std::sqrt(accel2);
+  s.diagnostics.max_speed = std::sqrt(speed2);
+  s.diagnostics.max_acceleration = std::sqrt(accel2);
   s.time += dt;
   ++s.step;
   return sph::finish_step(p, s, check);
@@ -133,14 +133,15 @@ class StormerVerlet final : public TimeIntegrator {
     if (!variable_step(p)) return p.dt;
     // the sound speed of the acoustic criterion: c0, or the largest local one of the last
     // step, c0 (rho / rho0)^((gamma - 1) / 2) at its largest density deviation
+    const StateDiagnostics& last = s.diagnostics;
     const double c = p.numerics.local_sound_speed
-                         ? p.c0 * std::pow(1.0 + s.step_density_deviation,
+                         ? p.c0 * std::pow(1.0 + last.step_density_deviation,
                                            0.5 * (p.numerics.gamma - 1.0))
                          : p.c0;
     const double limit =
         std::min(p.dt, p.numerics.dt_safety * time_step_limits(p.numerics.integrator, p.h, c,
-                                                               p.nu, s.max_speed,
-                                                               s.max_acceleration).dt());
+                                                               p.nu, last.max_speed,
+                                                               last.max_acceleration).dt());
     if (limit < 1e-3 * p.dt) return limit;
     return left < 2.0 * limit ? left / std::ceil(left / limit - 1e-9) : limit;
   }

@@ -6,21 +6,22 @@
 
 namespace slosh::core::sph {
 
-void MirroredGhosts::build(const SimParams& p, SimState& s, double band) {
+void MirroredGhosts::build(const SimParams& p, const Particles& fluid, WallGhosts& ghosts,
+                           double band) {
   const double L = p.tank.length, H = p.tank.height;
   const bool corners = p.numerics.corner_ghosts;
-  s.ghosts = 0;
-  auto add = [&s](int source, double sx, double ox, double sy, double oy) {
-    const int g = s.ghosts++;
-    assert(g < static_cast<int>(s.ghost_source.size()));
-    s.ghost_source[g] = source;
-    s.ghost_sign_x[g] = sx;
-    s.ghost_offset_x[g] = ox;
-    s.ghost_sign_y[g] = sy;
-    s.ghost_offset_y[g] = oy;
+  ghosts.count = 0;
+  auto add = [&ghosts](int source, double sx, double ox, double sy, double oy) {
+    const int g = ghosts.count++;
+    assert(g < static_cast<int>(ghosts.source.size()));
+    ghosts.source[g] = source;
+    ghosts.sign_x[g] = sx;
+    ghosts.offset_x[g] = ox;
+    ghosts.sign_y[g] = sy;
+    ghosts.offset_y[g] = oy;
   };
   for (int i = 0; i < p.particles; ++i) {
-    const double x = s.x[i], y = s.y[i];
+    const double x = fluid.x[i], y = fluid.y[i];
     const bool left = x < band, right = x > L - band, bottom = y < band, top = y > H - band;
     // (sign_x, offset_x, sign_y, offset_y) of the mirror across each wall, then each corner
     if (left) add(i, -1.0, 0.0, 1.0, 0.0);
@@ -36,20 +37,22 @@ void MirroredGhosts::build(const SimParams& p, SimState& s, double band) {
 }
 
 void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, double a_g) {
-  const int n = p.particles, total = n + s.ghosts;
+  const Particles& fluid = s.particles;
+  NeighbourLists& nl = s.neighbours;
+  const int n = p.particles, total = n + s.ghosts.count;
   const bool hydrostatic = p.numerics.hydrostatic_ghosts;
   for (int a = 0; a < total; ++a) {
-    const int k = s.order[a];
+    const int k = nl.order[a];
     if (k < n) {
-      s.mat[4 * a + 2] = s.p[k] / (s.rho[k] * s.rho[k]);
+      nl.mat[4 * a + 2] = fluid.p[k] / (fluid.rho[k] * fluid.rho[k]);
       continue;
     }
-    const int g = k - n, src = s.ghost_source[g];
-    double pg = s.p[src];
+    const int g = k - n, src = s.ghosts.source[g];
+    double pg = fluid.p[src];
     if (hydrostatic)
-      pg += s.rho[src] *
-            (-a_g * (s.kin[4 * a] - s.x[src]) - kGravity * (s.kin[4 * a + 1] - s.y[src]));
-    s.mat[4 * a + 2] = pg / (s.rho[src] * s.rho[src]);
+      pg += fluid.rho[src] *
+            (-a_g * (nl.kin[4 * a] - fluid.x[src]) - kGravity * (nl.kin[4 * a + 1] - fluid.y[src]));
+    nl.mat[4 * a + 2] = pg / (fluid.rho[src] * fluid.rho[src]);
   }
 }
 

@@ -11,8 +11,9 @@ struct MirroredGhosts {
   // Mirrored ghosts of the particles within `band` (h plus the skin) of each wall (seed eq.
   // 14): same density and pressure, normal velocity reversed, tangential velocity kept (free
   // slip). Corner ghosts are point mirrors with both components reversed, so that a particle
-  // in a corner sees a full kernel support. Fills the ghost arrays of the state.
-  static void build(const SimParams& p, SimState& s, double band);
+  // in a corner sees a full kernel support. Fills `ghosts` (sized for the most a state can
+  // have, ghost_capacity()).
+  static void build(const SimParams& p, const Particles& fluid, WallGhosts& ghosts, double band);
 
   // p / rho^2 of fluid and ghosts into the sorted records (mat[4 a + 2]). Ghosts take the
   // pressure of their source (seed eq. 14) or, with hydrostatic_ghosts, that pressure plus

@@ -102,32 +102,37 @@ struct NoIntegratorData {
 /// and touches.
 using IntegratorData = std::variant<NoIntegratorData, Ab4History, SymplecticRates>;
 
-/// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
-/// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
-/// never grows afterwards, so the time-step loop does not allocate.
-struct SimState {
-  // fluid particles
-  std::vector<double> x, y;   // m, position
-  std::vector<double> u, v;   // m/s, velocity relative to the tank
-  std::vector<double> rho;    // kg/m^3, density (integrated by continuity, seed eq. 9)
-  std::vector<double> p;      // Pa, pressure from the Tait equation (seed eq. 13)
+/// The fluid particles, one array per field, indices [0, particles) (SimParams::particles).
+struct Particles {
+  std::vector<double> x, y;  // m, position
+  std::vector<double> u, v;  // m/s, velocity relative to the tank
+  std::vector<double> rho;   // kg/m^3, density (integrated by continuity, seed eq. 9)
+  std::vector<double> p;     // Pa, pressure from the Tait equation (seed eq. 13)
+};
 
-  // the data of the integrator of params.numerics, prepared by make_initial_state()
-  IntegratorData integrator;
+/// The ghost particles of the wall treatment (seed eq. 14, core/src/sph/walls.hpp): mirror
+/// images of the fluid particles near a wall. The set is fixed between neighbour-list
+/// rebuilds; each ghost's position and velocity follow its source through
+/// x' = offset_x + sign_x x, u' = sign_x u (and the same in y). Sized for the most ghosts a
+/// state can have (capacity), of which the first `count` are in use.
+struct WallGhosts {
+  int count = 0;
+  std::vector<int> source;                         // fluid index mirrored
+  std::vector<double> sign_x, offset_x, sign_y, offset_y;  // -, m
+};
 
-  // ghost particles (seed eq. 14): mirror images of the fluid particles near a wall. The set
-  // is fixed between neighbour-list rebuilds; each ghost's position and velocity follow its
-  // source through x' = offset_x + sign_x x, u' = sign_x u (and the same in y).
-  int ghosts = 0;
-  std::vector<int> ghost_source;        // fluid index mirrored
-  std::vector<double> ghost_sign_x, ghost_offset_x, ghost_sign_y, ghost_offset_y;  // -, m
-
-  // Verlet neighbour list (Verlet 1967): for each fluid particle, every fluid particle and
-  // ghost closer than h + skin at the last rebuild, rebuilt when a particle has moved skin/2
-  // since then. Built from a cell-linked list (cell edge h + skin) in cell order; the sorted
-  // arrays hold the particles in that order and are refreshed from the fluid state every step.
-  // The list is gather only (each particle sums its own rates, sph/pair_forces.hpp): row a is
-  // padded to a multiple of the SIMD lanes with pad_index, a slot far outside every support.
+/// Everything the pair loop reads and writes besides the particles: the cell-linked list, the
+/// Verlet neighbour list (Verlet 1967), the records of fluid and ghosts in its order, the
+/// kernel gradients kept per list entry, the pair sums and the split of the rows into chunks.
+/// Every buffer is sized by make_initial_state() (the list grows only under extreme
+/// clustering).
+struct NeighbourLists {
+  // For each fluid particle, every fluid particle and ghost closer than h + skin at the last
+  // rebuild, rebuilt when a particle has moved skin/2 since then. Built from a cell-linked list
+  // (cell edge h + skin) in cell order; the sorted records hold the particles in that order and
+  // are refreshed from the fluid state every step. The list is gather only (each particle sums
+  // its own rates, sph/pair_forces.hpp): row a is padded to a multiple of the SIMD lanes with
+  // pad_index, a slot far outside every support.
   double skin = 0.0;                    // m
   double cell_size = 0.0;               // m, h + skin
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
@@ -135,8 +140,8 @@ struct SimState {
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
   std::vector<int> order;               // sorted position -> particle (fluid index, or
                                         // particles + ghost index)
-  std::vector<int> neighbour_start;     // per sorted position: offset of its row
-  std::vector<int> neighbours;          // 4 b for the sorted positions b of the rows (the
+  std::vector<int> row_start;           // per sorted position: offset of its row in entries
+  std::vector<int> entries;             // 4 b for the sorted positions b of the rows (the
                                         // offsets of their records in kin and mat)
   int pad_index = 0;                    // the padding slot of the sorted arrays
   bool rebuild_needed = true;
@@ -148,10 +153,10 @@ struct SimState {
   // (m^3/kg), p/rho^2 (Pa m^6/kg^2, with the ghost pressure of seed eq. 14) and 1 for a ghost,
   // 0 for a fluid particle
   AlignedDoubles kin, mat;
-  // kernel gradients kept per list entry by the symplectic integrator's passes: (dW/dr)/r (0
-  // beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
-  std::vector<double> pair_fac, pair_w;
-  bool pair_cache_valid = false;
+  // kernel gradients kept per list entry by the split passes of the symplectic integrator:
+  // (dW/dr)/r (0 beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
+  std::vector<double> kept_fac, kept_w;
+  bool kept_valid = false;
 
   // The pair loop runs in kChunks fixed ranges of rows (split at the rebuild so that each
   // holds about the same number of list entries); rows write only their own sums, so the
@@ -159,11 +164,11 @@ struct SimState {
   static constexpr int kChunks = 2;
   std::array<int, kChunks + 1> chunk_start{};
   std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
-  PairThread worker;                    // runs chunk 1 on a second thread; none = one thread
+};
 
-  // run bookkeeping
-  double time = 0.0;                     // s
-  std::int64_t step = 0;
+/// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
+/// step_density_deviation) and by the run's diagnostics.
+struct StateDiagnostics {
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
@@ -172,6 +177,23 @@ struct SimState {
   double max_acceleration = 0.0;         // m/s^2, largest |F| after the last symplectic step
   std::int64_t bounce_events = 0;
   std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
+};
+
+/// The mutable state of one SPH run, in its parts: the particles, the wall's ghosts, the
+/// neighbour structure of the pair loop, the data of the integrator that steps it, and what
+/// the steps measured. Every buffer is sized by make_initial_state() and never grows
+/// afterwards, so the time-step loop does not allocate. A state is a value: a copy is a
+/// state of its own that shares nothing with the original (its helper thread neither).
+struct SimState {
+  Particles particles;
+  WallGhosts ghosts;
+  NeighbourLists neighbours;
+  PairThread worker;            // runs chunk 1 of the rows on a second thread; none = one thread
+  IntegratorData integrator;    // the data of the integrator of params.numerics, prepared by
+                                // make_initial_state()
+  StateDiagnostics diagnostics;
+  double time = 0.0;            // s
+  std::int64_t step = 0;
 };
 
 /// Creates the initial state: particles at the centres of a regular nx x ny lattice filling
