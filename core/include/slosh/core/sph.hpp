@@ -14,6 +14,7 @@
 #include <new>
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "slosh/core/params.hpp"
@@ -37,37 +38,101 @@ struct CacheAligned {
 };
 using AlignedDoubles = std::vector<double, CacheAligned<double>>;
 
-/// The mutable state of one SPH run. Fluid particles occupy indices [0, particles); ghosts are
-/// rebuilt every step in separate arrays. Every buffer is sized by make_initial_state() and
-/// never grows afterwards, so the time-step loop does not allocate.
-struct SimState {
-  // fluid particles
-  std::vector<double> x, y;   // m, position
-  std::vector<double> u, v;   // m/s, velocity relative to the tank
-  std::vector<double> rho;    // kg/m^3, density (integrated by continuity, seed eq. 9)
-  std::vector<double> p;      // Pa, pressure from the Tait equation (seed eq. 13)
+/// The helper thread of one state's pair loop (set_threads()), or none. It belongs to its
+/// state alone: a copy of a state starts without one (it runs on one thread until
+/// set_threads() gives it its own), an assignment keeps the target's own, a move takes it
+/// along. Results do not depend on it.
+class PairThread {
+ public:
+  PairThread() noexcept;
+  PairThread(const PairThread&) noexcept : PairThread() {}
+  PairThread& operator=(const PairThread&) noexcept { return *this; }
+  PairThread(PairThread&&) noexcept;
+  PairThread& operator=(PairThread&&) noexcept;
+  ~PairThread();
+  /// Starts the thread (on) or stops it (off); nothing when it already is so.
+  void enable(bool on);
+  /// The worker, or null when the pair loop runs on the calling thread only.
+  PairWorker* get() const { return worker_.get(); }
 
-  // Adams-Bashforth history of the rates, a ring of four slots (seed eqs. 16-17). The
-  // symplectic integrator keeps the rates of the current state in slot 0 and its half-step
-  // velocity and density in slot 1.
-  std::array<std::vector<double>, 4> du, dv;  // m/s^2, acceleration F
-  std::array<std::vector<double>, 4> drho;    // kg/m^3/s, density rate G
-  int history = 0;  // valid slots, 0..4 (symplectic: 1 once slot 0 holds the current rates)
-  int head = 0;     // slot holding the most recent rates
+ private:
+  std::unique_ptr<PairWorker> worker_;
+};
 
-  // ghost particles (seed eq. 14): mirror images of the fluid particles near a wall. The set
-  // is fixed between neighbour-list rebuilds; each ghost's position and velocity follow its
-  // source through x' = offset_x + sign_x x, u' = sign_x u (and the same in y).
-  int ghosts = 0;
-  std::vector<int> ghost_source;        // fluid index mirrored
-  std::vector<double> ghost_sign_x, ghost_offset_x, ghost_sign_y, ghost_offset_y;  // -, m
+/// The rates of the fluid particles, in particle order: one evaluation of the SPH equations.
+struct ParticleRates {
+  std::vector<double> du, dv;  // m/s^2, acceleration F (seed eqs. 10, 12 and the body force)
+  std::vector<double> drho;    // kg/m^3/s, density rate G (seed eq. 9)
+  /// Sizes the three to n particles (allocating only when they are smaller).
+  void resize(int n) {
+    du.resize(n);
+    dv.resize(n);
+    drho.resize(n);
+  }
+};
 
-  // Verlet neighbour list (Verlet 1967): for each fluid particle, every fluid particle and
-  // ghost closer than h + skin at the last rebuild, rebuilt when a particle has moved skin/2
-  // since then. Built from a cell-linked list (cell edge h + skin) in cell order; the sorted
-  // arrays hold the particles in that order and are refreshed from the fluid state every step.
-  // The list is gather only (each particle sums its own rates, sph/pair_forces.hpp): row a is
-  // padded to a multiple of the SIMD lanes with pad_index, a slot far outside every support.
+/// The Adams-Bashforth integrator's own data (core/src/sph/ab4_crank_nicolson.cpp): the history
+/// of the rates, a ring of four slots (seed eqs. 16-17).
+struct Ab4History {
+  std::array<ParticleRates, 4> slot;
+  int count = 0;  // valid slots, 0..4
+  int head = 0;   // slot holding the most recent rates
+  /// Forgets the history (the next step starts again at first order).
+  void restart() { count = 0; }
+};
+
+/// The symplectic integrator's own data (core/src/sph/symplectic.cpp): the accelerations of
+/// the current state, kept from the end of the last step, and the density rates of a step.
+struct SymplecticRates {
+  std::vector<double> du, dv;      // m/s^2, acceleration F of the current state
+  std::vector<double> drho_start;  // kg/m^3/s, density rate G at x_n (of the half-step velocity)
+  std::vector<double> drho_end;    // kg/m^3/s, density rate G at x_n+1
+  bool current = false;            // whether du, dv hold the rates of the current state
+  /// Forgets the kept rates (the next step evaluates them first).
+  void restart() { current = false; }
+};
+
+/// The data of no integrator: a state that no integrator has prepared.
+struct NoIntegratorData {
+  void restart() {}
+};
+
+/// What the integrator that steps a state carries from one step to the next: one alternative
+/// per integrator, which that integrator alone chooses (TimeIntegrator::prepare, integrator.hpp)
+/// and touches.
+using IntegratorData = std::variant<NoIntegratorData, Ab4History, SymplecticRates>;
+
+/// The fluid particles, one array per field, indices [0, particles) (SimParams::particles).
+struct Particles {
+  std::vector<double> x, y;  // m, position
+  std::vector<double> u, v;  // m/s, velocity relative to the tank
+  std::vector<double> rho;   // kg/m^3, density (integrated by continuity, seed eq. 9)
+  std::vector<double> p;     // Pa, pressure from the Tait equation (seed eq. 13)
+};
+
+/// The ghost particles of the wall treatment (seed eq. 14, core/src/sph/walls.hpp): mirror
+/// images of the fluid particles near a wall. The set is fixed between neighbour-list
+/// rebuilds; each ghost's position and velocity follow its source through
+/// x' = offset_x + sign_x x, u' = sign_x u (and the same in y). Sized for the most ghosts a
+/// state can have (capacity), of which the first `count` are in use.
+struct WallGhosts {
+  int count = 0;
+  std::vector<int> source;                         // fluid index mirrored
+  std::vector<double> sign_x, offset_x, sign_y, offset_y;  // -, m
+};
+
+/// Everything the pair loop reads and writes besides the particles: the cell-linked list, the
+/// Verlet neighbour list (Verlet 1967), the records of fluid and ghosts in its order, the
+/// kernel gradients kept per list entry, the pair sums and the split of the rows into chunks.
+/// Every buffer is sized by make_initial_state() (the list grows only under extreme
+/// clustering).
+struct NeighbourLists {
+  // For each fluid particle, every fluid particle and ghost closer than h + skin at the last
+  // rebuild, rebuilt when a particle has moved skin/2 since then. Built from a cell-linked list
+  // (cell edge h + skin) in cell order; the sorted records hold the particles in that order and
+  // are refreshed from the fluid state every step. The list is gather only (each particle sums
+  // its own rates, sph/pair_forces.hpp): row a is padded to a multiple of the SIMD lanes with
+  // pad_index, a slot far outside every support.
   double skin = 0.0;                    // m
   double cell_size = 0.0;               // m, h + skin
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
@@ -75,8 +140,8 @@ struct SimState {
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
   std::vector<int> order;               // sorted position -> particle (fluid index, or
                                         // particles + ghost index)
-  std::vector<int> neighbour_start;     // per sorted position: offset of its row
-  std::vector<int> neighbours;          // 4 b for the sorted positions b of the rows (the
+  std::vector<int> row_start;           // per sorted position: offset of its row in entries
+  std::vector<int> entries;             // 4 b for the sorted positions b of the rows (the
                                         // offsets of their records in kin and mat)
   int pad_index = 0;                    // the padding slot of the sorted arrays
   bool rebuild_needed = true;
@@ -88,10 +153,10 @@ struct SimState {
   // (m^3/kg), p/rho^2 (Pa m^6/kg^2, with the ghost pressure of seed eq. 14) and 1 for a ghost,
   // 0 for a fluid particle
   AlignedDoubles kin, mat;
-  // kernel gradients kept per list entry by the symplectic integrator's passes: (dW/dr)/r (0
-  // beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
-  std::vector<double> pair_fac, pair_w;
-  bool pair_cache_valid = false;
+  // kernel gradients kept per list entry by the split passes of the symplectic integrator:
+  // (dW/dr)/r (0 beyond h) and (dW/dr) r / (r^2 + eta^2); valid until the next rebuild
+  std::vector<double> kept_fac, kept_w;
+  bool kept_valid = false;
 
   // The pair loop runs in kChunks fixed ranges of rows (split at the rebuild so that each
   // holds about the same number of list entries); rows write only their own sums, so the
@@ -99,11 +164,11 @@ struct SimState {
   static constexpr int kChunks = 2;
   std::array<int, kChunks + 1> chunk_start{};
   std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
-  std::shared_ptr<PairWorker> worker;   // runs chunk 1 on a second thread; null = one thread
+};
 
-  // run bookkeeping
-  double time = 0.0;                     // s
-  std::int64_t step = 0;
+/// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
+/// step_density_deviation) and by the run's diagnostics.
+struct StateDiagnostics {
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
@@ -114,9 +179,27 @@ struct SimState {
   std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
 };
 
+/// The mutable state of one SPH run, in its parts: the particles, the wall's ghosts, the
+/// neighbour structure of the pair loop, the data of the integrator that steps it, and what
+/// the steps measured. Every buffer is sized by make_initial_state() and never grows
+/// afterwards, so the time-step loop does not allocate. A state is a value: a copy is a
+/// state of its own that shares nothing with the original (its helper thread neither).
+struct SimState {
+  Particles particles;
+  WallGhosts ghosts;
+  NeighbourLists neighbours;
+  PairThread worker;            // runs chunk 1 of the rows on a second thread; none = one thread
+  IntegratorData integrator;    // the data of the integrator of params.numerics, prepared by
+                                // make_initial_state()
+  StateDiagnostics diagnostics;
+  double time = 0.0;            // s
+  std::int64_t step = 0;
+};
+
 /// Creates the initial state: particles at the centres of a regular nx x ny lattice filling
 /// the still liquid, at rest, with hydrostatic density from the Tait equation inverted for
-/// p = rho0 g (h_l - y). Allocates every buffer the run needs. A non-zero perturbation_seed
+/// p = rho0 g (h_l - y). Allocates every buffer the run needs, the data of the integrator of
+/// params.numerics included. A non-zero perturbation_seed
 /// moves each particle by a pseudo-random amount drawn from it (splitmix64), uniform within
 /// 1e-6 of the spacing along each axis: the members of an ensemble, which differ only by it.
 SimState make_initial_state(const SimParams& params, std::uint64_t perturbation_seed = 0);
@@ -152,11 +235,11 @@ StepStatus step_symplectic(const SimParams& params, SimState& state, double dt, 
 
 /// Settles a fresh state at rest (params.numerics.settle_time; nothing when 0): steps it with
 /// a_g = 0 while multiplying the velocities by exp(-dt / settle_damping_time) after each step,
-/// then sets the velocities, the Adams-Bashforth history, time, step count, density-deviation
-/// maximum and bounce counters to zero, keeping the settled positions and densities. Returns the
-/// failing step's status (reason prefixed "while settling: ") if the state diverges, or a
-/// status with reason "cancelled while settling" when *cancel becomes true (checked every 256
-/// steps).
+/// then sets the velocities, time, step count, density-deviation maximum and bounce counters to
+/// zero and restarts the integrator's data (the restart() of its IntegratorData), keeping the
+/// settled positions and densities. Returns the failing step's status (reason prefixed "while
+/// settling: ") if the state diverges, or a status with reason "cancelled while settling" when
+/// *cancel becomes true (checked every 256 steps).
 StepStatus settle(const SimParams& params, SimState& state,
                   const std::atomic<bool>* cancel = nullptr);
 
@@ -164,10 +247,11 @@ StepStatus settle(const SimParams& params, SimState& state,
 /// by compute_rates(). step() rebuilds by itself when needed.
 void refresh_neighbours(const SimParams& params, SimState& state);
 
-/// Evaluates the rates of the current state (accelerations, density rates, wall force) into
-/// the newest history slot without advancing time; exposed for tests of the discretisation.
+/// Evaluates the rates of the current state into `rates` (resized to the particle count) and
+/// the wall force into state.wall_force, without advancing time or touching the integrator's
+/// data; for the run's initial wall force and for tests of the discretisation.
 /// Precondition: refresh_neighbours() was called for the current positions.
-void compute_rates(const SimParams& params, SimState& state, double a_g);
+void compute_rates(const SimParams& params, SimState& state, double a_g, ParticleRates& rates);
 
 /// Runs the pair loop on `threads` threads (1 or 2; more are capped at kChunks): starts a
 /// helper thread owned by the state, which it stops when the state is destroyed. Results do not
