@@ -66,7 +66,23 @@ def main():
                         fail(f"{case} {q}: the order {p:.1f} is not in the document")
                 elif rich["order"] is not None:
                     fail(f"{case} {q}: an order for differences that do not shrink")
-    print(f"check_convergence_docs: the tables of {', '.join(files)} are in docs/convergence.md")
+    # the presets against the finest level of the sine05 reference
+    ref = json.load(open(os.path.join(source, "docs", "convergence_sine05.json")))
+    finest = ref["cases"]["sine05"]["levels"][-1]
+    for preset, name in (("paper", "ensemble_spread_sine.json"), ("fast", "preset_sine05_fast.json"),
+                         ("accurate", "preset_sine05_accurate.json")):
+        d = json.load(open(os.path.join(source, "docs", name)))
+        e = d["ensembles"][str(d["members"])]
+        cells = []
+        for q, digits in (("left", 4), ("right", 4), ("force", 1)):
+            m, r = e[q]["mean"], finest[q]["mean"]
+            cells.append(f"{m:.{digits}f} ({100 * (m / r - 1):+.0f} %)")
+        row = (f"| `{preset}` | {d['members']} | " + " | ".join(cells) +
+               f" | {d['wall_seconds']:.0f} s |")
+        if row not in doc:
+            fail(f"docs/convergence.md lacks the row of {name}:\n{row}")
+    print(f"check_convergence_docs: the tables of {', '.join(files)} and of the presets are in "
+          "docs/convergence.md")
 
 
 if __name__ == "__main__":
