@@ -28,11 +28,13 @@ slosh_warnings(bench_speed_vs_accuracy)
 # The ensemble spread (docs/ensembles.md): members against resolutions and output intervals.
 add_executable(bench_ensemble ensemble_spread.cpp)
 target_link_libraries(bench_ensemble PRIVATE slosh_api)
+target_include_directories(bench_ensemble PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_ensemble PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_ensemble)
 # The converged reference of the violent regime (docs/convergence.md): ensembles of the most
 # consistent scheme at resolutions each twice the last, Richardson estimates.
 add_executable(bench_converge converge.cpp)
 target_link_libraries(bench_converge PRIVATE slosh_api)
+target_include_directories(bench_converge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_converge PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_converge)

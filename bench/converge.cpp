@@ -35,6 +35,7 @@
 #include "slosh/api/job.hpp"
 #include "slosh/api/runner.hpp"
 #include "slosh/core/ensemble.hpp"
+#include "support/violent_cases.hpp"
 
 namespace {
 
@@ -54,14 +55,6 @@ struct Options {
   std::exit(1);
 }
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -70,10 +63,10 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) fail(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--cases") o.cases = split(value());
+    if (a == "--cases") o.cases = slosh::bench::split_commas(value());
     else if (a == "--ladder") {
       o.ladder.clear();
-      for (const std::string& s : split(value())) o.ladder.push_back(std::stoi(s));
+      for (const std::string& s : slosh::bench::split_commas(value())) o.ladder.push_back(std::stoi(s));
     } else if (a == "--members") o.members = std::stoi(value());
     else if (a == "--finest-members") o.finest_members = std::stoi(value());
     else if (a == "--threads") o.threads = std::stoi(value());
@@ -99,22 +92,13 @@ Options parse(int argc, char** argv) {
 }
 
 json case_document(const Options& o, const std::string& c) {
-  json doc = {{"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
-              {"output", {{"interval", 0.01},
-                          {"probes", json::array({{{"name", "left"}, {"x", 0.01}},
-                                                  {{"name", "right"}, {"x", 0.39}}})}}}};
+  json doc = slosh::bench::paper_tank_job();
   if (c == "elcentro") {
-    std::ifstream probe(o.record);
-    if (!probe) fail("cannot read the record " + o.record + " (give --record)");
-    doc["excitation"] = {{"record", {{"path", o.record}}}, {"scale_to_pga", 0.2457}};
-    if (o.duration > 0) doc["excitation"]["end"] = o.duration;
+    doc["excitation"] = slosh::bench::elcentro_excitation(o.record, o.duration);
+    if (doc["excitation"].is_null()) fail("cannot read the record " + o.record + " (give --record)");
   } else {
     const double amplitude = c == "sine05" ? 0.5 : 1.5;  // m/s^2
-    const double end = o.duration > 0 ? o.duration : 10.0, dt = 0.005;
-    json accel = json::array();
-    for (int k = 0; k * dt <= end + 1e-12; ++k)
-      accel.push_back(amplitude * std::sin(2.0 * M_PI * k * dt));
-    doc["excitation"] = {{"record", {{"dt", dt}, {"accel", accel}, {"units", "m/s2"}}}};
+    doc["excitation"] = slosh::bench::sine_excitation(amplitude, o.duration > 0 ? o.duration : 10.0);
   }
   return doc;
 }

@@ -26,6 +26,7 @@
 #include "slosh/api/job.hpp"
 #include "slosh/api/runner.hpp"
 #include "slosh/core/ensemble.hpp"
+#include "support/violent_cases.hpp"
 
 namespace {
 
@@ -45,14 +46,6 @@ struct Options {
 [[noreturn]] void fail(const std::string& why) {
   std::fprintf(stderr, "bench_ensemble: %s\n", why.c_str());
   std::exit(1);
-}
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
 }
 
 Options parse(int argc, char** argv) {
@@ -75,10 +68,10 @@ Options parse(int argc, char** argv) {
     else if (a == "--json") o.json_out = value();
     else if (a == "--resolutions") {
       o.resolutions.clear();
-      for (const std::string& s : split(value())) o.resolutions.push_back(std::stoi(s));
+      for (const std::string& s : slosh::bench::split_commas(value())) o.resolutions.push_back(std::stoi(s));
     } else if (a == "--intervals") {
       o.intervals.clear();
-      for (const std::string& s : split(value())) o.intervals.push_back(std::stod(s));
+      for (const std::string& s : slosh::bench::split_commas(value())) o.intervals.push_back(std::stod(s));
     } else if (a == "--smoke") {  // seconds: the pipeline, not the figures
       o.preset = "fast";
       o.members = 4;
@@ -95,22 +88,13 @@ Options parse(int argc, char** argv) {
 }
 
 json job_document(const Options& o) {
-  json doc = {{"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
-              {"numerics", {{"preset", o.preset}}},
-              {"output", {{"interval", 0.01},
-                          {"probes", json::array({{{"name", "left"}, {"x", 0.01}},
-                                                  {{"name", "right"}, {"x", 0.39}}})}}}};
+  json doc = slosh::bench::paper_tank_job();
+  doc["numerics"] = {{"preset", o.preset}};
   if (o.kase == "elcentro") {
-    std::ifstream probe(o.record);
-    if (!probe) fail("cannot read the record " + o.record + " (give --record)");
-    doc["excitation"] = {{"record", {{"path", o.record}}}, {"scale_to_pga", 0.2457}};
-    if (o.duration > 0) doc["excitation"]["end"] = o.duration;
+    doc["excitation"] = slosh::bench::elcentro_excitation(o.record, o.duration);
+    if (doc["excitation"].is_null()) fail("cannot read the record " + o.record + " (give --record)");
   } else {
-    const double end = o.duration > 0 ? o.duration : 10.0, dt = 0.005;
-    json accel = json::array();
-    for (int k = 0; k * dt <= end + 1e-12; ++k)
-      accel.push_back(o.amplitude * std::sin(2.0 * M_PI * k * dt));
-    doc["excitation"] = {{"record", {{"dt", dt}, {"accel", accel}, {"units", "m/s2"}}}};
+    doc["excitation"] = slosh::bench::sine_excitation(o.amplitude, o.duration > 0 ? o.duration : 10.0);
   }
   return doc;
 }
