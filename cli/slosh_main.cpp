@@ -198,8 +198,10 @@ int main(int argc, char** argv) {
     }
     ctx.base_dir = std::filesystem::path(o.job_path).parent_path().string();
   }
-  if (o.ensemble > 0) {  // validated with the document, as if the job had said it
-    if (!doc.is_object() || !doc.contains("ensemble") || !doc["ensemble"].is_object())
+  // validated with the document, as if the job had said it (a document that is not an object
+  // is left for parse_job to refuse)
+  if (o.ensemble > 0 && doc.is_object()) {
+    if (!doc.contains("ensemble") || !doc["ensemble"].is_object())
       doc["ensemble"] = nlohmann::json::object();
     doc["ensemble"]["members"] = o.ensemble;
   }

@@ -24,9 +24,7 @@ def level_row(level):
         return f"{s['mean']:.{digits}f} ± {s['standard_error']:.{digits}f}"
     rms = level["rms_left_vs_finest"]
     return (f"| {level['particles_x']} | {level['succeeded']} | {cell('left', 4)} | "
-            f"{cell('right', 4)} | {cell('force', 1)} | {rms:.4f} |" if rms > 0 else
-            f"| {level['particles_x']} | {level['succeeded']} | {cell('left', 4)} | "
-            f"{cell('right', 4)} | {cell('force', 1)} | 0 |")
+            f"{cell('right', 4)} | {cell('force', 1)} | {f'{rms:.4f}' if rms > 0 else '0'} |")
 
 
 def main():

@@ -18,6 +18,9 @@ import sys
 import tempfile
 
 
+PRESET_ACROSS = {"paper": 60, "fast": 30, "accurate": 80}  # particles_x of each preset
+
+
 def fail(why):
     print("check_ensemble_docs:", why)
     sys.exit(1)
@@ -57,11 +60,18 @@ def main():
         for row in rows(d):
             if row not in doc:
                 fail(f"docs/ensembles.md lacks the row of {name}:\n{row}")
-        # the documented interval comparison: the force peak of every interval is member 0's
-        m0 = d.get("member0")
+        # member 0 at the preset's own resolution is the run of the resolution row with it
+        m0 = d.get("member0") or next(r for r in d["resolutions"]
+                                      if r["particles_x"] == PRESET_ACROSS[d["preset"]])
         for r in d["intervals"]:
-            if m0 is not None and r["force"] != m0["force"]:
+            # the output interval does not change the run: the force peak is member 0's, bit for bit
+            if r["force"] != m0["force"]:
                 fail(f"{name}: the force peak at interval {r['interval']} differs from member 0's")
+            row = (f"| member 0 at output interval 0.01 / {r['interval']:g} s | " +
+                   " | ".join(f"{m0[q]:.{4 if q != 'force' else 1}f} / {r[q]:.{4 if q != 'force' else 1}f}"
+                              for q in ("left", "right", "force")) + " |")
+            if row not in doc:
+                fail(f"docs/ensembles.md lacks the interval row of {name}:\n{row}")
     print(f"check_ensemble_docs: the tables of {', '.join(files)} are in docs/ensembles.md")
 
     if "--rerun" in sys.argv:

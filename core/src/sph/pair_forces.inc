@@ -75,10 +75,13 @@ double rows(const PairJob& J, const Kernel& kernel, int a0, int a1) {
     // initial state's) about a to second order: rho^H_b - rho^H_a = k_a r_y + q_a r_y^2 (r_y =
     // y_a - y_b), with k_a = -d rho^H / dy = rho0 rho_a g / (gamma (p_a + B)) and q_a =
     // (1 - gamma) k_a^2 / (2 rho_a), both in a's own density and pressure; times 1 or 0
-    // (PairJob::hydrostatic_diffusion). pa is p_a / rho_a^2.
-    const double k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * inv_a /
-                       (pa + J.b_tait * inv_a * inv_a);
-    const double q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * inv_a;
+    // (PairJob::hydrostatic_diffusion). pa is p_a / rho_a^2. Only the diffusion reads them.
+    [[maybe_unused]] double k_a = 0.0, q_a = 0.0;
+    if constexpr (kDiffusion) {
+      k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * inv_a /
+            (pa + J.b_tait * inv_a * inv_a);
+      q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * inv_a;
+    }
     v4 acc_x = zero, acc_y = zero, acc_r = zero, wall = zero;
     for (int k = k0; k < k1; k += kLanes) {
       // the list holds offsets into the records of four: 4 b
