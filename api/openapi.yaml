@@ -1038,7 +1038,7 @@ components:
               items:
                 type: object
                 properties:
-                  name: {type: string, enum: [density_deviation, wave_height, particles_outside, ensemble_error]}
+                  name: {type: string, enum: [density_deviation, wave_height, particles_outside, energy_balance, lattice_noise, bounce_force, ensemble_error]}
                   value: {type: number}
                   limit: {type: number}
                   ok: {type: boolean}
@@ -1107,6 +1107,16 @@ components:
             max_speed: {type: number}
             bounce_events: {type: integer}
             bounced_particles: {type: integer}
+            bounced_repeatedly:
+              type: integer
+              description: >-
+                SPH: particles reflected by the bounce-back (seed eq. 15) more than once per
+                first-mode sloshing period on average (docs/quality.md).
+            bounce_force_max_abs:
+              type: number
+              description: >-
+                SPH, N/m: the largest |x-force of the bounce-back reflections on the liquid|,
+                time-averaged as the base shear, which does not contain it (docs/quality.md).
             pairs_per_step:
               type: number
               description: >-
@@ -1117,6 +1127,28 @@ components:
             mass_final: {type: number}
             kinetic_energy:
               type: array
+              items: {type: number, nullable: true}
+            potential_energy:
+              type: array
+              nullable: true
+              description: >-
+                SPH, J/m at each output time: sum m g y less its value at the first sample
+                (null for the linear model). With elastic_energy and ground_work, the energy
+                balance of docs/quality.md.
+              items: {type: number, nullable: true}
+            elastic_energy:
+              type: array
+              nullable: true
+              description: >-
+                SPH, J/m: the elastic energy of the Tait law, sum m e(rho), less its value at
+                the first sample (null for the linear model).
+              items: {type: number, nullable: true}
+            ground_work:
+              type: array
+              nullable: true
+              description: >-
+                SPH, J/m: the work done on the liquid by the ground since the first sample,
+                -integral a_g(t) sum m u dt in the tank's frame (null for the linear model).
               items: {type: number, nullable: true}
         links: {$ref: "#/components/schemas/JobLinks"}
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "slosh/core/free_surface.hpp"
@@ -182,7 +183,10 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
 
   result.time.reserve(n_out);
   result.force.reserve(n_out);
-  result.diagnostics.kinetic_energy.reserve(n_out);
+  for (auto* series : {&result.diagnostics.kinetic_energy, &result.diagnostics.potential_energy,
+                       &result.diagnostics.elastic_energy, &result.diagnostics.ground_work,
+                       &result.diagnostics.ground_speed_bound})
+    series->reserve(n_out);
   for (const Probe& probe : output.probes) {
     ProbeSeries series;
     series.probe = probe;
@@ -209,7 +213,24 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   Sampler sampler(p.particles);
   ForceIntegral force;
   double pairs_sum = 0.0;  // pairs within h, summed over the samples
+  // The energy balance (Diagnostics::ground_work): the work of the ground and the integral of
+  // |a_g| at the start and the end of the last step, by the trapezoidal rule over each step
+  // (second order, as the integrators), interpolated linearly to samples within a step.
+  double work_before = 0.0, work = 0.0, bound_before = 0.0, bound = 0.0, t_step_before = t0;
+  double potential0 = 0.0, elastic0 = 0.0;  // J/m, at the first sample
+  double momentum = momentum_x(p, s.particles.u.data());  // kg m/s per m, at the end of a step
   auto sample = [&](const StateView& view) {
+    const double w = s.time > t_step_before
+                         ? std::clamp((view.t - t_step_before) / (s.time - t_step_before), 0.0, 1.0)
+                         : 1.0;
+    if (result.time.empty()) {
+      potential0 = potential_energy(p, view.y);
+      elastic0 = elastic_energy(p, view.rho);
+    }
+    diag.potential_energy.push_back(potential_energy(p, view.y) - potential0);
+    diag.elastic_energy.push_back(elastic_energy(p, view.rho) - elastic0);
+    diag.ground_work.push_back(work_before + w * (work - work_before));
+    diag.ground_speed_bound.push_back(bound_before + w * (bound - bound_before));
     pairs_sum += double(pairs_within_support(p, s));
     result.time.push_back(view.t);
     build_measure_grid(p, view.x, view.y, view.rho, grid);
@@ -228,6 +249,9 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   ParticleRates initial_rates;
   compute_rates(p, s, record.at(s.time), initial_rates);
   force.start(t0, s.diagnostics.wall_force, output.force_window, p.dt);
+  ForceIntegral bounce_force;  // the reflections' x-force, windowed as the base shear
+  bounce_force.start(t0, 0.0, output.force_window, p.dt);
+  double bounce_peak = 0.0;  // N/m
   double force_peak = std::abs(s.diagnostics.wall_force), force_peak_t = t0;  // N/m, s
   sample(view_of(s));
   while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));
@@ -256,9 +280,17 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
         (next_sample < static_cast<std::int64_t>(n_out) && sample_time() < s.time + dt - eps) ||
         (next_snap < snap_times.size() && snap_times[next_snap] < s.time + dt - eps);
     if (observed) sampler.keep(s);
-    const StepStatus status =
-        integrator.advance(p, s, dt, record.at(s.time), record.at(s.time + dt));
+    const double a_begin = record.at(s.time), a_end = record.at(s.time + dt);
+    const double momentum_begin = momentum;
+    t_step_before = s.time;
+    const StepStatus status = integrator.advance(p, s, dt, a_begin, a_end);
+    momentum = momentum_x(p, s.particles.u.data());
+    work_before = work;
+    bound_before = bound;
+    work -= 0.5 * dt * (a_begin * momentum_begin + a_end * momentum);
+    bound += 0.5 * dt * (std::abs(a_begin) + std::abs(a_end));
     force.add_step(s.time, s.diagnostics.wall_force);
+    bounce_force.add_step(s.time, s.diagnostics.bounce_force);
     diag.max_speed = std::max(diag.max_speed, s.diagnostics.max_speed);
     if (!status.ok) {
       result.status = RunStatus::kDiverged;
@@ -277,6 +309,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       force_peak = std::abs(f);
       force_peak_t = s.time;
     }
+    bounce_peak = std::max(bounce_peak, std::abs(bounce_force.mean(s.time, output.force_window)));
     if ((k & 255) == 0) {
       if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
         result.status = RunStatus::kCancelled;
@@ -303,13 +336,21 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   diag.max_density_deviation = s.diagnostics.max_density_deviation;
   diag.bounce_events = s.diagnostics.bounce_events;
   const std::vector<std::uint8_t>& bounced = s.diagnostics.bounced;
-  diag.bounced_particles = std::count(bounced.begin(), bounced.end(), std::uint8_t{1});
+  diag.bounced_particles = std::count_if(bounced.begin(), bounced.end(), [](std::uint8_t b) { return b > 0; });
+  // more than once per first-mode period (omega_1^2 = g k_1 tanh(k_1 h), THEORY.md 1.2)
+  const double k1 = std::numbers::pi / p.tank.length;
+  const double period1 =
+      2.0 * std::numbers::pi / std::sqrt(kGravity * k1 * std::tanh(k1 * p.tank.fill_height));
+  const double repeated = std::max(1.0, (s.time - t0) / period1);
+  diag.bounced_repeatedly = std::count_if(bounced.begin(), bounced.end(),
+                                          [repeated](std::uint8_t b) { return double(b) > repeated; });
   const Particles& fluid = s.particles;
   int inside = 0;
   for (int i = 0; i < p.particles; ++i)
     inside += (fluid.x[i] >= 0.0 && fluid.x[i] <= p.tank.length && fluid.y[i] >= 0.0 &&
                fluid.y[i] <= p.tank.height);
   diag.mass_final = p.mass * inside;
+  diag.bounce_force_max_abs = bounce_peak;
   diag.pairs_per_step = result.time.empty() ? 0.0 : pairs_sum / double(result.time.size());
   compute_peaks(result);
   result.force_max_abs = force_peak;

@@ -375,11 +375,19 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     w.attribute(g, "/diagnostics", "max_speed", d.max_speed);
     w.attribute(g, "/diagnostics", "bounce_events", d.bounce_events);
     w.attribute(g, "/diagnostics", "bounced_particles", d.bounced_particles);
+    w.attribute(g, "/diagnostics", "bounced_repeatedly", d.bounced_repeatedly);
+    w.attribute(g, "/diagnostics", "bounce_force_max_abs", d.bounce_force_max_abs);
     w.attribute(g, "/diagnostics", "pairs_per_step", d.pairs_per_step);
     w.attribute(g, "/diagnostics", "mass_initial", d.mass_initial);
     w.attribute(g, "/diagnostics", "mass_final", d.mass_final);
     units(w, w.dataset(g, "/diagnostics", "kinetic_energy", d.kinetic_energy),
           "/diagnostics/kinetic_energy", "J/m");
+    for (auto [name, series] : {std::pair{"potential_energy", &d.potential_energy},
+                                std::pair{"elastic_energy", &d.elastic_energy},
+                                std::pair{"ground_work", &d.ground_work}})
+      if (!series->empty())
+        units(w, w.dataset(g, "/diagnostics", name, *series),
+              std::string("/diagnostics/") + name, "J/m");
   }
 
   // particle snapshots; connectivity (0..N-1) is the XDMF Polyvertex topology, stored once per

@@ -172,6 +172,10 @@ json result_to_json(const core::RunResult& result, const json& effective,
                         {"ok", c.ok}, {"why", c.why}});
     quality = {{"verdict", result.quality->verdict}, {"checks", std::move(checks)}};
   }
+  // the energy balance of an SPH run; null for a model that has none (the linear model)
+  auto energy = [&kept](const std::vector<double>& series) {
+    return series.empty() ? json(nullptr) : thinned(series, kept);
+  };
   return json{
       {"status", core::to_string(result.status)},
       {"model", result.model},
@@ -195,10 +199,15 @@ json result_to_json(const core::RunResult& result, const json& effective,
         {"max_speed", number(d.max_speed)},
         {"bounce_events", d.bounce_events},
         {"bounced_particles", d.bounced_particles},
+        {"bounced_repeatedly", d.bounced_repeatedly},
+        {"bounce_force_max_abs", number(d.bounce_force_max_abs)},
         {"pairs_per_step", d.pairs_per_step},
         {"mass_initial", number(d.mass_initial)},
         {"mass_final", number(d.mass_final)},
-        {"kinetic_energy", thinned(d.kinetic_energy, kept)}}}};
+        {"kinetic_energy", thinned(d.kinetic_energy, kept)},
+        {"potential_energy", energy(d.potential_energy)},
+        {"elastic_energy", energy(d.elastic_energy)},
+        {"ground_work", energy(d.ground_work)}}}};
 }
 
 std::string result_to_csv(const core::RunResult& result) {
@@ -362,6 +371,13 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   r.diagnostics.mass_initial = number(d.at("mass_initial"));
   r.diagnostics.mass_final = number(d.at("mass_final"));
   r.diagnostics.kinetic_energy = numbers(d.at("kinetic_energy"));
+  // absent from results written before the energy balance existed
+  r.diagnostics.bounced_repeatedly = d.value("bounced_repeatedly", std::int64_t{0});
+  if (d.contains("bounce_force_max_abs")) r.diagnostics.bounce_force_max_abs = number(d.at("bounce_force_max_abs"));
+  for (auto [key, series] : {std::pair{"potential_energy", &r.diagnostics.potential_energy},
+                             std::pair{"elastic_energy", &r.diagnostics.elastic_energy},
+                             std::pair{"ground_work", &r.diagnostics.ground_work}})
+    if (d.contains(key)) *series = numbers(d.at(key));
   return r;
 }
 

@@ -68,6 +68,11 @@ core::RunResult make_result() {
   r.diagnostics.mass_initial = 500.0;
   r.diagnostics.mass_final = 499.9;
   r.diagnostics.kinetic_energy = {0.0, 0.1, 0.4, 0.3, 0.2};
+  r.diagnostics.potential_energy = {0.0, 0.2, 0.3, 0.5, 0.4};
+  r.diagnostics.elastic_energy = {0.0, 0.01, 0.02, 0.01, 0.0};
+  r.diagnostics.ground_work = {0.0, 0.4, 0.8, 0.9, 1.0};
+  r.diagnostics.bounced_repeatedly = 2;
+  r.diagnostics.bounce_force_max_abs = 1.5;
   return r;
 }
 
@@ -213,6 +218,11 @@ TEST(ResultJson, HasEveryKeyAndTheValuesRoundTrip) {
   EXPECT_DOUBLE_EQ(d["mass_initial"].get<double>(), 500.0);
   EXPECT_DOUBLE_EQ(d["mass_final"].get<double>(), 499.9);
   EXPECT_EQ(d["kinetic_energy"].get<std::vector<double>>(), r.diagnostics.kinetic_energy);
+  EXPECT_EQ(d["potential_energy"].get<std::vector<double>>(), r.diagnostics.potential_energy);
+  EXPECT_EQ(d["elastic_energy"].get<std::vector<double>>(), r.diagnostics.elastic_energy);
+  EXPECT_EQ(d["ground_work"].get<std::vector<double>>(), r.diagnostics.ground_work);
+  EXPECT_EQ(d["bounced_repeatedly"].get<std::int64_t>(), 2);
+  EXPECT_DOUBLE_EQ(d["bounce_force_max_abs"].get<double>(), 1.5);
 }
 
 TEST(ResultJson, FailedRunCarriesStatusAndReason) {
@@ -463,6 +473,8 @@ TEST_F(ResultHdf5, SeriesRoundTrip) {
   EXPECT_EQ(read_dataset(file.get(), "/force").values, r.force);
   EXPECT_EQ(read_dataset(file.get(), "/diagnostics/kinetic_energy").values,
             r.diagnostics.kinetic_energy);
+  EXPECT_EQ(read_dataset(file.get(), "/diagnostics/ground_work").values,
+            r.diagnostics.ground_work);
 
   EXPECT_EQ(read_dataset(file.get(), "/record/time").values,
             (std::vector<double>{0.0, 0.01, 0.02, 0.03}));
@@ -661,6 +673,8 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_EQ(back.snapshots[0].position[2].y, r.snapshots[0].position[2].y);
   EXPECT_EQ(back.diagnostics.steps, r.diagnostics.steps);
   EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
+  EXPECT_EQ(back.diagnostics.ground_work, r.diagnostics.ground_work);
+  EXPECT_EQ(back.diagnostics.bounce_force_max_abs, r.diagnostics.bounce_force_max_abs);
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
 }
 

@@ -71,16 +71,18 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) 
   };
   double max_dev = 0.0, disp2 = s.neighbours.max_displacement2, speed2 = 0.0;
   std::int64_t bounces = 0;
+  double bounce_du = 0.0;  // m/s, the sum of the reflections' changes of u
   bool nonfinite = false, outside = false;
   // a straight loop: flags and maxima only; which particle failed is found below, when one did
   for (int i = 0; i < n; ++i) {
     double un = u[i] + c0 * du0[i] + c1 * du1[i] + c2 * du2[i] + c3 * du3[i];
     double vn = v[i] + c0 * dv0[i] + c1 * dv1[i] + c2 * dv2[i] + c3 * dv3[i];
     const double rn = rho[i] + c0 * dr0[i] + c1 * dr1[i] + c2 * dr2[i] + c3 * dr3[i];
-    const double xi = x[i], yi = y[i];
+    const double xi = x[i], yi = y[i], u_free = un;
     const bool bounce = MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn);
+    bounce_du += un - u_free;
     bounces += bounce;
-    bounced[i] |= static_cast<std::uint8_t>(bounce);
+    bounced[i] += static_cast<std::uint8_t>(bounce & (bounced[i] != 255));  // saturating count
     const double xn = xi + 0.5 * dt * (un + u[i]);
     const double yn = yi + 0.5 * dt * (vn + v[i]);
     u[i] = un;
@@ -108,6 +110,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) 
     }
   }
   s.diagnostics.bounce_events += bounces;
+  s.diagnostics.bounce_force = p.mass * bounce_du / dt;
   s.neighbours.max_displacement2 = disp2;
   s.diagnostics.max_speed = std::sqrt(speed2);
   s.time = t_new;

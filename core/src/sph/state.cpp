@@ -135,6 +135,28 @@ double kinetic_energy(const SimParams& p, const double* u, const double* v) {
   return 0.5 * p.mass * sum;
 }
 
+double potential_energy(const SimParams& p, const double* y) {
+  double sum = 0.0;
+  for (int i = 0; i < p.particles; ++i) sum += y[i];
+  return p.mass * kGravity * sum;
+}
+
+double elastic_energy(const SimParams& p, const double* rho) {
+  const double rho0 = p.fluid.density, gamma = p.numerics.gamma;
+  double sum = 0.0;
+  for (int i = 0; i < p.particles; ++i) {
+    const double r = rho[i] / rho0;
+    sum += (std::pow(r, gamma - 1.0) - 1.0) / (gamma - 1.0) + 1.0 / r - 1.0;
+  }
+  return p.mass * p.b_tait / rho0 * sum;
+}
+
+double momentum_x(const SimParams& p, const double* u) {
+  double sum = 0.0;
+  for (int i = 0; i < p.particles; ++i) sum += u[i];
+  return p.mass * sum;
+}
+
 double kinetic_energy(const SimParams& p, const SimState& s) {
   return kinetic_energy(p, s.particles.u.data(), s.particles.v.data());
 }

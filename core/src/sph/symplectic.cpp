@@ -51,12 +51,14 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   const double* __restrict yb = s.neighbours.y_build.data();
 
   // half kick; bounce-back (seed eq. 15) on the half-step velocity
+  double bounce_du = 0.0;  // m/s, the sum of the reflections' changes of u
   for (int i = 0; i < n; ++i) {
     double un = u[i] + half * fu[i], vn = v[i] + half * fv[i];
-    const double xi = x[i], yi = y[i];
+    const double xi = x[i], yi = y[i], u_free = un;
     if (sph::MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn)) {
+      bounce_du += un - u_free;
       ++s.diagnostics.bounce_events;
-      s.diagnostics.bounced[i] = 1;
+      s.diagnostics.bounced[i] += s.diagnostics.bounced[i] != 255;  // saturating count
     }
     u[i] = un;
     v[i] = vn;
@@ -109,6 +111,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_
   }
   s.diagnostics.max_speed = std::sqrt(speed2);
   s.diagnostics.max_acceleration = std::sqrt(accel2);
+  s.diagnostics.bounce_force = p.mass * bounce_du / dt;
   s.time += dt;
   ++s.step;
   return sph::finish_step(p, s, check);

@@ -69,12 +69,31 @@ struct Diagnostics {
   double max_speed = 0.0;               // m/s, max over particles and time steps
   std::int64_t bounce_events = 0;       // bounce-back reflections (seed eq. 15)
   std::int64_t bounced_particles = 0;   // distinct particles reflected at least once
+  double bounce_force_max_abs = 0.0;    // N/m, largest |x-force of the reflections on the
+                                        // liquid|, windowed as the base shear, which it is not
+                                        // part of (the base shear is the ghosts' force)
+  std::int64_t bounced_repeatedly = 0;  // particles reflected more than once per first-mode
+                                        // sloshing period of the record, on average
   double pairs_per_step = 0.0;          // mean (fluid particle, neighbour) pairs closer than h,
                                         // each fluid pair counted from both sides: the kernel
                                         // evaluations of a rate evaluation (at the samples)
   double mass_initial = 0.0;            // kg per m of breadth
   double mass_final = 0.0;              // kg per m of breadth
   std::vector<double> kinetic_energy;   // J per m of breadth, one per entry of RunResult::time
+  // The energy balance in the tank's frame (SPH; empty for the linear model), J per m of
+  // breadth at RunResult::time: the potential energy sum m g y and the elastic energy
+  // sum m e(rho) of the Tait law (sph.hpp elastic_energy), each less its value at the first
+  // sample, and the work done on the liquid by the ground, the integral of the inertial body
+  // force -a_g(t) on the liquid's momentum, -integral a_g(t) sum m u dt. What the liquid
+  // holds beyond what it was given, kinetic + potential + elastic - ground_work, is the energy
+  // the scheme created; the opposite is what it dissipated (docs/quality.md).
+  std::vector<double> potential_energy;
+  std::vector<double> elastic_energy;
+  std::vector<double> ground_work;
+  // m/s at RunResult::time: the integral of |a_g| from the start, the largest rms speed the
+  // ground can have given a liquid that started at rest in equilibrium (docs/quality.md);
+  // used by the verdict, not written out.
+  std::vector<double> ground_speed_bound;
 };
 
 /// Statistics of one peak over the members of an ensemble that succeeded. sd is the sample

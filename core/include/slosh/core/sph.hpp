@@ -176,7 +176,10 @@ struct StateDiagnostics {
   double max_speed = 0.0;                // m/s, largest |u| after the last step
   double max_acceleration = 0.0;         // m/s^2, largest |F| after the last symplectic step
   std::int64_t bounce_events = 0;
-  std::vector<std::uint8_t> bounced;     // 1 for particles reflected at least once
+  double bounce_force = 0.0;             // N/m, x-force of the bounce-back reflections of the
+                                         // last step on the fluid (the change of x-momentum
+                                         // they made, over the step), not in wall_force
+  std::vector<std::uint8_t> bounced;     // reflections of each particle, saturating at 255
 };
 
 /// The mutable state of one SPH run, in its parts: the particles, the wall's ghosts, the
@@ -284,5 +287,19 @@ inline double tait_pressure(const SimParams& p, double rho) {
 /// params.particles velocities (m/s) u[i], v[i].
 double kinetic_energy(const SimParams& params, const SimState& state);
 double kinetic_energy(const SimParams& params, const double* u, const double* v);
+
+/// Potential energy of the fluid in gravity, sum m g y, J per metre of breadth, of the
+/// params.particles heights y[i] (m) above the bottom.
+double potential_energy(const SimParams& params, const double* y);
+
+/// Elastic energy of the fluid, J per metre of breadth: sum m e(rho_i), with e the specific
+/// energy of the Tait law p = B((rho/rho0)^gamma - 1) (seed eq. 13), the integral of p/rho^2
+/// from rho0 to rho: e = (B/rho0) [((rho/rho0)^(gamma-1) - 1)/(gamma-1) + rho0/rho - 1]
+/// (c0^2 (rho/rho0 - 1)^2 / 2 to second order). Its rate is the pressure work sum m p/rho^2
+/// drho/dt of the continuity equation (Monaghan 2005, Rep. Prog. Phys. 68, sec. 4.3).
+double elastic_energy(const SimParams& params, const double* rho);
+
+/// The x-momentum of the fluid, sum m u, kg m/s per metre of breadth.
+double momentum_x(const SimParams& params, const double* u);
 
 }  // namespace slosh::core
