@@ -18,6 +18,10 @@
 //              behind "numerics": {"resolution": "auto"} (api/src/resolution.cpp), printed also
 //              as its C++ rows
 //
+// Exit status: 0 when every claim of the case holds (each run succeeded; where the scheme is
+// consistent, its error shrinks from the coarsest to the finest resolution), 3 when one failed
+// (listed on stderr), 2 for a usage error, 1 when a case could not run (a missing file).
+//
 // Each prints its figures and writes CSV (and SVG) files to --out (default "."). --quick runs
 // coarser and shorter variants (about a minute each), --smoke tiny ones that only check that the
 // pipeline works (their figures mean nothing). --jobs N runs N of a case's runs at once (linear
@@ -72,17 +76,37 @@ const char* kUsage =
     "                      [--data FILE] [--record FILE.AT2] [--end S] [--repeat N]\n"
     "                      [--jobs N] [--nx N,N,...]\n";
 
-std::string path_in(const Args& a, const std::string& name) {
-  return (std::filesystem::path(a.out) / name).string();
-}
-
-const char* status_of(const Timed& t) { return core::to_string(t.result.status); }
-
 std::string fmt(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
+
+// What a case asserts of its own figures (printed as "# claim ... ok|FAILED"); main exits 3
+// when one failed. Two kinds: every run succeeded, and where the scheme is consistent, its
+// error shrinks with resolution (the finest run's error below the coarsest's): a property of
+// a convergent method, not a bound set on today's figures. --smoke checks only the first kind
+// (its figures mean nothing).
+std::vector<std::string> g_failed_claims;
+
+void claim(bool holds, const std::string& what) {
+  std::printf("# claim: %s: %s\n", what.c_str(), holds ? "ok" : "FAILED");
+  if (!holds) g_failed_claims.push_back(what);
+}
+
+// The finest run's error below the coarsest's; errors in the order of the resolutions.
+void claim_converges(const Args& a, const std::string& what, const std::vector<double>& errors) {
+  if (a.mode == Mode::kSmoke || errors.size() < 2) return;
+  claim(errors.back() < errors.front(),
+        what + " shrinks with resolution (" + fmt("%.4g", errors.front()) + " coarsest, " +
+            fmt("%.4g", errors.back()) + " finest)");
+}
+
+std::string path_in(const Args& a, const std::string& name) {
+  return (std::filesystem::path(a.out) / name).string();
+}
+
+const char* status_of(const Timed& t) { return core::to_string(t.result.status); }
 
 void print_orders(const char* what, const std::vector<double>& n, const std::vector<double>& e) {
   const std::vector<double> p = observed_orders(n, e);
@@ -185,6 +209,8 @@ int run_linear_case(const Args& a) {
     }
     print_orders("|frequency error|", n, ef);
     print_orders("RMS elevation error (relative)", n, er);
+    claim(n.size() == s.decay.size(), std::string("every free decay of ") + s.name + " succeeded");
+    claim_converges(a, std::string("free decay, ") + s.name + ": |frequency error|", ef);
     std::vector<const std::vector<double>*> ys;
     for (const auto& ser : panel.series) ys.push_back(&ser.y);
     panel.x = {0.0, decay.duration, false, "t (s)"};
@@ -218,6 +244,8 @@ int run_linear_case(const Args& a) {
     }
     print_orders("|1 - amplitude ratio|", n, ea);
     print_orders("RMS elevation error (relative)", n, er);
+    claim(n.size() == s.harmonic.size(), std::string("every harmonic run of ") + s.name + " succeeded");
+    claim_converges(a, std::string("harmonic, ") + s.name + ": |1 - amplitude ratio|", ea);
   }
   write_file(path_in(a, "validate_linear.csv"), csv.str());
   write_file(
@@ -293,6 +321,18 @@ int run_resolution_case(const Args& a) {
     }
   }
   std::printf("# rows for api/src/resolution.cpp:\n%s", rows.str().c_str());
+  for (std::size_t f = 0; f < families.size(); ++f) {
+    std::vector<double> errors;
+    bool all = true;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].first != f) continue;
+      all = all && results[i].run.ok();
+      if (results[i].run.ok()) errors.push_back(std::abs(1.0 - results[i].amplitude_ratio));
+    }
+    const std::string family = std::string(families[f].kernel) + " beta " + fmt("%.0f", families[f].beta);
+    claim(all, "every run of " + family + " succeeded");
+    claim_converges(a, family + ": |1 - amplitude ratio|", errors);
+  }
   write_file(path_in(a, "validate_resolution.csv"), csv.str());
   std::printf("# wrote %s\n", path_in(a, "validate_resolution.csv").c_str());
   return 0;
@@ -333,8 +373,12 @@ int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Conf
   row("linear", "linear modal model, 25 modes, damping 0.00113", 0, 0, 0.0, 0.0, "succeeded",
       lin.vs_data, 0.0);
   panel.series.push_back({"linear modal", lin.t, lin.eta, false, "5,3"});
+  std::vector<double> rms_errors;
+  bool all = true;
   for (const Config& c : configs) {
     const TraceFigures f = run_trace(c, trace, {a.repeat, 20.0});
+    all = all && f.run.ok();
+    if (f.run.ok()) rms_errors.push_back(f.vs_data.rms_relative);
     const core::SimParams& p = f.run.params;
     std::printf("%-10s %6d %6d %9.3g %8.2f %9.2f %9.3f %9.2f %+9.2f %+9.2f  %s%s%s\n",
                 c.label.c_str(), p.nx, p.ny, p.dt, f.run.cpu, 1e3 * f.vs_data.rms,
@@ -350,6 +394,10 @@ int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Conf
   std::printf(
       "(elevations in mm; peak_err = max computed - max measured over the window, "
       "trough_er the same for the minimum)\n");
+  claim(all, "every run of " + trace.name + " succeeded");
+  // against an experiment the error does not vanish with resolution (the model's own error
+  // remains: docs/accuracy.md), but a consistent scheme does not move away from it
+  claim_converges(a, trace.name + ": RMS error against the experiment", rms_errors);
   for (std::size_t i = 0; i < trace.data.x.size(); ++i)
     series_csv << "experiment," << trace.data.x[i] << "," << trace.data.y[i] << "\n";
   std::vector<const std::vector<double>*> ys;
@@ -468,6 +516,11 @@ int run_paper_case(const Args& a) {
       er.push_back(std::abs(dr));
     }
   }
+  bool all = true;
+  for (const PaperFigures& f : runs) all = all && f.run.ok();
+  // no convergence claim: the case is chaotic, and its peaks are not monotone in resolution
+  // (docs/accuracy.md, docs/convergence.md)
+  claim(all, "every run of the paper case succeeded");
   if (n.size() >= 2) {
     print_orders("left peak difference from the finest", n, el);
     print_orders("right peak difference from the finest", n, er);
@@ -557,11 +610,18 @@ int main(int argc, char** argv) {
   }
   try {
     std::filesystem::create_directories(a.out);
-    if (a.command == "linear") return run_linear_case(a);
-    if (a.command == "faltinsen") return run_faltinsen(a);
-    if (a.command == "bouscasse") return run_bouscasse(a);
-    if (a.command == "paper") return run_paper_case(a);
-    if (a.command == "resolution") return run_resolution_case(a);
+    int code = -1;
+    if (a.command == "linear") code = run_linear_case(a);
+    if (a.command == "faltinsen") code = run_faltinsen(a);
+    if (a.command == "bouscasse") code = run_bouscasse(a);
+    if (a.command == "paper") code = run_paper_case(a);
+    if (a.command == "resolution") code = run_resolution_case(a);
+    if (code >= 0) {
+      if (code != 0 || g_failed_claims.empty()) return code;
+      std::fprintf(stderr, "bench_validate: %zu claim(s) failed:\n", g_failed_claims.size());
+      for (const std::string& c : g_failed_claims) std::fprintf(stderr, "  %s\n", c.c_str());
+      return 3;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_validate: %s\n", e.what());
     return 1;

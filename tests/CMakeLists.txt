@@ -118,6 +118,16 @@ add_test(NAME slosh_bench_ensemble_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_bench.sh
                  $<TARGET_FILE:bench_ensemble>)
 set_tests_properties(slosh_bench_ensemble_smoke PROPERTIES LABELS bench TIMEOUT 120)
+# bench_validate exits 3 when a claim of its case fails (a few seconds; CI runs label bench)
+add_test(NAME slosh_bench_validate_claims
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_validate_claims.sh
+                 $<TARGET_FILE:bench_validate>)
+set_tests_properties(slosh_bench_validate_claims PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
+# the linear-regime claims at the --quick resolutions (20-40 across, about 20 s on 2 cores): every
+# run succeeds and the frequency and forced-amplitude errors shrink with resolution
+add_test(NAME slosh_bench_validate_linear_quick
+         COMMAND $<TARGET_FILE:bench_validate> linear --quick --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/validate_linear_quick)
+set_tests_properties(slosh_bench_validate_linear_quick PROPERTIES LABELS bench TIMEOUT 600)
 add_test(NAME slosh_bench_converge_smoke
          COMMAND $<TARGET_FILE:bench_converge> --smoke)
 set_tests_properties(slosh_bench_converge_smoke PROPERTIES LABELS bench TIMEOUT 120)
