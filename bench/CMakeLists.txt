@@ -22,8 +22,9 @@ target_link_libraries(bench_validate PRIVATE slosh_bench_support)
 target_compile_definitions(bench_validate PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_validate)
 add_executable(bench_speed_vs_accuracy speed_vs_accuracy.cpp)
-target_link_libraries(bench_speed_vs_accuracy PRIVATE slosh_bench_support)
-target_compile_definitions(bench_speed_vs_accuracy PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(bench_speed_vs_accuracy PRIVATE slosh_bench_support nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_speed_vs_accuracy PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                           SLOSH_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 slosh_warnings(bench_speed_vs_accuracy)
 # The ensemble spread (docs/ensembles.md): members against resolutions and output intervals.
 add_executable(bench_ensemble ensemble_spread.cpp)

@@ -10,6 +10,16 @@
 //              linear modal solution is in the CSV too
 //   faltinsen  Faltinsen et al. (2000) Fig. 7 (--data): error = RMS elevation error over 0-10 s
 //              relative to the RMS of the measured elevation; peak errors in the CSV
+//   violent    case (i) of docs/convergence.md, 0.5 sin(2 pi t) m/s^2 for 10 s in the paper's
+//              tank (run-up past the depth): each configuration as an ensemble (--members, 8 by
+//              default), error = the larger relative error of the ensemble-mean wall peaks
+//              (0.01 m and 0.39 m from the left wall) against the converged reference
+//              (--reference, the finest level of a bench_converge file, default
+//              docs/convergence_sine05.json); the error of the ensemble-mean max |base shear|
+//              is charted too (speed_violent_force.svg). Not part of "all" (tens of minutes).
+//
+// The violent case's cost is the CPU time of one member (the ensemble's, on one thread, over
+// its members).
 //
 // Writes speed_<case>.csv (label, options, CPU and wall time, repeats, steps, error figures) and
 // speed_<case>.svg (log-log error against cost, one marker per configuration, the Pareto front
@@ -22,6 +32,7 @@
 // far less.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +45,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "slosh/core/ensemble.hpp"
 #include "support/analysis.hpp"
 #include "support/cases.hpp"
 #include "support/pareto.hpp"
@@ -57,13 +71,16 @@ struct Args {
   std::vector<std::string> only;  // labels to run; empty = the whole sweep
   int jobs = 1;                   // configurations run at once, one thread each
   std::string resume;             // a previous CSV of the same case: its rows are kept, not rerun
+  int members = 8;                // violent case: ensemble members per configuration
+  std::string reference = std::string(SLOSH_DOCS_DIR) + "/convergence_sine05.json";
 };
 
 const char* kUsage =
-    "usage: bench_speed_vs_accuracy [linear|faltinsen|all] [--quick|--smoke] [--out DIR]\n"
-    "                               [--data FILE] [--repeat N] [--repeat-below S]\n"
+    "usage: bench_speed_vs_accuracy [linear|faltinsen|all|violent] [--quick|--smoke]\n"
+    "                               [--out DIR] [--data FILE] [--repeat N] [--repeat-below S]\n"
     "                               [--clock cpu|wall] [--only LABEL,LABEL...] [--jobs N]\n"
-    "                               [--resume PREVIOUS.csv]\n";
+    "                               [--resume PREVIOUS.csv] [--members N]\n"
+    "                               [--reference CONVERGENCE.json]\n";
 
 // The sweeps: one configuration per line. "paper" is the seed paper's numerics (60 across,
 // spiky kernel, beta 2, AB4 + Crank-Nicolson, dt = 5e-5 s in the paper's tank, the same
@@ -314,6 +331,212 @@ int run_case(const Args& a, const std::string& name) {
   return 0;
 }
 
+// ------------------------------------------------------------------------- violent
+
+// Density diffusion in the hydrostatic form (Fourtakas et al. 2019), ghost pressure with the
+// body force, and the local sound speed in the step: the reference scheme's three options
+// (docs/convergence.md), one at a time and together.
+Options fourtakas(double delta = 0.1) {
+  return [delta](core::NumericsSpec& n) {
+    n.density_diffusion = delta;
+    n.diffusion_form = core::DiffusionForm::kFourtakas;
+  };
+}
+Options hydrostatic_ghosts() {
+  return [](core::NumericsSpec& n) { n.hydrostatic_ghosts = true; };
+}
+Options local_sound_speed() {
+  return [](core::NumericsSpec& n) { n.local_sound_speed = true; };
+}
+
+std::vector<Config> violent_sweep(Mode mode) {
+  const Options fast = all_of({wendland(), beta(3), symplectic(), auto_dt()});
+  const Options reference = all_of({fast, fourtakas(), hydrostatic_ghosts(), local_sound_speed()});
+  if (mode == Mode::kSmoke) return {{"fast", 12, 1, fast}, {"reference", 12, 1, reference}};
+  if (mode == Mode::kQuick)
+    return {{"fast", 30, 1, fast}, {"fast_fourtakas", 30, 1, all_of({fast, fourtakas()})},
+            {"reference_nx30", 30, 1, reference}};
+  return {
+      // the presets of api/src/job.cpp
+      {"paper", 60},
+      {"fast", 30, 1, fast},
+      {"accurate", 80, 1, all_of({wendland(), beta(4), symplectic(), auto_dt()})},
+      // fast with the reference scheme's options, one at a time and together
+      {"fast_fourtakas", 30, 1, all_of({fast, fourtakas()})},
+      {"fast_molteni", 30, 1, all_of({fast, delta_sph(0.1)})},
+      {"fast_ghosts", 30, 1, all_of({fast, hydrostatic_ghosts()})},
+      {"fast_fourtakas_ghosts", 30, 1, all_of({fast, fourtakas(), hydrostatic_ghosts()})},
+      {"reference_nx30", 30, 1, reference},
+      // smoothing length and resolution with the hydrostatic diffusion
+      {"nx30_beta4_fourtakas", 30, 1, all_of({fast, beta(4), fourtakas()})},
+      {"nx40_fourtakas", 40, 1, all_of({fast, fourtakas()})},
+      {"nx40_beta4_fourtakas", 40, 1, all_of({fast, beta(4), fourtakas()})},
+      {"nx60_fourtakas", 60, 1, all_of({fast, fourtakas()})},
+      {"reference_nx60", 60, 1, reference},
+  };
+}
+
+// The finest level of a bench_converge file: the ensemble means of the wall peaks and the base
+// shear, with their standard errors.
+struct ViolentReference {
+  int particles_x = 0, members = 0;
+  double left = 0.0, right = 0.0, force = 0.0;           // m, m, N/m
+  double left_se = 0.0, right_se = 0.0, force_se = 0.0;  // standard errors
+};
+
+ViolentReference read_reference(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open (absent or unreadable)");
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  const nlohmann::json& finest = doc.at("cases").at("sine05").at("levels").back();
+  ViolentReference r;
+  r.particles_x = finest.at("particles_x").get<int>();
+  r.members = finest.at("members").get<int>();
+  r.left = finest.at("left").at("mean").get<double>();
+  r.right = finest.at("right").at("mean").get<double>();
+  r.force = finest.at("force").at("mean").get<double>();
+  r.left_se = finest.at("left").at("standard_error").get<double>();
+  r.right_se = finest.at("right").at("standard_error").get<double>();
+  r.force_se = finest.at("force").at("standard_error").get<double>();
+  return r;
+}
+
+int run_violent(const Args& a) {
+  const ViolentReference ref = read_reference(a.reference);
+  const int members = a.mode == Mode::kSmoke ? 2 : (a.mode == Mode::kQuick ? 4 : a.members);
+  const double end = a.mode == Mode::kSmoke ? 1.0 : 10.0;  // s
+  // the record of bench_converge's case sine05 (bench/support/violent_cases.hpp)
+  const double record_dt = 0.005;
+  std::vector<double> accel;
+  for (int k = 0; k * record_dt <= end + 1e-12; ++k)
+    accel.push_back(0.5 * std::sin(2.0 * M_PI * k * record_dt));
+  const core::Accelerogram record = core::Accelerogram::uniform(record_dt, std::move(accel));
+  core::OutputSpec output;
+  output.probes = {{"left", 0.01}, {"right", 0.39}};
+  const core::TankSpec tank;  // the paper's
+  std::printf(
+      "# violent: 0.5 sin(2 pi t) m/s^2, 0-%.0f s, paper tank; %d members per configuration; "
+      "reference %s: %d across, %d members: left %.4f +- %.4f m, right %.4f +- %.4f m, max "
+      "|base shear| %.1f +- %.1f N/m\n",
+      end, members, a.reference.c_str(), ref.particles_x, ref.members, ref.left, ref.left_se,
+      ref.right, ref.right_se, ref.force, ref.force_se);
+  std::vector<Config> configs;
+  for (const Config& c : violent_sweep(a.mode))
+    if (a.only.empty() || std::find(a.only.begin(), a.only.end(), c.label) != a.only.end())
+      configs.push_back(c);
+  struct ViolentRow {
+    Row row;
+    double left = 0.0, right = 0.0, force = 0.0;  // ensemble means
+    double left_sd = 0.0, right_sd = 0.0, force_sd = 0.0;
+    double peak_error = 0.0, force_error = 0.0;   // relative, signed
+    std::string verdict;
+  };
+  std::vector<ViolentRow> rows(configs.size());
+  std::mutex print;
+  parallel_for(int(configs.size()), a.jobs, [&](int i) {
+    const Config& c = configs[i];
+    const core::SimParams p = make_params(c, tank, record.info().pga);
+    core::RunControl control;
+    control.threads = 1;
+    const double cpu0 = thread_cpu_seconds();
+    const auto wall0 = std::chrono::steady_clock::now();
+    const core::RunResult r =
+        core::run_ensemble(p, record, output, core::EnsembleSpec{members, 1}, control);
+    const double cpu = thread_cpu_seconds() - cpu0;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    Timed t;
+    t.params = p;
+    t.result = r;
+    t.cpu = cpu / members;
+    t.wall = wall / members;
+    ViolentRow v;
+    v.row = row_of(c, t);
+    v.row.steps = r.diagnostics.steps;
+    if (r.status == core::RunStatus::kSucceeded && r.ensemble) {
+      const core::EnsembleResult& e = *r.ensemble;
+      v.left = e.probe_max[0].mean;
+      v.right = e.probe_max[1].mean;
+      v.force = e.force_max_abs.mean;
+      v.left_sd = e.probe_max[0].sd;
+      v.right_sd = e.probe_max[1].sd;
+      v.force_sd = e.force_max_abs.sd;
+      const double el = v.left / ref.left - 1.0, er = v.right / ref.right - 1.0;
+      v.peak_error = std::abs(el) > std::abs(er) ? el : er;
+      v.force_error = v.force / ref.force - 1.0;
+      v.row.error = std::abs(v.peak_error);
+      v.verdict = r.quality ? r.quality->verdict : "";
+    }
+    v.row.extra = {v.left, v.left_sd, v.right, v.right_sd, v.force, v.force_sd, v.peak_error,
+                   v.force_error};
+    const std::lock_guard<std::mutex> lock(print);
+    std::printf(
+        "%-24s cpu/member %8.2f s  steps %7lld  left %.4f  right %.4f  force %6.1f  peak err "
+        "%+6.1f %%  force err %+6.1f %%  %s %s\n",
+        c.label.c_str(), v.row.cpu, static_cast<long long>(v.row.steps), v.left, v.right, v.force,
+        100 * v.peak_error, 100 * v.force_error, v.row.status.c_str(), v.verdict.c_str());
+    rows[i] = std::move(v);
+  });
+  std::ostringstream csv;
+  csv << "case,label,options,cpu_s,wall_s,members,steps,particles,status,error,on_front,"
+         "force_error_abs,on_force_front,left_mean_m,left_sd_m,right_mean_m,right_sd_m,"
+         "force_mean_n_per_m,force_sd_n_per_m,peak_error,force_error\n";
+  std::vector<CostError> peak_points, force_points;
+  for (const ViolentRow& v : rows) {
+    peak_points.push_back({v.row.cpu, v.row.error});
+    force_points.push_back({v.row.cpu, v.row.status == "succeeded" ? std::abs(v.force_error)
+                                                                   : std::nan("")});
+  }
+  const std::vector<std::size_t> peak_front = pareto_front(peak_points);
+  const std::vector<std::size_t> force_front = pareto_front(force_points);
+  auto on = [](const std::vector<std::size_t>& front, std::size_t i) {
+    return std::find(front.begin(), front.end(), i) != front.end();
+  };
+  std::vector<svg::ScatterPoint> sp_peak, sp_force;
+  std::vector<double> xs, y_peak, y_force;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ViolentRow& v = rows[i];
+    csv << "violent," << v.row.label << ",\"" << v.row.options << "\"," << v.row.cpu << ","
+        << v.row.wall << "," << members << "," << v.row.steps << "," << v.row.particles << ","
+        << v.row.status << "," << v.row.error << "," << (on(peak_front, i) ? 1 : 0) << ","
+        << force_points[i].error << "," << (on(force_front, i) ? 1 : 0);
+    for (double x : v.row.extra) csv << "," << x;
+    csv << "\n";
+    const bool preset = v.row.label == "paper" || v.row.label == "fast" || v.row.label == "accurate";
+    sp_peak.push_back({v.row.cpu, v.row.error, v.row.label, preset});
+    sp_force.push_back({v.row.cpu, force_points[i].error, v.row.label, preset});
+    xs.push_back(v.row.cpu);
+    y_peak.push_back(v.row.error);
+    y_force.push_back(force_points[i].error);
+  }
+  std::printf("# Pareto front, wall peaks (by cost):");
+  for (std::size_t i : peak_front) std::printf(" %s", rows[i].row.label.c_str());
+  std::printf("\n# Pareto front, base shear (by cost):");
+  for (std::size_t i : force_front) std::printf(" %s", rows[i].row.label.c_str());
+  std::printf("\n");
+  const svg::Axis x_axis =
+      svg::fit_axis({&xs}, true, 0.15, "CPU time of one member (s; = wall time on an idle core)");
+  const std::string note =
+      "Each marker is one configuration as an ensemble of " + std::to_string(members) +
+      " members, against the " + std::to_string(ref.particles_x) +
+      "-across reference of docs/convergence.md (paper = 60 across, spiky, beta 2, AB4).";
+  const std::string base = (std::filesystem::path(a.out) / "speed_violent").string();
+  write_file(base + ".csv", csv.str());
+  write_file(base + ".svg",
+             svg::scatter_chart("Violent sloshing (0.5 m/s^2 near resonance): error of the "
+                                "ensemble-mean wall peak against run time",
+                                x_axis, svg::fit_axis({&y_peak}, true, 0.15,
+                                                      "|ensemble-mean peak / reference - 1|"),
+                                sp_peak, peak_front, note));
+  write_file(base + "_force.svg",
+             svg::scatter_chart("Violent sloshing (0.5 m/s^2 near resonance): error of the "
+                                "ensemble-mean max base shear against run time",
+                                x_axis, svg::fit_axis({&y_force}, true, 0.15,
+                                                      "|ensemble-mean max |F| / reference - 1|"),
+                                sp_force, force_front, note));
+  std::printf("# wrote %s.csv, %s.svg, %s_force.svg\n", base.c_str(), base.c_str(), base.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -340,6 +563,10 @@ int main(int argc, char** argv) {
         a.repeat_below = std::stod(value());
       else if (s == "--resume")
         a.resume = value();
+      else if (s == "--members")
+        a.members = std::clamp(std::stoi(value()), 2, 64);
+      else if (s == "--reference")
+        a.reference = value();
       else if (s == "--jobs")
         a.jobs = std::max(1, std::stoi(value()));
       else if (s == "--only") {
@@ -352,7 +579,7 @@ int main(int argc, char** argv) {
       } else if (s == "-h" || s == "--help") {
         std::fputs(kUsage, stdout);
         return 0;
-      } else if (s == "linear" || s == "faltinsen" || s == "all")
+      } else if (s == "linear" || s == "faltinsen" || s == "all" || s == "violent")
         a.which = s;
       else
         throw std::invalid_argument("unknown argument " + s);
@@ -363,6 +590,7 @@ int main(int argc, char** argv) {
   }
   try {
     std::filesystem::create_directories(a.out);
+    if (a.which == "violent") return run_violent(a);
     if (a.which != "faltinsen") run_case(a, "linear");
     if (a.which != "linear") run_case(a, "faltinsen");
   } catch (const std::exception& e) {

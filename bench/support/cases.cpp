@@ -93,15 +93,11 @@ std::string describe(const core::SimParams& p) {
   return buf;
 }
 
-namespace {
-// CPU time of the calling thread (POSIX CLOCK_THREAD_CPUTIME_ID): run_sph with one thread runs
-// entirely on it, so runs on parallel threads (parallel_for) are timed apart
 double thread_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
-}  // namespace
 
 Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
                 const core::OutputSpec& output, const RepeatPolicy& policy) {

@@ -57,6 +57,10 @@ std::string describe(const core::SimParams& params);
 /// How often a run is repeated for its times: runs whose first CPU time is below below_seconds
 /// are repeated `repeats` times in total and the median times kept (a run is deterministic, so the
 /// figures are the same; only the time varies on a shared machine).
+/// CPU time of the calling thread, s (POSIX CLOCK_THREAD_CPUTIME_ID): run_sph with one thread
+/// runs entirely on it, so runs on parallel threads (parallel_for) are timed apart.
+double thread_cpu_seconds();
+
 struct RepeatPolicy {
   int repeats = 1;
   double below_seconds = 20.0;

@@ -18,10 +18,11 @@ trap 'rm -rf "$out"' EXIT
 "$validate" paper "$mode" --out "$out" --record "$data/ground_motions/I-ELC180.AT2"
 "$validate" resolution "$mode" --out "$out"
 "$speed" all "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
+"$speed" violent "$mode" --out "$out"
 for f in validate_linear.csv validate_linear.svg validate_faltinsen.csv validate_faltinsen.svg \
          validate_bouscasse.csv validate_bouscasse.svg validate_paper.csv validate_resolution.csv \
          validate_paper_snapshots.svg speed_linear.csv speed_linear.svg speed_faltinsen.csv \
-         speed_faltinsen.svg; do
+         speed_faltinsen.svg speed_violent.csv speed_violent.svg speed_violent_force.svg; do
   [[ -s $out/$f ]] || { echo "missing or empty: $f"; exit 1; }
 done
 for f in "$out"/*.svg; do
@@ -33,4 +34,8 @@ if "$validate" faltinsen --smoke --out "$out" --data "$out/absent.csv" 2> "$out/
   echo "an absent data file was accepted"; exit 1
 fi
 grep -q "absent.csv" "$out/err.txt" || { echo "the error does not name the file"; exit 1; }
+if "$speed" violent --smoke --out "$out" --reference "$out/absent.json" 2> "$out/err.txt"; then
+  echo "an absent reference was accepted"; exit 1
+fi
+grep -q "absent.json" "$out/err.txt" || { echo "the error does not name the reference"; exit 1; }
 echo "benches ran ($mode)"
