@@ -896,8 +896,8 @@ components:
               "local_sound_speed": {"type": "boolean", "default": false, "description": "With dt \"auto\": the acoustic criterion on the largest local sound speed c0 (rho / rho0)^((gamma - 1) / 2) of the last step instead of c0."},
               "artificial_viscosity": {"type": "number", "minimum": 0.0, "maximum": 10.0, "default": 0.0, "description": "alpha of Monaghan's (1992) artificial viscosity; 0 = off, as in the paper."},
               "max_density_deviation": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 10.0, "default": 0.25, "description": "|rho / rho0 - 1| beyond which a run stops as diverged."},
-              "settle_time": {"type": "number", "minimum": 0.0, "maximum": 60.0, "default": 0.0, "x-preset-defaults": {"paper": 0.0, "accurate": 0.5, "fast": 0.5}, "description": "Damped settling of the liquid at rest before the record starts (Otter 1966, Underwood 1983); 0 = none, as in the paper. Unit: s. Default by preset: paper 0.0, accurate 0.5, fast 0.5."},
-              "settle_damping_time": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 10.0, "default": 0.1, "description": "e-folding time of the velocity damping while settling. Unit: s."}
+              "settle_time": {"type": "number", "minimum": 0.0, "maximum": 60.0, "default": 0.0, "x-preset-defaults": {"paper": 0.0, "accurate": 0.5, "fast": 0.5}, "description": "Damped settling of the liquid at rest before the record starts (Otter 1966, Underwood 1983); 0 = none, as in the paper. A preset's value is for the paper's tank and, unless given, scales with the depth's acoustic time, sqrt((h_l / 0.1 m) (200 / b_coefficient)). Unit: s. Default by preset: paper 0.0, accurate 0.5, fast 0.5."},
+              "settle_damping_time": {"type": "number", "minimum": 0.0, "exclusiveMinimum": true, "maximum": 10.0, "default": 0.1, "description": "e-folding time of the velocity damping while settling; scaled as settle_time unless given. Unit: s."}
             }
           }
           # end of the generated numerics schema
@@ -920,14 +920,16 @@ components:
                 that differ only here agree bit for bit at the times they share.
             force_window:
               type: number
-              default: 0.01
               minimum: 0
               exclusiveMinimum: true
               maximum: 1
               description: >-
                 s, SPH only: the force at a sample time t is the time average of the wall force
                 over [t - force_window, t] (instantaneous WCSPH forces carry acoustic noise), and
-                its peak is taken over every time step of that average.
+                its peak is taken over every time step of that average. Default: 1.4 acoustic
+                crossings of the depth, 0.01 s in the paper's tank (h_l = 0.1 m) times
+                sqrt((h_l / 0.1 m) (200 / b_coefficient)), so that a Froude-scaled tank gives
+                the same base shear in scaled units (0.05 s for 2.5 m of liquid).
             probes:
               type: array
               items:

@@ -56,6 +56,11 @@ const std::vector<std::string>& preset_names() {
   return names;
 }
 
+double acoustic_time_ratio(const core::TankSpec& tank, const core::NumericsSpec& numerics) {
+  // h_l / c0 with c0 = sqrt(gamma B / rho0) = sqrt(b g h_l) (seed eq. 13): sqrt(h_l / (b g))
+  return std::sqrt(tank.fill_height / 0.1 * (200.0 / numerics.b_coefficient));
+}
+
 core::SimParams sim_params(const JobSpec& job) {
   return core::derive_params(job.tank, job.fluid, job.numerics, job.record.info().pga);
 }
@@ -366,8 +371,16 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
 
   // numerics and the linear model's settings
   std::optional<double> tolerance;
-  job.numerics =
-      parse_numerics(top.has("numerics") ? &top.raw("numerics") : nullptr, job.preset, tolerance);
+  const json* numerics_doc = top.has("numerics") ? &top.raw("numerics") : nullptr;
+  job.numerics = parse_numerics(numerics_doc, job.preset, tolerance);
+  // The settling times of a preset that settles are the paper's tank's; scaled to this tank's
+  // acoustic time unless given (acoustic_time_ratio: 1 in the paper's tank).
+  const double time_ratio = acoustic_time_ratio(job.tank, job.numerics);
+  if (job.numerics.settle_time > 0.0)
+    for (auto [key, member] : {std::pair{"settle_time", &core::NumericsSpec::settle_time},
+                               std::pair{"settle_damping_time", &core::NumericsSpec::settle_damping_time}})
+      if (!(numerics_doc && numerics_doc->is_object() && numerics_doc->contains(key)))
+        job.numerics.*member *= time_ratio;
   if (tolerance) {
     ResolutionChoice choice;
     job.numerics.particles_x = resolution_for(*tolerance, job.tank, job.numerics, choice);
@@ -426,6 +439,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   job.output.probes = {{"left", 0.025 * job.tank.length},
                        {"centre", 0.5 * job.tank.length},
                        {"right", 0.975 * job.tank.length}};
+  job.output.force_window = kPaperForceWindow * time_ratio;
   if (top.has("output")) {
     Fields f(top.raw("output"), "output");
     job.output.interval = f.bounded("interval", job.output.interval, 0.0, job.end - job.start, true);

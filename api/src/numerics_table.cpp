@@ -197,10 +197,12 @@ std::vector<NumericsField> make_table() {
   rows.push_back(number<&NumericsSpec::settle_time>(
       "settle_time", closed(0.0, 60.0), "s",
       "Damped settling of the liquid at rest before the record starts (Otter 1966, Underwood "
-      "1983); 0 = none, as in the paper."));
+      "1983); 0 = none, as in the paper. A preset's value is for the paper's tank and, unless "
+      "given, scales with the depth's acoustic time, sqrt((h_l / 0.1 m) (200 / b_coefficient))."));
   rows.push_back(number<&NumericsSpec::settle_damping_time>(
       "settle_damping_time", left_open(0.0, 10.0), "s",
-      "e-folding time of the velocity damping while settling."));
+      "e-folding time of the velocity damping while settling; scaled as settle_time unless "
+      "given."));
   return rows;
 }
 

@@ -117,6 +117,17 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name);
 /// The names preset_numerics() knows, for error messages and documentation.
 const std::vector<std::string>& preset_names();
 
+/// The acoustic time h_l / c0 of a tank and numerics over the paper's (h_l = 0.1 m,
+/// b_coefficient 200: 7.1 ms), sqrt((h_l / 0.1 m) (200 / b_coefficient)); exactly 1 in the
+/// paper's tank. The sloshing time sqrt(h_l / g) scales by the same sqrt(h_l / 0.1 m) (Froude
+/// similarity). The defaults that are times in the paper's tank scale by it: the force window
+/// (kPaperForceWindow) and the presets' settle_time and settle_damping_time, so that a tank
+/// and its Froude-scaled model give the same answer in scaled units.
+double acoustic_time_ratio(const core::TankSpec& tank, const core::NumericsSpec& numerics);
+
+/// s, the default output.force_window in the paper's tank: 1.4 acoustic crossings of its depth.
+inline constexpr double kPaperForceWindow = 0.01;
+
 /// The coarsest particles_x (of the measured ladder 20, 30, 40, 60, 80, 120, 160, 240 across the
 /// tank length) whose expected relative error on the peak elevation, for the given numerics,
 /// meets the tolerance; throws ValidationError at "numerics.tolerance" when none does. The
