@@ -82,6 +82,22 @@ const char* kUsage =
     "                               [--resume PREVIOUS.csv] [--members N]\n"
     "                               [--reference CONVERGENCE.json]\n";
 
+// Density diffusion in the hydrostatic form (Fourtakas et al. 2019), ghost pressure with the
+// body force, and the local sound speed in the step: the reference scheme's three options
+// (docs/convergence.md), one at a time and together.
+Options fourtakas(double delta = 0.1) {
+  return [delta](core::NumericsSpec& n) {
+    n.density_diffusion = delta;
+    n.diffusion_form = core::DiffusionForm::kFourtakas;
+  };
+}
+Options hydrostatic_ghosts() {
+  return [](core::NumericsSpec& n) { n.hydrostatic_ghosts = true; };
+}
+Options local_sound_speed() {
+  return [](core::NumericsSpec& n) { n.local_sound_speed = true; };
+}
+
 // The sweeps: one configuration per line. "paper" is the seed paper's numerics (60 across,
 // spiky kernel, beta 2, AB4 + Crank-Nicolson, dt = 5e-5 s in the paper's tank, the same
 // c0 dt / dx elsewhere).
@@ -135,8 +151,11 @@ std::vector<Config> sweep(Mode mode) {
       {"wendland_beta4_symplectic_auto", 60, 1, all_of({wendland(), beta(4), symplectic_auto})},
       {"nx40_wendland_beta4_symplectic_auto", 40, 1,
        all_of({wendland(), beta(4), symplectic_auto})},
-      // the presets of api/src/job.cpp, and a neighbour of the fast one
-      {"fast", 30, 1, all_of({wendland(), beta(3), symplectic_auto})},
+      // the presets of api/src/job.cpp (fast: with the hydrostatic density diffusion since the
+      // violent chart of docs/accuracy.md section 9, without it nx30_wendland_beta3), and a
+      // neighbour of the fast one
+      {"fast", 30, 1, all_of({wendland(), beta(3), symplectic_auto, fourtakas()})},
+      {"nx30_wendland_beta3", 30, 1, all_of({wendland(), beta(3), symplectic_auto})},
       {"nx30_wendland_beta4_symplectic_auto", 30, 1,
        all_of({wendland(), beta(4), symplectic_auto})},
       {"accurate", 80, 1, all_of({wendland(), beta(4), symplectic_auto})},
@@ -333,45 +352,33 @@ int run_case(const Args& a, const std::string& name) {
 
 // ------------------------------------------------------------------------- violent
 
-// Density diffusion in the hydrostatic form (Fourtakas et al. 2019), ghost pressure with the
-// body force, and the local sound speed in the step: the reference scheme's three options
-// (docs/convergence.md), one at a time and together.
-Options fourtakas(double delta = 0.1) {
-  return [delta](core::NumericsSpec& n) {
-    n.density_diffusion = delta;
-    n.diffusion_form = core::DiffusionForm::kFourtakas;
-  };
-}
-Options hydrostatic_ghosts() {
-  return [](core::NumericsSpec& n) { n.hydrostatic_ghosts = true; };
-}
-Options local_sound_speed() {
-  return [](core::NumericsSpec& n) { n.local_sound_speed = true; };
-}
-
 std::vector<Config> violent_sweep(Mode mode) {
-  const Options fast = all_of({wendland(), beta(3), symplectic(), auto_dt()});
-  const Options reference = all_of({fast, fourtakas(), hydrostatic_ghosts(), local_sound_speed()});
+  // nx30_wendland_beta3 is the fast preset without the density diffusion (as it was before this
+  // chart); fast is the preset
+  const Options base = all_of({wendland(), beta(3), symplectic(), auto_dt()});
+  const Options fast = all_of({base, fourtakas()});
+  const Options reference = all_of({base, fourtakas(), hydrostatic_ghosts(), local_sound_speed()});
   if (mode == Mode::kSmoke) return {{"fast", 12, 1, fast}, {"reference", 12, 1, reference}};
   if (mode == Mode::kQuick)
-    return {{"fast", 30, 1, fast}, {"fast_fourtakas", 30, 1, all_of({fast, fourtakas()})},
+    return {{"nx30_wendland_beta3", 30, 1, base}, {"fast", 30, 1, fast},
             {"reference_nx30", 30, 1, reference}};
   return {
       // the presets of api/src/job.cpp
       {"paper", 60},
       {"fast", 30, 1, fast},
       {"accurate", 80, 1, all_of({wendland(), beta(4), symplectic(), auto_dt()})},
-      // fast with the reference scheme's options, one at a time and together
-      {"fast_fourtakas", 30, 1, all_of({fast, fourtakas()})},
-      {"fast_molteni", 30, 1, all_of({fast, delta_sph(0.1)})},
-      {"fast_ghosts", 30, 1, all_of({fast, hydrostatic_ghosts()})},
-      {"fast_fourtakas_ghosts", 30, 1, all_of({fast, fourtakas(), hydrostatic_ghosts()})},
+      // the Wendland C2 lattice at 30 across with the reference scheme's options, one at a time
+      // and together
+      {"nx30_wendland_beta3", 30, 1, base},
+      {"nx30_wendland_beta3_molteni", 30, 1, all_of({base, delta_sph(0.1)})},
+      {"nx30_wendland_beta3_ghosts", 30, 1, all_of({base, hydrostatic_ghosts()})},
+      {"nx30_wendland_beta3_fourtakas_ghosts", 30, 1, all_of({base, fourtakas(), hydrostatic_ghosts()})},
       {"reference_nx30", 30, 1, reference},
       // smoothing length and resolution with the hydrostatic diffusion
-      {"nx30_beta4_fourtakas", 30, 1, all_of({fast, beta(4), fourtakas()})},
-      {"nx40_fourtakas", 40, 1, all_of({fast, fourtakas()})},
-      {"nx40_beta4_fourtakas", 40, 1, all_of({fast, beta(4), fourtakas()})},
-      {"nx60_fourtakas", 60, 1, all_of({fast, fourtakas()})},
+      {"nx30_beta4_fourtakas", 30, 1, all_of({fast, beta(4)})},
+      {"nx40_fourtakas", 40, 1, fast},
+      {"nx40_beta4_fourtakas", 40, 1, all_of({fast, beta(4)})},
+      {"nx60_fourtakas", 60, 1, fast},
       {"reference_nx60", 60, 1, reference},
   };
 }
@@ -433,8 +440,59 @@ int run_violent(const Args& a) {
   };
   std::vector<ViolentRow> rows(configs.size());
   std::mutex print;
+  // --resume: the ensemble means of a previous CSV of this case are kept and their errors taken
+  // against this reference, so that a new reference does not need the sweep run again
+  std::vector<std::vector<std::string>> resumed;
+  if (!a.resume.empty()) {
+    std::ifstream in(a.resume);
+    if (!in) throw std::runtime_error(a.resume + ": cannot open (absent or unreadable)");
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      // violent,label,"options",cpu_s,wall_s,members,steps,particles,status,error,on_front,
+      // force_error_abs,on_force_front,left_mean_m,left_sd_m,right_mean_m,right_sd_m,
+      // force_mean_n_per_m,force_sd_n_per_m,peak_error,force_error
+      const std::size_t q0 = line.find('"'), q1 = line.find('"', q0 + 1);
+      if (q0 == std::string::npos || q1 == std::string::npos) continue;
+      std::vector<std::string> f;
+      std::istringstream head(line.substr(0, q0));
+      for (std::string x; std::getline(head, x, ',');) f.push_back(x);
+      f.push_back(line.substr(q0 + 1, q1 - q0 - 1));
+      std::istringstream tail(line.substr(q1 + 2));
+      for (std::string x; std::getline(tail, x, ',');) f.push_back(x);
+      if (f.size() == 21) resumed.push_back(std::move(f));
+    }
+  }
+  auto errors_of = [&](ViolentRow& v) {
+    const double el = v.left / ref.left - 1.0, er = v.right / ref.right - 1.0;
+    v.peak_error = std::abs(el) > std::abs(er) ? el : er;
+    v.force_error = v.force / ref.force - 1.0;
+    v.row.error = std::abs(v.peak_error);
+  };
   parallel_for(int(configs.size()), a.jobs, [&](int i) {
     const Config& c = configs[i];
+    const auto old = std::find_if(resumed.begin(), resumed.end(),
+                                  [&](const std::vector<std::string>& f) { return f[1] == c.label; });
+    if (old != resumed.end()) {
+      const std::vector<std::string>& f = *old;
+      ViolentRow v;
+      v.row = {f[1], f[2], f[8], std::stod(f[4]), std::stod(f[3]), 1, std::stoi(f[7]),
+               std::stoll(f[6]), std::numeric_limits<double>::quiet_NaN(), {}};
+      v.left = std::stod(f[13]);
+      v.left_sd = std::stod(f[14]);
+      v.right = std::stod(f[15]);
+      v.right_sd = std::stod(f[16]);
+      v.force = std::stod(f[17]);
+      v.force_sd = std::stod(f[18]);
+      if (v.row.status == "succeeded") errors_of(v);
+      v.row.extra = {v.left, v.left_sd, v.right, v.right_sd, v.force, v.force_sd, v.peak_error,
+                     v.force_error};
+      const std::lock_guard<std::mutex> lock(print);
+      std::printf("%-24s (from %s) peak err %+6.1f %%  force err %+6.1f %%\n", c.label.c_str(),
+                  a.resume.c_str(), 100 * v.peak_error, 100 * v.force_error);
+      rows[i] = std::move(v);
+      return;
+    }
     const core::SimParams p = make_params(c, tank, record.info().pga);
     core::RunControl control;
     control.threads = 1;
@@ -460,10 +518,7 @@ int run_violent(const Args& a) {
       v.left_sd = e.probe_max[0].sd;
       v.right_sd = e.probe_max[1].sd;
       v.force_sd = e.force_max_abs.sd;
-      const double el = v.left / ref.left - 1.0, er = v.right / ref.right - 1.0;
-      v.peak_error = std::abs(el) > std::abs(er) ? el : er;
-      v.force_error = v.force / ref.force - 1.0;
-      v.row.error = std::abs(v.peak_error);
+      errors_of(v);
       v.verdict = r.quality ? r.quality->verdict : "";
     }
     v.row.extra = {v.left, v.left_sd, v.right, v.right_sd, v.force, v.force_sd, v.peak_error,
@@ -477,6 +532,7 @@ int run_violent(const Args& a) {
     rows[i] = std::move(v);
   });
   std::ostringstream csv;
+  csv.precision(17);  // --resume reads the means back: every digit
   csv << "case,label,options,cpu_s,wall_s,members,steps,particles,status,error,on_front,"
          "force_error_abs,on_force_front,left_mean_m,left_sd_m,right_mean_m,right_sd_m,"
          "force_mean_n_per_m,force_sd_n_per_m,peak_error,force_error\n";

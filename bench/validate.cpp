@@ -2,7 +2,7 @@
 //
 //   bench_validate linear|faltinsen|bouscasse|paper|resolution [--quick|--smoke] [--out DIR]
 //                  [--data FILE] [--record FILE.AT2] [--end S] [--repeat N] [--jobs N]
-//                  [--nx N,N,...]
+//                  [--nx N,N,...] [--families LABEL,...]
 //
 //   linear     free decay (frequency, damping) and off-resonance harmonic forcing against the
 //              linear modal solution (THEORY.md section 1) at several resolutions, with the
@@ -30,6 +30,7 @@
 // record paths are arguments; the defaults point at the project's shared reference folder and a
 // missing file is reported by name.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +61,7 @@ struct Args {
   int repeat = 1;
   int jobs = 1;         // runs at once, one thread each (linear and paper cases)
   std::vector<int> nx;  // particles across replacing the resolutions of a case (not linear)
+  std::vector<std::string> families;  // resolution case: the families to run (empty = all)
 };
 
 // The case's configurations, or paper-numerics ones at the resolutions of --nx.
@@ -74,7 +76,7 @@ const char* kUsage =
     "usage: bench_validate linear|faltinsen|bouscasse|paper|resolution [--quick|--smoke]\n"
     "                      [--out DIR]\n"
     "                      [--data FILE] [--record FILE.AT2] [--end S] [--repeat N]\n"
-    "                      [--jobs N] [--nx N,N,...]\n";
+    "                      [--jobs N] [--nx N,N,...] [--families LABEL,...]\n";
 
 std::string fmt(const char* format, double v) {
   char buf[64];
@@ -263,17 +265,29 @@ int run_linear_case(const Args& a) {
 // symplectic integrator, the automatic step; Wendland C2 settled 0.5 s).
 int run_resolution_case(const Args& a) {
   struct Family {
+    const char* label;   // for --families
     const char* kernel;  // as in api/src/resolution.cpp
     double beta;
+    bool fourtakas;      // with the hydrostatic density diffusion, delta 0.1 (Fourtakas et al. 2019)
     Options options;
   };
   const Options symplectic_auto = all_of({symplectic(), auto_dt()});
-  const std::vector<Family> families = {
-      {"kSpiky", 2.0, symplectic_auto},
-      {"kSpiky", 4.0, all_of({beta(4), symplectic_auto})},
-      {"kWendlandC2", 3.0, all_of({wendland(), beta(3), symplectic_auto})},
-      {"kWendlandC2", 4.0, all_of({wendland(), beta(4), symplectic_auto})},
+  const Options fourtakas = [](core::NumericsSpec& n) {
+    n.density_diffusion = 0.1;
+    n.diffusion_form = core::DiffusionForm::kFourtakas;
   };
+  std::vector<Family> families = {
+      {"spiky_beta2", "kSpiky", 2.0, false, symplectic_auto},
+      {"spiky_beta4", "kSpiky", 4.0, false, all_of({beta(4), symplectic_auto})},
+      {"wendland_beta3", "kWendlandC2", 3.0, false, all_of({wendland(), beta(3), symplectic_auto})},
+      {"wendland_beta4", "kWendlandC2", 4.0, false, all_of({wendland(), beta(4), symplectic_auto})},
+      {"wendland_beta3_fourtakas", "kWendlandC2", 3.0, true,
+       all_of({wendland(), beta(3), symplectic_auto, fourtakas})},
+  };
+  if (!a.families.empty())
+    std::erase_if(families, [&](const Family& f) {
+      return std::find(a.families.begin(), a.families.end(), f.label) == a.families.end();
+    });
   std::vector<int> ladder = {20, 30, 40, 60, 80, 120};
   HarmonicSetup harmonic;
   if (a.mode == Mode::kQuick) ladder = {20, 30, 40};
@@ -297,26 +311,26 @@ int run_resolution_case(const Args& a) {
       "# peak (forced) elevation against linear theory: a_g = %.2f m/s^2 sin(2 pi %.2f f1 t), "
       "%.1f s, gauge %.3f m, last %.0f periods; symplectic, dt auto\n",
       harmonic.amplitude, harmonic.ratio, harmonic.duration, harmonic.gauge, harmonic.cycles);
-  std::printf("%-12s %5s %5s %9s %8s %8s %10s %9s  %s\n", "kernel", "beta", "nx", "dt_s", "cpu_s",
+  std::printf("%-26s %5s %5s %9s %8s %8s %10s %9s  %s\n", "family", "beta", "nx", "dt_s", "cpu_s",
               "wall_s", "amp_ratio", "error", "status");
   std::ostringstream csv, rows;
-  csv << "kernel,beta,particles_x,particles,steps,dt_s,cpu_s,wall_s,status,amplitude_ratio,"
+  csv << "family,kernel,beta,particles_x,particles,steps,dt_s,cpu_s,wall_s,status,amplitude_ratio,"
          "error,phase_diff_rad\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Family& fam = families[runs[i].first];
     const HarmonicFigures& h = results[i];
     const core::SimParams& p = h.run.params;
     const double error = std::abs(1.0 - h.amplitude_ratio);
-    std::printf("%-12s %5.1f %5d %9.3g %8.2f %8.2f %10.4f %9.4f  %s\n", fam.kernel, fam.beta, p.nx,
+    std::printf("%-26s %5.1f %5d %9.3g %8.2f %8.2f %10.4f %9.4f  %s\n", fam.label, fam.beta, p.nx,
                 p.dt, h.run.cpu, h.run.wall, h.amplitude_ratio, error, status_of(h.run));
-    csv << fam.kernel << "," << fam.beta << "," << p.nx << "," << p.particles << ","
+    csv << fam.label << "," << fam.kernel << "," << fam.beta << "," << p.nx << "," << p.particles << ","
         << h.run.result.diagnostics.steps << "," << p.dt << "," << h.run.cpu << "," << h.run.wall
         << "," << status_of(h.run) << "," << h.amplitude_ratio << "," << error << ","
         << h.phase_difference << "\n";
     if (h.run.ok()) {
       char row[128];
-      std::snprintf(row, sizeof row, "    {core::KernelType::%s, %.1f, %d, %.4f},\n", fam.kernel,
-                    fam.beta, p.nx, error);
+      std::snprintf(row, sizeof row, "    {core::KernelType::%s, %.1f, %s, %d, %.4f},\n",
+                    fam.kernel, fam.beta, fam.fourtakas ? "true" : "false", p.nx, error);
       rows << row;
     }
   }
@@ -329,7 +343,7 @@ int run_resolution_case(const Args& a) {
       all = all && results[i].run.ok();
       if (results[i].run.ok()) errors.push_back(std::abs(1.0 - results[i].amplitude_ratio));
     }
-    const std::string family = std::string(families[f].kernel) + " beta " + fmt("%.0f", families[f].beta);
+    const std::string family = families[f].label;
     claim(all, "every run of " + family + " succeeded");
     claim_converges(a, family + ": |1 - amplitude ratio|", errors);
   }
@@ -594,6 +608,9 @@ int main(int argc, char** argv) {
       else if (s == "--nx") {
         std::istringstream list(value());
         for (std::string n; std::getline(list, n, ',');) a.nx.push_back(std::max(4, std::stoi(n)));
+      } else if (s == "--families") {
+        std::istringstream list(value());
+        for (std::string f; std::getline(list, f, ',');) a.families.push_back(f);
       } else if (s == "--jobs")
         a.jobs = std::max(1, std::stoi(value()));
       else if (s == "-h" || s == "--help") {

@@ -135,6 +135,10 @@ set_tests_properties(slosh_bench_converge_smoke PROPERTIES LABELS bench TIMEOUT 
 # ensemble of another seed agrees with them within its sampling error (label long, minutes)
 add_test(NAME slosh_ensemble_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_docs.py ${CMAKE_SOURCE_DIR})
+# the violent chart's table (docs/accuracy.md section 9) and the violent rows of api/src/resolution.cpp
+# are the file bench_speed_vs_accuracy violent wrote
+add_test(NAME slosh_violent_docs_current
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_violent_docs.py ${CMAKE_SOURCE_DIR})
 # the convergence tables of docs/convergence.md are the file bench_converge wrote
 add_test(NAME slosh_convergence_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_convergence_docs.py ${CMAKE_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "slosh/api/numerics_table.hpp"
+#include "slosh/api/runner.hpp"
 #include "slosh/core/code_check.hpp"
 #include "slosh/io/record_reader.hpp"
 #include "text.hpp"
@@ -45,9 +46,17 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
   };
   // beta 4, 80 across: frequency 0.44 %, forced peak 0.67 %, 7.9 s; the most accurate measured
   if (name == "accurate") return beyond_the_paper(80, 4.0);
-  // beta 3, 30 across: frequency 0.51 %, forced peak 3.6 %, 0.30 s (the paper preset: 3.98 %,
-  // 16 %, 5.6 s); the cheapest point of the speed-accuracy front, within 5 %
-  if (name == "fast") return beyond_the_paper(30, 3.0);
+  // beta 3, 30 across, with the hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019):
+  // in the gentle regime frequency 0.32 %, forced peak 3.1 %; in the violent one (docs/
+  // convergence.md, case (i), 8-member ensembles) -13.8 % on the wall peaks and +2.4 % on the
+  // max base shear, where without the diffusion it gave -24.5 % and +55 % (docs/accuracy.md,
+  // section 9); the cheapest point of the violent front within 15 % on both
+  if (name == "fast") {
+    core::NumericsSpec n = beyond_the_paper(30, 3.0);
+    n.density_diffusion = 0.1;
+    n.diffusion_form = core::DiffusionForm::kFourtakas;
+    return n;
+  }
   return std::nullopt;
 }
 
@@ -381,11 +390,6 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
                                std::pair{"settle_damping_time", &core::NumericsSpec::settle_damping_time}})
       if (!(numerics_doc && numerics_doc->is_object() && numerics_doc->contains(key)))
         job.numerics.*member *= time_ratio;
-  if (tolerance) {
-    ResolutionChoice choice;
-    job.numerics.particles_x = resolution_for(*tolerance, job.tank, job.numerics, choice);
-    job.resolution = choice;
-  }
   if (top.has("linear")) {
     Fields f(top.raw("linear"), "linear");
     job.linear.damping_ratio = f.bounded("damping_ratio", job.linear.damping_ratio, 0.0, 0.99, false);
@@ -435,6 +439,13 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   }
 
   // output
+  if (tolerance) {
+    // the regime from the linear prediction at the walls (the record is known by now)
+    ResolutionChoice choice;
+    job.numerics.particles_x =
+        resolution_for(*tolerance, job.tank, job.numerics, choose_model(job).linear_peak, choice);
+    job.resolution = choice;
+  }
   const core::SimParams derived = sim_params(job);
   job.output.probes = {{"left", 0.025 * job.tank.length},
                        {"centre", 0.5 * job.tank.length},

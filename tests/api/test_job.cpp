@@ -189,6 +189,9 @@ TEST(JobDocument, IntegratorTimeStepAndPresets) {
   EXPECT_EQ(fast.beta, 3.0);
   EXPECT_EQ(fast.particles_x, 30);
   EXPECT_EQ(fast.settle_time, 0.5);
+  EXPECT_EQ(fast.density_diffusion, 0.1);
+  EXPECT_EQ(fast.diffusion_form, core::DiffusionForm::kFourtakas);
+  EXPECT_EQ(accurate.density_diffusion, 0.0);
   EXPECT_EQ(accurate.kernel, core::KernelType::kWendlandC2);
   EXPECT_EQ(accurate.beta, 4.0);
   EXPECT_EQ(accurate.particles_x, 80);
@@ -209,7 +212,7 @@ TEST(JobDocument, IntegratorTimeStepAndPresets) {
 // so in the effective parameters.
 TEST(JobDocument, ResolutionAutoMeetsTheTolerance) {
   json doc = base_job();
-  doc["numerics"] = {{"preset", "fast"}, {"resolution", "auto"}, {"tolerance", 0.05}};
+  doc["numerics"] = {{"preset", "accurate"}, {"resolution", "auto"}, {"tolerance", 0.05}};
   JobSpec job = parse_job(doc);
   ASSERT_TRUE(job.resolution.has_value());
   EXPECT_LE(job.resolution->expected_error, 0.05);
@@ -240,6 +243,39 @@ TEST(JobDocument, ResolutionAutoMeetsTheTolerance) {
   expect_error(doc, "numerics.tolerance", "only with");
   doc["numerics"] = {{"resolution", "auto"}, {"beta", 2.5}};
   expect_error(doc, "numerics.resolution", "no convergence measurements");
+}
+
+// In a violent scene (the linear prediction's peak above a tenth of the depth) "auto" also meets
+// the tolerance on the violent-regime measurements against the converged reference: the paper
+// tank under 0.5 sin(2 pi t) m/s^2 for 10 s (linear peak about 0.5 of the depth; docs/
+// convergence.md, case (i)).
+TEST(JobDocument, ResolutionAutoAccountsForTheRegime) {
+  json accel = json::array();
+  for (int k = 0; k <= 2000; ++k) accel.push_back(0.5 * std::sin(2.0 * M_PI * k * 0.005));
+  json doc = base_job();
+  doc["excitation"] = {{"record", {{"dt", 0.005}, {"accel", accel}, {"units", "m/s2"}}}};
+  doc["numerics"] = {{"preset", "fast"}, {"resolution", "auto"}};
+  JobSpec job = parse_job(doc);
+  ASSERT_TRUE(job.resolution.has_value());
+  const std::string reason = job.resolution->reason;
+  EXPECT_NE(reason.find("violent"), std::string::npos) << reason;
+  // the fast family: 13.8 % at 30 and 8.5 % at 40 across in the violent regime, 1.4 % at 60
+  EXPECT_EQ(job.numerics.particles_x, 60) << reason;
+  EXPECT_LE(job.resolution->expected_error, 0.05);
+  // the same tank barely shaken is gentle, and the gentle measurements alone decide
+  for (auto& a : doc["excitation"]["record"]["accel"]) a = a.get<double>() * 0.01;
+  job = parse_job(doc);
+  EXPECT_NE(job.resolution->reason.find("gentle"), std::string::npos) << job.resolution->reason;
+  EXPECT_EQ(job.numerics.particles_x, 20);  // the family's gentle-regime floor of about 3 %
+  // accurate's family was measured in the violent regime at 80 across only: nothing coarser
+  doc["excitation"]["record"]["accel"] = accel;
+  doc["numerics"] = {{"preset", "accurate"}, {"resolution", "auto"}};
+  EXPECT_EQ(parse_job(doc).numerics.particles_x, 80);
+  doc["numerics"]["tolerance"] = 0.02;
+  expect_error(doc, "numerics.tolerance", "in the violent regime");
+  // the paper's spiky kernel has no violent-regime measurements
+  doc["numerics"] = {{"kernel", "spiky"}, {"beta", 2}, {"resolution", "auto"}};
+  expect_error(doc, "numerics.resolution", "no violent-regime measurements");
 }
 
 TEST(JobDocument, LimitsAreEnforcedAndNamed) {

@@ -26,9 +26,13 @@ m0 = d["member0"]
 if not d["intervals"]:
     fail("no output interval compared")
 for row in d["intervals"]:
-    # the interval does not change the run (member 0 is the 0.01 s run): not one bit
-    for q in ("left", "right", "force"):
-        if row[q] != m0[q]:
-            fail(f"interval {row['interval']}: {q} {row[q]} differs from member 0's {m0[q]}")
+    # the interval does not change the run (member 0 is the 0.01 s run): the max |base shear| is
+    # taken over every step, so not one bit; the elevation peaks are taken at the samples, of
+    # which a coarser interval has a subset, so they can only be lower
+    if row["force"] != m0["force"]:
+        fail(f"interval {row['interval']}: force {row['force']} differs from member 0's {m0['force']}")
+    for q in ("left", "right"):
+        if row[q] > m0[q]:
+            fail(f"interval {row['interval']}: {q} {row[q]} above member 0's {m0[q]}")
 print("bench_ensemble smoke: ok")
 PY

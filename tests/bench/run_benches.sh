@@ -19,6 +19,11 @@ trap 'rm -rf "$out"' EXIT
 "$validate" resolution "$mode" --out "$out"
 "$speed" all "$mode" --out "$out" --data "$data/validation/faltinsen2000_fig7_digitized.csv"
 "$speed" violent "$mode" --out "$out"
+# a resumed sweep keeps the ensemble means and recomputes the same errors against the reference
+mkdir -p "$out/resumed"
+"$speed" violent "$mode" --out "$out/resumed" --resume "$out/speed_violent.csv"
+cmp -s "$out/speed_violent.csv" "$out/resumed/speed_violent.csv" ||
+  { echo "the resumed violent sweep differs"; diff "$out/speed_violent.csv" "$out/resumed/speed_violent.csv"; exit 1; }
 for f in validate_linear.csv validate_linear.svg validate_faltinsen.csv validate_faltinsen.svg \
          validate_bouscasse.csv validate_bouscasse.svg validate_paper.csv validate_resolution.csv \
          validate_paper_snapshots.svg speed_linear.csv speed_linear.svg speed_faltinsen.csv \

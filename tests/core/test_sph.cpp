@@ -492,9 +492,10 @@ TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
 }
 
 // The same case with the numerics of the "fast" preset (api/src/job.cpp): Wendland C2 at
-// beta 3, 30 across, settled 0.5 s, the symplectic integrator with the automatic step. Measured
-// ratio 0.9668 (3.3 %), phase within 0.05 rad, in 1 s of wall time where the paper numerics take
-// 30 s for 16 %. Asserted: the preset's documented 5 %.
+// beta 3, 30 across, settled 0.5 s, the symplectic integrator with the automatic step and the
+// hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019). Measured ratio 0.9724
+// (2.8 %; 0.9668 without the diffusion), phase within 0.02 rad, in 1-3 s of wall time where the
+// paper numerics take 30 s for 16 %. Asserted: the preset's documented 5 %.
 TEST(SphHarmonic, FastPresetNumericsWithinFivePercent) {
   NumericsSpec n;
   n.kernel = KernelType::kWendlandC2;
@@ -503,6 +504,8 @@ TEST(SphHarmonic, FastPresetNumericsWithinFivePercent) {
   n.particles_x = 30;
   n.beta = 3.0;
   n.settle_time = 0.5;
+  n.density_diffusion = 0.1;
+  n.diffusion_form = DiffusionForm::kFourtakas;
   const HarmonicResponse r = harmonic_response(n);
   EXPECT_NEAR(r.sph.amplitude / r.linear.amplitude, 1.0, 0.05);
   EXPECT_LT(std::abs(wrap_angle(r.sph.phase - r.linear.phase)), 0.1);

@@ -128,12 +128,15 @@ double acoustic_time_ratio(const core::TankSpec& tank, const core::NumericsSpec&
 /// s, the default output.force_window in the paper's tank: 1.4 acoustic crossings of its depth.
 inline constexpr double kPaperForceWindow = 0.01;
 
-/// The coarsest particles_x (of the measured ladder 20, 30, 40, 60, 80, 120, 160, 240 across the
-/// tank length) whose expected relative error on the peak elevation, for the given numerics,
-/// meets the tolerance; throws ValidationError at "numerics.tolerance" when none does. The
-/// expected error is the measured convergence law of docs/accuracy.md, e(n) = max(a (n0/n)^k,
-/// floor), also requiring at least 8 particles across the fill depth.
+/// The coarsest particles_x whose expected relative error on the peak elevation, for the
+/// numerics' family (kernel, beta, density diffusion), meets the tolerance (api/src/
+/// resolution.cpp holds the measurements): the largest error measured at that resolution or
+/// any finer one, in the gentle regime against linear theory (docs/accuracy.md, section 7) and,
+/// when the linear prediction's peak at the walls (m) exceeds a tenth of the depth (the limit of
+/// linear theory, THEORY.md section 5), also in the violent regime against the converged
+/// reference (docs/convergence.md). Throws ValidationError at "numerics.resolution" when the
+/// family has no measurements (for the regime) and at "numerics.tolerance" when none meets it.
 int resolution_for(double tolerance, const core::TankSpec& tank, const core::NumericsSpec& numerics,
-                   ResolutionChoice& choice);
+                   double linear_peak, ResolutionChoice& choice);
 
 }  // namespace slosh::api
