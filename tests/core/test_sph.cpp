@@ -80,8 +80,7 @@ struct RestCase {
   const char* name;
   KernelType kernel;
   double settle_time;        // s
-  bool expect_quiet;         // max speed below 1% of sqrt(g h_l)
-  double speed_bound;        // m/s asserted when !expect_quiet
+  bool expect_quiet;         // max speed below the lattice-noise floor (below)
   double density_deviation;  // bound on max |rho/rho0 - 1|
   double surface_bound;      // bound on |eta| of gauges and outline, in particle spacings dx
 };
@@ -94,15 +93,19 @@ class SphRest : public ::testing::TestWithParam<RestCase> {};
 // stays within 1% of rho0 (the hydrostatic start is at most 0.5% above it; 1.5% is asserted for
 // the paper preset, whose stirring takes it to 0.0099), the free surface from five gauges at
 // every output time and from the outline at the end is flat within dx/2 (a particle's own
-// half-spacing; dx for the paper preset, see below), and, for the variants, the largest
-// particle speed stays below 1% of sqrt(g h_l) = 0.99 m/s.
+// half-spacing; dx for the paper preset, see below), no energy is created (the energy balance of
+// docs/quality.md: with no forcing, whatever moves took its energy from the lattice's own
+// potential and elastic energy, so kinetic + potential + elastic never rises), and, for the
+// settled Wendland lattice, the largest particle speed stays below the lattice-noise floor of
+// the verdict, a tenth of a particle spacing per first-mode period (0.75 mm/s here: such a
+// speed moves nothing by a spacing within the record's first cycles).
 //
 // The paper preset is not at rest: the square lattice of the spiky kernel under positive
 // pressure is linearly unstable to a zigzag shear of alternate rows (about 43/s at the bottom
 // pressure, beta = 2); it erupts at t ~ 0.65 s and the speed reaches about 0.13 m/s (13% of
 // sqrt(g h_l)), a particle-scale stirring that leaves the surface flat to within a particle
-// spacing: particles at the surface are displaced by up to their spacing. The test asserts a
-// speed bound of 0.2 m/s, not rest, and a surface within dx. When it erupts, and how the surface
+// spacing: particles at the surface are displaced by up to their spacing. The test asserts no
+// energy created, not rest, and a surface within dx. When it erupts, and how the surface
 // looks then, depends on round-off: over the unperturbed lattice and five ensemble members
 // (perturbations of 1e-6 dx, RunControl::perturbation_seed 1-5) the gauges read 2.1-2.5 mm and
 // the outline 2.5-4.3 mm with the former pair loop (half list, scatter), 2.2-2.6 and 2.5-5.7 mm
@@ -115,7 +118,7 @@ class SphRest : public ::testing::TestWithParam<RestCase> {};
 //                                        30, 1.4e-3 at 90, 0.036-0.05 at 120 across: settling
 //                                        the spiky lattice is not robust (it relaxes to a
 //                                        glassy state that can yield again), so only the
-//                                        paper's bounds are asserted for it (0.05 m/s)
+//                                        paper's bounds are asserted for it
 //   Wendland C2, settle 0.5 s            2.3e-4 m/s (9e-5 at 120 across; 2.8e-3 without
 //                                        settling, the breathing of the initial lattice)
 TEST_P(SphRest, TankAtRestStaysAtRest) {
@@ -141,23 +144,28 @@ TEST_P(SphRest, TankAtRestStaysAtRest) {
     outline_max = std::max(outline_max, std::abs(q.y - p.tank.fill_height));
   EXPECT_LT(outline_max, c.surface_bound * p.dx);
 
-  const double limit = 0.01 * std::sqrt(kGravity * p.tank.fill_height);
+  // the lattice-noise floor of the verdict (slosh/core/quality.hpp): 0.1 dy per first-mode period
+  const double limit = 0.1 * p.dy * f1_paper();
+  ASSERT_TRUE(r.quality);
+  for (const QualityCheck& q : r.quality->checks)
+    if (q.name == "energy_balance") {
+      EXPECT_TRUE(q.ok) << c.name << ": energy created " << q.value;
+    }
   std::printf(
       "[ measured ] %s: max speed %.3g m/s (limit %.3g), density deviation %.4f, "
       "gauges %.2g m, outline %.2g m (bound %.2g m)\n",
       c.name, r.diagnostics.max_speed, limit, r.diagnostics.max_density_deviation, eta_max,
       outline_max, c.surface_bound * p.dx);
-  if (c.expect_quiet)
+  if (c.expect_quiet) {
     EXPECT_LT(r.diagnostics.max_speed, limit);
-  else
-    EXPECT_LT(r.diagnostics.max_speed, c.speed_bound);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     SphVariants, SphRest,
-    ::testing::Values(RestCase{"paper", KernelType::kSpiky, 0.0, false, 0.2, 0.015, 1.0},
-                      RestCase{"spiky_settled", KernelType::kSpiky, 3.0, false, 0.05, 0.01, 1.0},
-                      RestCase{"wendland_settled", KernelType::kWendlandC2, 0.5, true, 0.0, 0.01, 0.5}),
+    ::testing::Values(RestCase{"paper", KernelType::kSpiky, 0.0, false, 0.015, 1.0},
+                      RestCase{"spiky_settled", KernelType::kSpiky, 3.0, false, 0.01, 1.0},
+                      RestCase{"wendland_settled", KernelType::kWendlandC2, 0.5, true, 0.01, 0.5}),
     [](const ::testing::TestParamInfo<RestCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------
