@@ -16,6 +16,8 @@ add_library(slosh_core
   src/ensemble.cpp
   src/quality.cpp
   src/linear_model.cpp
+  src/potential/sigma_laplace.cpp
+  src/potential/potential_model.cpp
   src/code_check.cpp
   src/series.cpp
 )

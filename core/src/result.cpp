@@ -12,6 +12,7 @@ const char* to_string(RunStatus status) {
     case RunStatus::kSucceeded: return "succeeded";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kCancelled: return "cancelled";
+    case RunStatus::kOutOfRange: return "out_of_range";
   }
   return "?";
 }

@@ -33,7 +33,10 @@ struct OutputSpec {
   std::vector<double> snapshot_times;   // s, particle snapshots (SPH only), ascending
 };
 
-enum class RunStatus { kSucceeded, kDiverged, kCancelled };
+// kOutOfRange: the model stopped where its premises stop (the potential-flow model's
+// PotentialLimits, potential_model.hpp), not a numerical failure; the series hold what was
+// computed until then.
+enum class RunStatus { kSucceeded, kDiverged, kCancelled, kOutOfRange };
 const char* to_string(RunStatus status);
 
 /// The largest and smallest elevation at a probe, with their times.
@@ -142,7 +145,7 @@ struct Quality {
 /// Everything a run produced. When status is not kSucceeded the series hold what was computed
 /// up to end_time, and reason says what went wrong and when.
 struct RunResult {
-  std::string model;            // "sph" or "linear"
+  std::string model;            // "sph", "linear" or "potential"
   std::string model_choice;     // why this model ran when the job asked for "auto"; else empty
   RunStatus status = RunStatus::kSucceeded;
   std::string reason;           // empty on success
