@@ -754,7 +754,11 @@ components:
 
     JobStatus:
       type: string
-      enum: [queued, running, succeeded, failed, diverged, cancelled]
+      description: >-
+        out_of_range: the model stopped where its premises stop (the potential-flow model's
+        limits: surface slope, overturning, roof, bottom), with the reason and the time; its
+        results hold what was computed until then, as for diverged.
+      enum: [queued, running, succeeded, failed, diverged, cancelled, out_of_range]
 
     JobLinks:
       type: object
@@ -794,7 +798,7 @@ components:
         reason:
           type: string
           nullable: true
-          description: When diverged, what failed, where and when; when cancelled, when.
+          description: When diverged, what failed, where and when; when out_of_range, which limit was reached, where and when; when cancelled, when.
         record_id:
           type: string
           nullable: true
@@ -817,7 +821,7 @@ components:
       properties:
         model:
           type: string
-          enum: [sph, linear, auto]
+          enum: [sph, linear, potential, auto]
           default: sph
           description: '"auto" runs the linear model when its peak stays within 0.1 of the depth, a slope k1 eta of 0.1, half the freeboard, and h/L >= 0.1; SPH otherwise.'
         tank:
@@ -907,6 +911,20 @@ components:
           properties:
             damping_ratio: {type: number, default: 0.005}
             modes: {type: integer, default: 25}
+        potential:
+          type: object
+          additionalProperties: false
+          description: >-
+            Settings of the fully nonlinear potential-flow model (model potential; Frandsen 2004,
+            sigma-transformed finite differences with RK4; docs/potential.md). Unknown keys are
+            rejected. The time step, from dt or from cfl, is shortened so that a whole number of
+            steps fills output.interval.
+          properties:
+            cells_x: {type: integer, minimum: 4, maximum: 4000, default: 60, description: "Cells along the tank length."}
+            cells_y: {type: integer, minimum: 2, maximum: 400, default: 15, description: "Cells across the depth in sigma = (z + h) / (h + eta)."}
+            cfl: {type: number, minimum: 0, exclusiveMinimum: true, maximum: 0.9, default: 0.5, description: "dt = cfl dx / sqrt(g h). Not with dt."}
+            dt: {type: number, minimum: 0, exclusiveMinimum: true, maximum: 1, description: "Time step in s. Not with cfl."}
+            damping_ratio: {type: number, minimum: 0, maximum: 0.99, description: "First-mode damping ratio of the surface damping term; default the laminar boundary-layer estimate of the tank (THEORY.md section 4, 2-D)."}
         output:
           type: object
           additionalProperties: false
@@ -956,7 +974,8 @@ components:
             drawn from the seed (member 0 unperturbed). They run on the cores the job may use;
             the result does not depend on how many. The result's `ensemble` holds the
             statistics of their peaks; the series stay member 0's, and the HDF5 file holds every
-            member's probe and force series. Rejected with model linear (deterministic).
+            member's probe and force series. Rejected with models linear and potential
+            (deterministic).
           properties:
             members: {type: integer, minimum: 2, maximum: 64}
             seed:
@@ -981,8 +1000,8 @@ components:
       required: [status, model, time, probes, force, peaks, diagnostics, effective]
       properties:
         job: {type: string}
-        status: {type: string, enum: [succeeded, diverged]}
-        model: {type: string, enum: [sph, linear]}
+        status: {type: string, enum: [succeeded, diverged, out_of_range]}
+        model: {type: string, enum: [sph, linear, potential]}
         model_choice: {type: string, nullable: true, description: "For model auto: which model ran and why."}
         reason: {type: string, nullable: true}
         end_time: {type: number, description: "s, the last simulated time."}

@@ -641,7 +641,7 @@ int run_local(const Plan& p, int jobs, bool missing_only, const std::string& slo
     ++done;
     std::fprintf(stderr, "slosh: task %s %s (%zu/%zu)\n", task.c_str(),
                  code == 0   ? "succeeded"
-                 : code == 3 ? "diverged"
+                 : code == 3 ? "diverged or out of range"
                              : "failed",
                  done, todo.size());
   }

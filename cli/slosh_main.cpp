@@ -24,7 +24,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInvalid = 1;   // invalid job document or record
 constexpr int kExitUsage = 2;     // bad command line
-constexpr int kExitDiverged = 3;  // the run diverged
+constexpr int kExitDiverged = 3;  // the run diverged or stopped out of range (files hold the series)
 constexpr int kExitIo = 4;        // results could not be written
 
 void usage(std::FILE* out) {
@@ -44,7 +44,9 @@ void usage(std::FILE* out) {
                "sloshd --executor slurm follows a run on a cluster node. --ensemble N runs N\n"
                "members (the job's \"ensemble\" with N members), --threads of them at once.\n"
                "Exit status:\n"
-               "0 succeeded, 1 invalid input, 2 usage, 3 diverged, 4 results could not be written.\n");
+               "0 succeeded, 1 invalid input, 2 usage, 3 diverged or out of range (the model's\n"
+               "limits; the files hold what was computed until then), 4 results could not be\n"
+               "written.\n");
 }
 
 struct Options {
@@ -233,10 +235,14 @@ int main(int argc, char** argv) {
     };
   }
   if (!o.quiet) {
-    std::fprintf(stderr, "slosh: %s model, %s, %s s to %s s\n",
-                 slosh::api::to_string(job.model), effective.value("particles", 0) > 0
-                     ? (std::to_string(effective["particles"].get<int>()) + " particles").c_str()
-                     : "modal", std::to_string(job.start).c_str(), std::to_string(job.end).c_str());
+    const std::string what =
+        job.model == slosh::api::Model::kPotential
+            ? std::to_string(job.potential.cells_x) + " x " + std::to_string(job.potential.cells_y) + " cells"
+        : effective.value("particles", 0) > 0
+            ? std::to_string(effective["particles"].get<int>()) + " particles"
+            : "modal";
+    std::fprintf(stderr, "slosh: %s model, %s, %s s to %s s\n", slosh::api::to_string(job.model),
+                 what.c_str(), std::to_string(job.start).c_str(), std::to_string(job.end).c_str());
   }
   const slosh::core::RunResult result = slosh::api::run_job(job, control);
   if (!o.quiet && tty) std::fprintf(stderr, "\n");

@@ -23,6 +23,7 @@ const char* to_string(Model model) {
     case Model::kSph: return "sph";
     case Model::kLinear: return "linear";
     case Model::kAuto: return "auto";
+    case Model::kPotential: return "potential";
   }
   return "?";
 }
@@ -337,7 +338,9 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   if (model == "sph") job.model = Model::kSph;
   else if (model == "linear") job.model = Model::kLinear;
   else if (model == "auto") job.model = Model::kAuto;
-  else throw ValidationError("model", "must be \"sph\", \"linear\" or \"auto\", got \"" + model + "\"");
+  else if (model == "potential") job.model = Model::kPotential;
+  else throw ValidationError("model", "must be \"sph\", \"linear\", \"potential\" or \"auto\", got \"" +
+                                          model + "\"");
 
   // tank
   if (!top.has("tank")) throw ValidationError("tank", "is required");
@@ -377,6 +380,19 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     Fields f(top.raw("linear"), "linear");
     job.linear.damping_ratio = f.bounded("damping_ratio", job.linear.damping_ratio, 0.0, 0.99, false);
     job.linear.modes = int(f.integer("modes", job.linear.modes, 1, 10000));
+    f.finish();
+  }
+  job.potential.damping_ratio = core::laminar_damping_ratio(job.tank, job.fluid);
+  if (top.has("potential")) {
+    Fields f(top.raw("potential"), "potential");
+    job.potential.cells_x = int(f.integer("cells_x", job.potential.cells_x, 4, 4000));
+    job.potential.cells_y = int(f.integer("cells_y", job.potential.cells_y, 2, 400));
+    if (f.has("cfl") && f.has("dt"))
+      throw ValidationError("potential.dt", "give either dt or cfl, not both");
+    job.potential.cfl = f.bounded("cfl", job.potential.cfl, 0.0, 0.9, true);
+    job.potential.dt = f.has("dt") ? f.bounded("dt", std::nullopt, 0.0, 1.0, true) : 0.0;
+    job.potential.damping_ratio =
+        f.bounded("damping_ratio", job.potential.damping_ratio, 0.0, 0.99, false);
     f.finish();
   }
 
@@ -459,7 +475,8 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       job.output.snapshot_times = parse_snapshots(f.raw("snapshots"), job.start, job.end, ctx.limits);
     f.finish();
   }
-  if (job.model != Model::kLinear && job.output.interval < derived.dt)
+  const bool runs_sph = job.model == Model::kSph || job.model == Model::kAuto;
+  if (runs_sph && job.output.interval < derived.dt)
     throw ValidationError("output.interval", "must be at least the time step (" + fmt(derived.dt) +
                                                  " s), got " + fmt(job.output.interval));
   // the output samples, bounded like time steps: the linear model steps from sample to sample,
@@ -471,9 +488,10 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
                                                  std::to_string(ctx.limits.max_steps));
   // ensemble: members that differ by a perturbation of the initial positions (ensemble.hpp)
   if (top.has("ensemble")) {
-    if (job.model == Model::kLinear)
-      throw ValidationError("ensemble", "the linear model is deterministic: an ensemble needs "
-                                        "model \"sph\" or \"auto\"");
+    if (job.model == Model::kLinear || job.model == Model::kPotential)
+      throw ValidationError("ensemble", std::string("the ") + to_string(job.model) +
+                                            " model is deterministic: an ensemble needs model "
+                                            "\"sph\" or \"auto\"");
     Fields f(top.raw("ensemble"), "ensemble");
     if (!f.has("members")) throw ValidationError("ensemble.members", "is required");
     core::EnsembleSpec e;
@@ -485,8 +503,25 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   }
   top.finish();
 
+  // limits on the cost of a potential-flow run: its time steps (the output interval holds a
+  // whole number of them, potential_model.hpp) and its grid
+  if (job.model == Model::kPotential || job.model == Model::kAuto) {
+    const double nodes = double(job.potential.cells_x + 1) * job.potential.cells_y;
+    if (nodes > double(ctx.limits.max_particles))
+      throw ValidationError("potential.cells_x",
+                            std::to_string(job.potential.cells_x + 1) + " x " +
+                                std::to_string(job.potential.cells_y) + " grid nodes exceed the limit max_particles = " +
+                                std::to_string(ctx.limits.max_particles));
+    const double asked = job.potential.dt > 0.0 ? job.potential.dt
+                                                : core::potential_time_step(job.tank, job.potential);
+    const double steps = (samples - 1.0) * std::ceil(job.output.interval / asked - 1e-9);
+    if (steps > double(ctx.limits.max_steps))
+      throw ValidationError(job.potential.dt > 0.0 ? "potential.dt" : "potential.cfl",
+                            fmt(steps) + " time steps exceed the limit max_steps = " +
+                                std::to_string(ctx.limits.max_steps));
+  }
   // limits on the cost of an SPH run
-  if (job.model != Model::kLinear) {
+  if (runs_sph) {
     // the count in 64 bits, before anything derived from it (nx * ny overflows an int for
     // absurd resolutions); the same lattice as derive_params()
     const double dx = job.tank.length / job.numerics.particles_x;
@@ -561,7 +596,7 @@ json effective_parameters(const JobSpec& job) {
                      {"sloshing_height_aci", cc.sloshing_height_aci},
                      {"freeboard", cc.freeboard},
                      {"freeboard_ok", cc.freeboard_ok}};
-  if (job.model != Model::kLinear) {
+  if (job.model == Model::kSph || job.model == Model::kAuto) {
     e["preset"] = job.preset;
     e["numerics"] = effective_numerics(p);
     e["particles"] = p.particles;
@@ -591,6 +626,23 @@ json effective_parameters(const JobSpec& job) {
   e["ensemble"] = job.ensemble ? json{{"members", job.ensemble->members},
                                        {"seed", job.ensemble->seed}}
                                : json(nullptr);
+  if (job.model == Model::kPotential || job.model == Model::kAuto) {
+    const core::PotentialSpec& ps = job.potential;
+    const double asked = ps.dt > 0.0 ? ps.dt : core::potential_time_step(job.tank, ps);
+    const double dt = job.output.interval / std::ceil(job.output.interval / asked - 1e-9);
+    e["potential"] = {{"cells_x", ps.cells_x},
+                      {"cells_y", ps.cells_y},
+                      {"cfl", ps.dt > 0.0 ? json(nullptr) : json(ps.cfl)},
+                      {"dt", dt},
+                      {"damping_ratio", ps.damping_ratio},
+                      {"laminar_damping_ratio", core::laminar_damping_ratio(job.tank, job.fluid)},
+                      {"dx", job.tank.length / ps.cells_x},
+                      {"dsigma", 1.0 / ps.cells_y},
+                      {"steps", static_cast<std::int64_t>(std::llround((job.end - job.start) / dt))},
+                      {"max_slope", core::PotentialLimits::kMaxSlope},
+                      {"min_normal_gravity", core::PotentialLimits::kMinNormalGravity},
+                      {"min_depth_fraction", core::PotentialLimits::kMinDepthFraction}};
+  }
   if (job.model != Model::kSph) {
     e["linear"] = {{"damping_ratio", job.linear.damping_ratio}, {"modes", job.linear.modes}};
     e["f1"] = core::sloshing_omega(job.tank.length, job.tank.fill_height, 1) / (2.0 * M_PI);

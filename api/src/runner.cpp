@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "slosh/core/linear_model.hpp"
+#include "slosh/core/potential_model.hpp"
 
 namespace slosh::api {
 
@@ -80,6 +81,8 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
     result = core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output);
     if (job.ensemble)
       why += "; no ensemble: the linear model is deterministic, its members would be identical";
+  } else if (model == Model::kPotential) {
+    result = core::run_potential(job.tank, job.fluid, job.potential, job.record, job.output, control);
   } else if (job.ensemble) {
     result = core::run_ensemble(sim_params(job), job.record, job.output, *job.ensemble, control);
   } else {

@@ -242,6 +242,7 @@ core::RunStatus run_status(const std::string& text) {
   if (text == "succeeded") return core::RunStatus::kSucceeded;
   if (text == "diverged") return core::RunStatus::kDiverged;
   if (text == "cancelled") return core::RunStatus::kCancelled;
+  if (text == "out_of_range") return core::RunStatus::kOutOfRange;
   throw std::runtime_error("result document: unknown status \"" + text + "\"");
 }
 

@@ -9,7 +9,8 @@ using nlohmann::json;
 namespace {
 
 constexpr JobStatus kAll[] = {JobStatus::kQueued, JobStatus::kRunning,  JobStatus::kSucceeded,
-                              JobStatus::kFailed, JobStatus::kDiverged, JobStatus::kCancelled};
+                              JobStatus::kFailed, JobStatus::kDiverged, JobStatus::kCancelled,
+                              JobStatus::kOutOfRange};
 
 json text_or_null(const std::string& s) { return s.empty() ? json(nullptr) : json(s); }
 
@@ -34,6 +35,8 @@ const char* to_string(JobStatus status) {
       return "diverged";
     case JobStatus::kCancelled:
       return "cancelled";
+    case JobStatus::kOutOfRange:
+      return "out_of_range";
   }
   return "?";
 }
@@ -49,7 +52,8 @@ bool is_active(JobStatus status) {
 }
 
 bool has_results(JobStatus status) {
-  return status == JobStatus::kSucceeded || status == JobStatus::kDiverged;
+  return status == JobStatus::kSucceeded || status == JobStatus::kDiverged ||
+         status == JobStatus::kOutOfRange;
 }
 
 json state_to_json(const JobState& s, bool with_effective) {

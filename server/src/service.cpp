@@ -555,6 +555,10 @@ void Service::run(Job& job) {
           s.status = JobStatus::kDiverged;
           s.reason = result.reason;
           line = "job " + id + " diverged: " + result.reason;
+        } else if (result.status == core::RunStatus::kOutOfRange) {
+          s.status = JobStatus::kOutOfRange;
+          s.reason = result.reason;
+          line = "job " + id + " out of range: " + result.reason;
         } else {
           s.status = JobStatus::kCancelled;
           s.reason = "cancelled by request at t = " + std::to_string(result.end_time) + " s";

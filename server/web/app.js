@@ -395,7 +395,9 @@ function jobDocument() {
     const v = numberOf(id);
     if (v !== null) doc.excitation[key] = v;
   }
-  if (model !== "linear") {
+  if (model === "potential") {
+    doc.output.snapshots = { every: frameEvery() };
+  } else if (model !== "linear") {
     doc.numerics = { preset: $("preset").value, particles_x: numberOf("particles-x") || 60 };
     doc.output.snapshots = { every: frameEvery() };
     // members differing by 1e-6 dx in their initial positions: the spread of a chaotic flow
@@ -485,7 +487,8 @@ async function poll(id) {
   $("job-reason").textContent = job.error || job.reason || "";
   if (isActive(job.status)) {
     state.pollTimer = setTimeout(() => poll(id), kPollMs);
-  } else if (job.status === "succeeded" || job.status === "diverged") {
+  } else if (job.status === "succeeded" || job.status === "diverged" ||
+             job.status === "out_of_range") {
     await loadResult(job);
     loadJobs(id).catch(report);
   }
@@ -718,8 +721,8 @@ async function loadFrames(job, result) {
     state.frames = null;
     setFrameControls();
     drawFrame();
-    $("frames-note").textContent = result.model === "linear"
-        ? "The linear model has no particles to animate." : "This run has no snapshots.";
+    $("frames-note").textContent = result.model === "linear" || result.model === "potential"
+        ? `The ${result.model} model has no particles to animate.` : "This run has no snapshots.";
     return;
   }
   const max = Math.max(2, Math.min(kMaxFrames, Math.floor(kFrameValues / (4 * particles))));

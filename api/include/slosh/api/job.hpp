@@ -15,6 +15,7 @@
 #include "slosh/core/ensemble.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
+#include "slosh/core/potential_model.hpp"
 #include "slosh/core/result.hpp"
 
 namespace slosh::api {
@@ -43,7 +44,7 @@ struct Limits {
   std::size_t max_probes = 64;
 };
 
-enum class Model { kSph, kLinear, kAuto };
+enum class Model { kSph, kLinear, kAuto, kPotential };
 const char* to_string(Model model);
 
 /// How "numerics": {"resolution": "auto", "tolerance": e} chose the particle spacing.
@@ -62,6 +63,9 @@ struct JobSpec {
   core::FluidSpec fluid;
   core::NumericsSpec numerics;
   core::LinearSpec linear;
+  // "potential": {"cells_x", "cells_y", "cfl" or "dt", "damping_ratio"}; damping_ratio defaults
+  // to the laminar estimate core::laminar_damping_ratio() of the tank and liquid
+  core::PotentialSpec potential;
   core::OutputSpec output;
   core::Accelerogram record;       // m/s^2, scaled and windowed: what the run sees
   core::RecordInfo record_source;  // the record as given, before scaling and windowing

@@ -9,7 +9,9 @@
 namespace slosh::server {
 
 /// Where a job is in its life: queued -> running -> one of the four final states.
-enum class JobStatus { kQueued, kRunning, kSucceeded, kFailed, kDiverged, kCancelled };
+// kOutOfRange: the model stopped where its premises stop (core::RunStatus::kOutOfRange); the
+// results hold what was computed until then, as for kDiverged.
+enum class JobStatus { kQueued, kRunning, kSucceeded, kFailed, kDiverged, kCancelled, kOutOfRange };
 
 const char* to_string(JobStatus status);
 
