@@ -47,7 +47,11 @@ PotentialSpec grid(int nx, int ny, double zeta = 0.0) {
 OutputSpec node_probes(const TankSpec& tank, int nx, double interval = 0.01) {
   OutputSpec out;
   out.interval = interval;
-  for (int i = 0; i <= nx; ++i) out.probes.push_back({"n" + std::to_string(i), i * tank.length / nx});
+  for (int i = 0; i <= nx; ++i) {
+    std::string name = "n";  // not "n" + to_string(): GCC 12's -Wrestrict false positive
+    name += std::to_string(i);
+    out.probes.push_back({name, i * tank.length / nx});
+  }
   return out;
 }
 
@@ -214,6 +218,37 @@ TEST(PotentialModel, TimeStepConvergesAtFourthOrder) {
               d1, d2, d3, p1, p2);
   EXPECT_NEAR(p1, 4.0, 0.5);
   EXPECT_NEAR(p2, 4.0, 0.5);
+}
+
+// Free standing waves of finite amplitude: the frequency shift of Tadjbakhsh & Keller (1960, JFM
+// 8, 442-451; THEORY.md section 5), omega = omega_1 [1 + (k a)^2 w2], w2 = (9 T^-4 - 12 T^-2 - 3
+// - 2 T^2) / 64, T = tanh(k h): +0.264 (hardening) at h/L = 0.25. The shift is measured against
+// the same grid's 10 um oscillation, which removes the grid's linear frequency error (5e-4), from
+// the start eta = a cos(k x) at rest, at a = 1 and 2 cm (k a = 0.079, 0.157, a/h = 0.1, 0.2).
+// The third-order result is the a^2 term of the shift; the next term, a^4, is not small here
+// (measured -4.7 % of the shift at 1 cm), so both are fitted, shift = c2 a^2 + c4 a^4, and c2 is
+// compared with k^2 w2 = 16.29 1/m^2. Tolerance 6 %: the measured frequency over 40, 60 and 80 s
+// gives c2 = 15.69, 16.12, 15.80 (the second-order free modes that the start excites beat with
+// the first mode, by up to 3 %), and the grid error at 40 x 10, second order, is about -3 %
+// (80 x 20 over 80 s: 16.28, within 0.1 %). The raw shift at 1 cm is checked against
+// (k a)^2 w2 within 10 % (its measured a^4 part, 4.7 %, and the same 3 % + 3 %).
+TEST(PotentialModel, FiniteAmplitudeFrequencyShiftOfTadjbakhshKeller) {
+  const TankSpec tank = paper_tank();
+  const double k = kPi / tank.length, T = std::tanh(k * tank.fill_height);
+  const double w2 = (9.0 / std::pow(T, 4) - 12.0 / (T * T) - 3.0 - 2.0 * T * T) / 64.0;
+  const double duration = 40.0;
+  const double w0 = free_frequency(tank, 40, 10, 1e-5, duration);
+  const double a1 = 0.01, a2 = 0.02;
+  const double s1 = free_frequency(tank, 40, 10, a1, duration) / w0 - 1.0;
+  const double s2 = free_frequency(tank, 40, 10, a2, duration) / w0 - 1.0;
+  const double c4 = (s2 - s1 * (a2 * a2) / (a1 * a1)) / (a2 * a2 * a2 * a2 - a1 * a1 * a2 * a2);
+  const double c2 = (s1 - c4 * std::pow(a1, 4)) / (a1 * a1);
+  std::printf("[ measured ] Tadjbakhsh-Keller: shift at 1 cm %.4e (theory %.4e), at 2 cm %.4e (theory "
+              "%.4e); fitted c2 = %.3f 1/m^2 (theory k^2 w2 = %.3f), c4 = %.4g 1/m^4\n",
+              s1, (k * a1) * (k * a1) * w2, s2, (k * a2) * (k * a2) * w2, c2, k * k * w2, c4);
+  EXPECT_NEAR(c2, k * k * w2, 0.06 * k * k * w2);
+  EXPECT_NEAR(s1, (k * a1) * (k * a1) * w2, 0.10 * (k * a1) * (k * a1) * w2);
+  EXPECT_GT(s2, s1);  // hardening at h/L = 0.25 (below the critical depth 0.337)
 }
 
 // The damping term -mu (Phi - mean Phi), mu = 2 zeta omega_1, gives the first mode the damping

@@ -19,8 +19,8 @@ namespace slosh::core {
 /// Settings of the potential-flow model. The defaults are those of the convergence study in
 /// tests/core/test_potential_model.cpp (docs/potential.md).
 struct PotentialSpec {
-  int cells_x = 40;      // cells along the tank length (nodes x_i = i L / cells_x, i = 0..cells_x)
-  int cells_y = 10;      // cells across the depth in sigma (sigma_j = j / cells_y)
+  int cells_x = 60;      // cells along the tank length (nodes x_i = i L / cells_x, i = 0..cells_x)
+  int cells_y = 15;      // cells across the depth in sigma (sigma_j = j / cells_y)
   double cfl = 0.5;      // dt = cfl dx / sqrt(g h) when dt == 0 (potential_time_step())
   double dt = 0.0;       // s, the time step asked for; 0 = from cfl. Either is shortened so that
                          // a whole number of steps fills the output interval
