@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/potential_model.hpp"
@@ -42,18 +43,18 @@ ModelChoice choose_model(const JobSpec& job) {
     choice.model = Model::kSph;
     choice.reason = "the linear model failed: " + lin.reason;
   } else if (h / L < kMinDepthOverLength) {
-    std::snprintf(buf, sizeof buf, "shallow water: h/L = %.3g < %.3g (bores), SPH", h / L,
+    std::snprintf(buf, sizeof buf, "shallow water: h/L = %.3g < %.3g (bores)", h / L,
                   kMinDepthOverLength);
     choice.reason = buf;
   } else if (peak / h > kMaxAmplitudeOverDepth) {
-    std::snprintf(buf, sizeof buf, "linear peak %.4g m is %.3g of the depth (> %.3g), SPH", peak,
+    std::snprintf(buf, sizeof buf, "linear peak %.4g m is %.3g of the depth (> %.3g)", peak,
                   peak / h, kMaxAmplitudeOverDepth);
     choice.reason = buf;
   } else if (slope > kMaxSlope) {
-    std::snprintf(buf, sizeof buf, "linear wave slope k1 eta = %.3g > %.3g, SPH", slope, kMaxSlope);
+    std::snprintf(buf, sizeof buf, "linear wave slope k1 eta = %.3g > %.3g", slope, kMaxSlope);
     choice.reason = buf;
   } else if (peak > kMaxFreeboardShare * freeboard) {
-    std::snprintf(buf, sizeof buf, "linear peak %.4g m exceeds %.3g of the freeboard %.4g m, SPH",
+    std::snprintf(buf, sizeof buf, "linear peak %.4g m exceeds %.3g of the freeboard %.4g m",
                   peak, kMaxFreeboardShare, freeboard);
     choice.reason = buf;
   } else {
@@ -71,13 +72,47 @@ ModelChoice choose_model(const JobSpec& job) {
 core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
   Model model = job.model;
   std::string why;
-  if (model == Model::kAuto) {
-    const ModelChoice choice = choose_model(job);
-    model = choice.model;
-    why = choice.reason;
-  }
   core::RunResult result;
-  if (model == Model::kLinear) {
+  bool ran = false;
+  if (model == Model::kAuto) {
+    // linear where its prediction stays within the limits of linear theory; otherwise the
+    // fully nonlinear potential flow, kept when it runs the whole record; SPH only where
+    // potential flow stops out of range (or fails), and then SPH runs the whole record
+    const ModelChoice choice = choose_model(job);
+    if (choice.model == Model::kLinear) {
+      model = Model::kLinear;
+      why = choice.reason;
+    } else {
+      why = "linear left: " + choice.reason;
+      result = core::run_potential(job.tank, job.fluid, job.potential, job.record, job.output, control);
+      char buf[256];
+      if (result.status == core::RunStatus::kSucceeded) {
+        double peak = 0.0;
+        for (const core::ProbeSeries& s : result.probes)
+          peak = std::max({peak, std::abs(s.peak.max), std::abs(s.peak.min)});
+        std::snprintf(buf, sizeof buf,
+                      "; potential flow kept: it ran the whole record within its limits "
+                      "(peak %.4g m at the probes, %.3g s wall)",
+                      peak, result.diagnostics.wall_seconds);
+        why += buf;
+        model = Model::kPotential;
+        ran = true;
+        if (job.ensemble)
+          why += "; no ensemble: the potential model is deterministic, its members would be identical";
+      } else if (result.status == core::RunStatus::kCancelled) {
+        result.model_choice = why + "; potential flow cancelled";
+        return result;
+      } else {
+        std::snprintf(buf, sizeof buf, "; potential flow left: %s after %.3g s wall: ",
+                      core::to_string(result.status), result.diagnostics.wall_seconds);
+        why += buf + result.reason + "; SPH runs the whole record";
+        model = Model::kSph;
+      }
+    }
+  }
+  if (ran) {
+    // the potential result of the automatic choice
+  } else if (model == Model::kLinear) {
     result = core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output);
     if (job.ensemble)
       why += "; no ensemble: the linear model is deterministic, its members would be identical";

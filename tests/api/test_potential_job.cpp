@@ -117,5 +117,39 @@ TEST(PotentialJob, RunsThroughRunJob) {
   EXPECT_NEAR(r.snapshots[0].surface[0].y, 0.1, 1e-6);
 }
 
+// A harmonic record of amplitude A (in g) at frequency f (Hz) for the given duration, model auto.
+json harmonic_auto(double amplitude_g, double frequency, double duration) {
+  json accel = json::array();
+  for (int k = 0; k * 0.01 <= duration + 1e-9; ++k)
+    accel.push_back(amplitude_g * std::sin(2 * M_PI * frequency * 0.01 * k));
+  json doc = potential_job();
+  doc["model"] = "auto";
+  doc["excitation"]["record"] = {{"dt", 0.01}, {"accel", accel}, {"units", "g"}};
+  return doc;
+}
+
+// 0.03 g at 0.7 f_1: the linear peak is beyond 0.1 of the depth, but the wave stays well
+// inside the potential model's limits for the 10 s: potential flow is kept, and model_choice
+// says why linear was left.
+TEST(PotentialJob, AutoKeepsPotentialFlowBetweenLinearAndSph) {
+  const core::RunResult r = run_job(parse_job(harmonic_auto(0.03, 0.7 * 1.1313, 10.0)));
+  EXPECT_EQ(r.model, "potential") << r.model_choice;
+  EXPECT_EQ(r.status, core::RunStatus::kSucceeded) << r.reason;
+  EXPECT_NE(r.model_choice.find("linear left: linear peak"), std::string::npos) << r.model_choice;
+  EXPECT_NE(r.model_choice.find("potential flow kept"), std::string::npos) << r.model_choice;
+}
+
+// 0.1 g at resonance: potential flow stops out of range within two periods, and SPH (the fast
+// preset, to keep the test short) runs the whole record.
+TEST(PotentialJob, AutoFallsBackToSphWherePotentialFlowStops) {
+  json doc = harmonic_auto(0.1, 1.1313, 2.5);
+  doc["numerics"] = {{"preset", "fast"}};
+  const core::RunResult r = run_job(parse_job(doc));
+  EXPECT_EQ(r.model, "sph") << r.model_choice;
+  EXPECT_NE(r.model_choice.find("potential flow left: out_of_range"), std::string::npos) << r.model_choice;
+  EXPECT_NE(r.model_choice.find("SPH runs the whole record"), std::string::npos) << r.model_choice;
+  EXPECT_NEAR(r.end_time, 2.5, 1e-6);
+}
+
 }  // namespace
 }  // namespace slosh::api

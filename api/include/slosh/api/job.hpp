@@ -106,7 +106,8 @@ nlohmann::json effective_parameters(const JobSpec& job);
 ///   h_l / L   >= 0.1        not shallow water (bores and hydraulic jumps below);
 ///   eta       <= 0.5 (H - h_l)   well clear of the roof.
 struct ModelChoice {
-  Model model = Model::kSph;  // kLinear or kSph
+  Model model = Model::kSph;  // kLinear, or kSph: beyond linear theory (run_job() then tries the
+                              // potential-flow model first, and SPH where it stops)
   std::string reason;         // the figures and the limit that decided
   double linear_peak = 0.0;   // m, the linear prediction's peak |eta| at the walls
 };

@@ -6,8 +6,10 @@
 
 namespace slosh::api {
 
-/// Runs the job's model (SPH, linear, or the one choose_model() picks for "auto") and returns
-/// its result; for "auto" the result's model_choice says which ran and why. Numerical failures
+/// Runs the job's model (SPH, linear, potential) and returns its result. For "auto": linear when
+/// choose_model() keeps it; otherwise the potential-flow model, kept when it runs the whole
+/// record; SPH (the whole record) where potential flow stops out of range or fails. The
+/// result's model_choice lists each model tried, its figures and why it was kept or left. Numerical failures
 /// come back as a result with status diverged, never as an exception.
 core::RunResult run_job(const JobSpec& job, const core::RunControl& control = {});
 
