@@ -40,6 +40,6 @@ target_compile_definitions(bench_converge PRIVATE SLOSH_SHARED_DIR="${PROJECT_SO
 slosh_warnings(bench_converge)
 # The potential-flow model's convergence, validation and cost (docs/potential.md).
 add_executable(bench_potential potential.cpp)
-target_link_libraries(bench_potential PRIVATE slosh_bench_support)
+target_link_libraries(bench_potential PRIVATE slosh_bench_support slosh_api)
 target_compile_definitions(bench_potential PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 slosh_warnings(bench_potential)

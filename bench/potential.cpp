@@ -7,6 +7,8 @@
 //                              gauge for three start-up conventions of the forcing
 //   bench_potential paper      the paper tank under El Centro I-ELC180 (--record FILE) scaled to
 //                              0.05 ... 0.2457 g, 40 s: status, stop, peaks, cost
+//   bench_potential sph        the potential model as the reference of the SPH presets where it
+//                              stays in range: El Centro at 0.05 g, 0-15 s, the paper tank
 // Output: Markdown tables on stdout.
 
 #include <algorithm>
@@ -20,7 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "slosh/api/job.hpp"
 #include "slosh/core/linear_model.hpp"
+#include "slosh/core/run.hpp"
 #include "slosh/core/potential_model.hpp"
 #include "support/analysis.hpp"
 #include "support/cases.hpp"
@@ -206,6 +210,53 @@ int paper(const std::string& record_path) {
   return 0;
 }
 
+// The SPH presets against the potential model (60 x 15 and 80 x 20) on a motion that stays in
+// the potential model's range: peaks at the gauges 0.01 m and 0.39 m from the walls, and the
+// RMS difference of the left gauge from the finest potential run over the window.
+int sph(const std::string& record_path) {
+  const core::TankSpec tank;
+  const double end = 15.0;
+  const core::Accelerogram rec = bench::load_scaled_record(record_path, 0.05).window(0.0, end);
+  core::OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}, {"right", 0.39}};
+  struct Row {
+    std::string name;
+    core::RunResult r;
+    double cpu;
+  };
+  std::vector<Row> rows;
+  for (int nx : {80, 60, 40}) {
+    core::PotentialSpec spec;
+    spec.cells_x = nx;
+    spec.cells_y = nx / 4;
+    spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+    const std::clock_t c0 = std::clock();
+    core::RunResult r = core::run_potential(tank, core::FluidSpec{}, spec, rec, out);
+    rows.push_back({"potential " + std::to_string(nx) + " x " + std::to_string(nx / 4), std::move(r),
+                    double(std::clock() - c0) / CLOCKS_PER_SEC});
+  }
+  for (const char* preset : {"fast", "paper", "accurate"}) {
+    const core::NumericsSpec n = *api::preset_numerics(preset);
+    const core::SimParams p = core::derive_params(tank, core::FluidSpec{}, n, rec.info().pga);
+    const std::clock_t c0 = std::clock();
+    core::RunResult r = core::run_sph(p, rec, out);
+    rows.push_back({std::string("SPH ") + preset, std::move(r), double(std::clock() - c0) / CLOCKS_PER_SEC});
+  }
+  const core::RunResult& ref = rows[0].r;
+  std::printf("paper tank, El Centro I-ELC180 at 0.05 g, 0-%.0f s; reference: %s\n\n", end, rows[0].name.c_str());
+  std::printf("| model | status | left max (m) | right max (m) | max abs base shear (N/m) | RMS left - reference (m) | / RMS reference | CPU (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const Row& row : rows) {
+    const bench::TraceError e = bench::compare_traces(row.r.time, row.r.probes[0].elevation, ref.time,
+                                                      ref.probes[0].elevation, 0.0, end);
+    std::printf("| %s | %s | %.4f | %.4f | %.1f | %.4f | %.3f | %.1f |\n", row.name.c_str(),
+                core::to_string(row.r.status), row.r.probes[0].peak.max, row.r.probes[1].peak.max,
+                row.r.force_max_abs, e.rms, e.rms_relative, row.cpu);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -220,10 +271,11 @@ int main(int argc, char** argv) {
     if (command == "converge") return converge();
     if (command == "faltinsen") return faltinsen(data);
     if (command == "paper") return paper(record);
+    if (command == "sph") return sph(record);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_potential: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "usage: bench_potential converge|faltinsen|paper [--data FILE] [--record FILE]\n");
+  std::fprintf(stderr, "usage: bench_potential converge|faltinsen|paper|sph [--data FILE] [--record FILE]\n");
   return 2;
 }

@@ -21,7 +21,8 @@ import urllib.error
 import urllib.parse
 import urllib.request
 
-FINISHED = ("succeeded", "diverged", "failed", "cancelled")
+FINISHED = ("succeeded", "diverged", "failed", "cancelled", "out_of_range")
+WITH_RESULTS = ("succeeded", "diverged", "out_of_range")
 ROOF_TOLERANCE = 1e-9  # m: a peak this close to the freeboard counts as reaching the roof
 
 EPILOG = """\
@@ -38,7 +39,13 @@ what is computed, for each tank of the grid:
   base shear max |force| x breadth (N): the peak horizontal force of the walls on the liquid.
 
 models:
-  sph        the 2-D SPH engine (default). The tank is closed: the liquid bounces off the roof,
+  auto       (default) the cheapest model that covers the tank's motion: linear where its peak
+             stays within the limits of linear theory, otherwise potential flow, and SPH only
+             where potential flow stops out of range; the table's model column says which ran.
+  potential  fully nonlinear potential flow (a fraction of a second per simulated second); stops
+             out_of_range where the wave steepens past 45 degrees, overturns, reaches the roof or
+             uncovers the bottom (a roof stop is a fail, the others n/a).
+  sph        the 2-D SPH engine. The tank is closed: the liquid bounces off the roof,
              so its elevation is capped at the freeboard and a peak equal to the freeboard means
              it hit the roof. Costs about 20 us per time step for a few hundred particles
              (dt = 5e-5 s: 20000 steps per simulated second); use --particles-x and --end to
@@ -196,8 +203,10 @@ def parse_args(argv):
     p.add_argument("--breadth", type=positive, default=1.0,
                    help="tank breadth normal to the shaking, m; scales the base shear only "
                         "(the model is 2-D; default 1.0)")
-    p.add_argument("--model", choices=("sph", "linear"), default="sph",
-                   help="sph (default; nonlinear, slow) or linear (modal theory, fast); see below")
+    p.add_argument("--model", choices=("auto", "potential", "sph", "linear"), default="auto",
+                   help="auto (default: linear, potential flow or SPH, whichever the motion "
+                        "needs), potential (nonlinear potential flow), sph (nonlinear, slow) or "
+                        "linear (modal theory, fast); see below")
     p.add_argument("--particles-x", type=int, metavar="N",
                    help="SPH particles across the tank length (default: the paper preset's 60; "
                         "30 is a coarse, fast screening)")
@@ -256,14 +265,14 @@ def tank_job(args, record, length, fill, freeboard):
                     "height": round(fill + freeboard, 9), "fill_height": fill},
            "excitation": excitation,
            "output": output}
-    if args.model == "sph" and args.particles_x is not None:
+    if args.model in ("sph", "auto") and args.particles_x is not None:
         job["numerics"] = {"particles_x": args.particles_x}
-    if args.model == "linear" and args.damping is not None:
+    if args.model in ("linear", "auto") and args.damping is not None:
         job["linear"] = {"damping_ratio": args.damping}
     return job
 
 
-def evaluate(row, job, result):
+def evaluate(row, job, result, asked="sph"):
     """Fills the peak, margin, ratio and verdict of a row from the job and its result."""
     row["status"] = job["status"]
     if job["status"] == "failed":
@@ -272,6 +281,8 @@ def evaluate(row, job, result):
         row["note"] = "cancelled" + (": " + job["reason"] if job.get("reason") else "")
     if result is None:
         return
+    if result.get("model"):
+        row["model"] = "auto: " + result["model"] if asked == "auto" else result["model"]
     peak = None
     for name, p in (result.get("peaks", {}).get("probes") or {}).items():
         if p.get("max") is not None and (peak is None or p["max"] > peak):
@@ -289,6 +300,10 @@ def evaluate(row, job, result):
     if job["status"] == "diverged":
         row["note"] = "diverged: " + (job.get("reason") or result.get("reason") or "")
         row["verdict"] = "fail" if reaches_roof else "n/a"
+    elif job["status"] == "out_of_range":
+        reason = job.get("reason") or result.get("reason") or ""
+        row["note"] = "out of range: " + reason
+        row["verdict"] = "fail" if reaches_roof or "roof" in reason else "n/a"
     elif peak is None:
         row["note"] = "no finite elevation in the result"
     else:
@@ -386,9 +401,9 @@ def run(args):
                 still.append(row)
                 continue
             result = None
-            if job["status"] in ("succeeded", "diverged"):
+            if job["status"] in WITH_RESULTS:
                 result = client.get(f"/v1/jobs/{row['job']}/result?every=1000000000")
-            evaluate(row, job, result)
+            evaluate(row, job, result, args.model)
             done += 1
             log(f"{done}/{total} finished: L = {row['length_m']:g}, fill {row['fill_m']:g}, "
                 f"freeboard {row['freeboard_m']:g}: {job['status']}")

@@ -90,8 +90,9 @@ void check_spec(const api::JobSpec& job, const api::Limits& limits) {
 void check_result(const core::RunResult& result, const api::Limits& limits) {
   SLOSH_FUZZ_CHECK(result.time.size() <= std::size_t(limits.max_steps) + 2, "bounded output");
   SLOSH_FUZZ_CHECK(result.status == core::RunStatus::kSucceeded ||
-                       result.status == core::RunStatus::kDiverged,
-                   "succeeded or diverged");
+                       result.status == core::RunStatus::kDiverged ||
+                       result.status == core::RunStatus::kOutOfRange,
+                   "succeeded, diverged or out of range");
   SLOSH_FUZZ_CHECK(result.status == core::RunStatus::kSucceeded || !result.reason.empty(),
                    "a divergence has a reason");
   for (const core::ProbeSeries& s : result.probes) {

@@ -503,22 +503,30 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
   }
   top.finish();
 
-  // limits on the cost of a potential-flow run: its time steps (the output interval holds a
-  // whole number of them, potential_model.hpp) and its grid
+  // limits on the cost of a potential-flow run: its grid nodes (against max_particles) and its
+  // time steps (the output interval holds a whole number of them, potential_model.hpp). With
+  // "auto" they do not reject the job: the potential step is left out of the choice (the
+  // reason goes to model_choice)
   if (job.model == Model::kPotential || job.model == Model::kAuto) {
     const double nodes = double(job.potential.cells_x + 1) * job.potential.cells_y;
-    if (nodes > double(ctx.limits.max_particles))
-      throw ValidationError("potential.cells_x",
-                            std::to_string(job.potential.cells_x + 1) + " x " +
-                                std::to_string(job.potential.cells_y) + " grid nodes exceed the limit max_particles = " +
-                                std::to_string(ctx.limits.max_particles));
     const double asked = job.potential.dt > 0.0 ? job.potential.dt
                                                 : core::potential_time_step(job.tank, job.potential);
     const double steps = (samples - 1.0) * std::ceil(job.output.interval / asked - 1e-9);
-    if (steps > double(ctx.limits.max_steps))
-      throw ValidationError(job.potential.dt > 0.0 ? "potential.dt" : "potential.cfl",
-                            fmt(steps) + " time steps exceed the limit max_steps = " +
-                                std::to_string(ctx.limits.max_steps));
+    std::string field, reason;
+    if (nodes > double(ctx.limits.max_particles)) {
+      field = "potential.cells_x";
+      reason = std::to_string(job.potential.cells_x + 1) + " x " +
+               std::to_string(job.potential.cells_y) + " grid nodes exceed the limit max_particles = " +
+               std::to_string(ctx.limits.max_particles);
+    } else if (steps > double(ctx.limits.max_steps)) {
+      field = job.potential.dt > 0.0 ? "potential.dt" : "potential.cfl";
+      reason = fmt(steps) + " time steps exceed the limit max_steps = " +
+               std::to_string(ctx.limits.max_steps);
+    }
+    if (!reason.empty()) {
+      if (job.model == Model::kPotential) throw ValidationError(field, reason);
+      job.potential_skipped = field + ": " + reason;
+    }
   }
   // limits on the cost of an SPH run
   if (runs_sph) {

@@ -82,6 +82,10 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
     if (choice.model == Model::kLinear) {
       model = Model::kLinear;
       why = choice.reason;
+    } else if (!job.potential_skipped.empty()) {
+      why = "linear left: " + choice.reason + "; potential flow skipped (" + job.potential_skipped +
+            "); SPH runs the whole record";
+      model = Model::kSph;
     } else {
       why = "linear left: " + choice.reason;
       result = core::run_potential(job.tank, job.fluid, job.potential, job.record, job.output, control);

@@ -151,5 +151,26 @@ TEST(PotentialJob, AutoFallsBackToSphWherePotentialFlowStops) {
   EXPECT_NEAR(r.end_time, 2.5, 1e-6);
 }
 
+// Under limits the potential grid exceeds, "potential" is rejected with the field, while "auto"
+// stays valid and leaves the potential step out of its choice, saying why.
+TEST(PotentialJob, AutoSkipsPotentialFlowBeyondTheLimits) {
+  ParseContext ctx;
+  ctx.limits.max_particles = 5000;  // SPH's 900 particles fit, 201 x 40 grid nodes do not
+  json doc = harmonic_auto(0.1, 1.1313, 0.5);
+  doc["potential"] = {{"cells_x", 200}, {"cells_y", 40}};
+  const JobSpec job = parse_job(doc, ctx);
+  EXPECT_NE(job.potential_skipped.find("potential.cells_x"), std::string::npos) << job.potential_skipped;
+  const core::RunResult r = run_job(job);
+  EXPECT_EQ(r.model, "sph") << r.model_choice;
+  EXPECT_NE(r.model_choice.find("potential flow skipped"), std::string::npos) << r.model_choice;
+  doc["model"] = "potential";
+  try {
+    parse_job(doc, ctx);
+    FAIL() << "accepted 8040 grid nodes over a limit of 5000";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "potential.cells_x") << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace slosh::api

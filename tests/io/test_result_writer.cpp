@@ -664,6 +664,29 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
 }
 
+// A potential-flow run that stopped out of range: the status, the reason and the surface-only
+// snapshot (no particles) come back.
+TEST(ResultJsonRead, RoundTripsAnOutOfRangePotentialRun) {
+  core::RunResult r = make_result();
+  r.model = "potential";
+  r.status = core::RunStatus::kOutOfRange;
+  r.reason = "surface slope 1.01 above 1 at x = 0.33 m at t = 2.3433 s";
+  core::Snapshot s;
+  s.t = 0.1;
+  s.surface = {{0.0, 0.1}, {0.2, 0.101}, {0.4, 0.099}};
+  r.snapshots = {s};
+  const json doc = result_to_json(r, make_effective());
+  EXPECT_EQ(doc["status"], "out_of_range");
+  const core::RunResult back = result_from_json(doc);
+  EXPECT_EQ(back.model, "potential");
+  EXPECT_EQ(back.status, core::RunStatus::kOutOfRange);
+  EXPECT_EQ(back.reason, r.reason);
+  ASSERT_EQ(back.snapshots.size(), 1u);
+  EXPECT_TRUE(back.snapshots[0].position.empty());
+  ASSERT_EQ(back.snapshots[0].surface.size(), 3u);
+  EXPECT_EQ(back.snapshots[0].surface[1].y, 0.101);
+}
+
 TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   const core::RunResult r = make_ensemble_result();
   const json doc = result_to_json(r, make_effective());

@@ -66,6 +66,7 @@ struct JobSpec {
   // "potential": {"cells_x", "cells_y", "cfl" or "dt", "damping_ratio"}; damping_ratio defaults
   // to the laminar estimate core::laminar_damping_ratio() of the tank and liquid
   core::PotentialSpec potential;
+  std::string potential_skipped;   // "auto": why the potential step is left out (a limit); else empty
   core::OutputSpec output;
   core::Accelerogram record;       // m/s^2, scaled and windowed: what the run sees
   core::RecordInfo record_source;  // the record as given, before scaling and windowing
