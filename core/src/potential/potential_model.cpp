@@ -166,6 +166,26 @@ class Model {
   Vec surface_t_;        // phi_t at the surface nodes (m^2/s^2)
 };
 
+// The five-point smoothing of Longuet-Higgins & Cokelet (1976, Proc. R. Soc. A 350, 1-26, section
+// 5), f_j <- (-f_j-2 + 4 f_j-1 + 10 f_j + 4 f_j+1 - f_j+2) / 16, applied to eta and Phi every
+// kFilterInterval of simulated time. Central differences on the surface let a sawtooth of
+// wavelength 2 dx grow (measured here at 80 x 20 under El Centro at 0.05 g: the zigzag doubled
+// in 0.15 s and tripped the Rayleigh-Taylor stop at 13.6 s); the filter removes it entirely
+// (response (10 + 8 cos q - 2 cos 2q) / 16 = 0 at q = k dx = pi) and leaves a resolved mode
+// nearly alone (1 - q^4 / 16: 2.4e-7 per application for the first mode at 60 cells). The
+// interval is fixed in time, not in steps, so that the result converges with the time step.
+// It reproduces cubics exactly, so it is applied to the interior nodes 2..nx-2 only, whose
+// stencil lies inside the tank: near a wall under forcing the surface meets the wall at a slope
+// (the static tilt -a_g/g), which a reflected stencil would round off.
+constexpr double kFilterInterval = 0.02;  // s
+
+void smooth(std::vector<double>& f, std::vector<double>& scratch, int nx) {
+  scratch = f;
+  for (int i = 2; i <= nx - 2; ++i)
+    scratch[i] = (-f[i - 2] + 4.0 * f[i - 1] + 10.0 * f[i] + 4.0 * f[i + 1] - f[i + 2]) / 16.0;
+  f.swap(scratch);
+}
+
 std::string at_time(double t) {
   char buf[48];
   std::snprintf(buf, sizeof buf, " at t = %.4f s", t);
@@ -198,6 +218,7 @@ RunResult run_potential(const TankSpec& tank, const FluidSpec& fluid, const Pote
   const double dt_asked = spec.dt > 0.0 ? spec.dt : potential_time_step(tank, spec);
   const std::int64_t sub = std::max<std::int64_t>(1, std::llround(std::ceil(interval / dt_asked - 1e-9)));
   const double dt = interval / double(sub);
+  const std::int64_t filter_every = std::max<std::int64_t>(1, std::llround(kFilterInterval / dt));
 
   for (const Probe& probe : output.probes) {
     ProbeSeries series;
@@ -343,6 +364,10 @@ RunResult run_potential(const TankSpec& tank, const FluidSpec& fluid, const Pote
     for (int i = 0; i < n; ++i) {
       eta[i] += dt / 6.0 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i]);
       phi[i] += dt / 6.0 * (k1p[i] + 2.0 * k2p[i] + 2.0 * k3p[i] + k4p[i]);
+    }
+    if ((step + 1) % filter_every == 0) {
+      smooth(eta, te, n - 1);
+      smooth(phi, te, n - 1);
     }
     // surface snapshots in the step, linear in time between its ends
     while (next_snap < snap_times.size() && snap_times[next_snap] <= t1 + eps)
