@@ -296,7 +296,7 @@ RunResult run_potential(const TankSpec& tank, const FluidSpec& fluid, const Pote
         std::snprintf(why, sizeof why, "the bottom is about to be uncovered (depth %.3g m < %.3g of the still depth at x = %.4g m)",
                       min_depth, PotentialLimits::kMinDepthFraction, model.x(i_depth));
       else if (max_slope > PotentialLimits::kMaxSlope)
-        std::snprintf(why, sizeof why, "surface slope %.3g above %.3g (the limiting standing wave's 45 degrees) at x = %.4g m",
+        std::snprintf(why, sizeof why, "surface slope %.3f above %.3g (the limiting standing wave's 45 degrees) at x = %.4g m",
                       max_slope, PotentialLimits::kMaxSlope, model.x(i_slope));
       else if (ob.min_normal_gravity < PotentialLimits::kMinNormalGravity)
         std::snprintf(why, sizeof why, "the wave is about to overturn: surface normal pressure gradient G_n = %.3g m/s^2 < %.3g (Rayleigh-Taylor) at x = %.4g m",
