@@ -243,16 +243,22 @@ int sph(const std::string& record_path) {
     core::RunResult r = core::run_sph(p, rec, out);
     rows.push_back({std::string("SPH ") + preset, std::move(r), double(std::clock() - c0) / CLOCKS_PER_SEC});
   }
+  // the reference: the finest potential run; the comparison window ends where it stopped
   const core::RunResult& ref = rows[0].r;
-  std::printf("paper tank, El Centro I-ELC180 at 0.05 g, 0-%.0f s; reference: %s\n\n", end, rows[0].name.c_str());
-  std::printf("| model | status | left max (m) | right max (m) | max abs base shear (N/m) | RMS left - reference (m) | / RMS reference | CPU (s) |\n");
+  const double t1 = ref.time.back();
+  std::printf("paper tank, El Centro I-ELC180 at 0.05 g, 0-%.0f s; reference: %s, compared over 0-%.2f s\n\n",
+              end, rows[0].name.c_str(), t1);
+  std::printf("| model | status | end (s) | left max to %.2f s (m) | right max to %.2f s (m) | RMS left - reference (m) | / RMS reference | CPU (s) |\n", t1, t1);
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) {
     const bench::TraceError e = bench::compare_traces(row.r.time, row.r.probes[0].elevation, ref.time,
-                                                      ref.probes[0].elevation, 0.0, end);
-    std::printf("| %s | %s | %.4f | %.4f | %.1f | %.4f | %.3f | %.1f |\n", row.name.c_str(),
-                core::to_string(row.r.status), row.r.probes[0].peak.max, row.r.probes[1].peak.max,
-                row.r.force_max_abs, e.rms, e.rms_relative, row.cpu);
+                                                      ref.probes[0].elevation, 0.0, t1);
+    const bench::TraceError er = bench::compare_traces(row.r.time, row.r.probes[1].elevation, ref.time,
+                                                       ref.probes[1].elevation, 0.0, t1);
+    std::printf("| %s | %s | %.2f | %.4f | %.4f | %.4f | %.3f | %.1f |\n", row.name.c_str(),
+                core::to_string(row.r.status), row.r.end_time, e.max_computed, er.max_computed, e.rms,
+                e.rms_relative, row.cpu);
+    if (row.r.status != core::RunStatus::kSucceeded) std::printf("|  | %s |||||||\n", row.r.reason.c_str());
   }
   return 0;
 }
