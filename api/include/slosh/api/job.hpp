@@ -15,6 +15,7 @@
 #include "slosh/core/ensemble.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
+#include "slosh/core/potential_model.hpp"
 #include "slosh/core/result.hpp"
 
 namespace slosh::api {
@@ -43,7 +44,7 @@ struct Limits {
   std::size_t max_probes = 64;
 };
 
-enum class Model { kSph, kLinear, kAuto };
+enum class Model { kSph, kLinear, kAuto, kPotential };
 const char* to_string(Model model);
 
 /// How "numerics": {"resolution": "auto", "tolerance": e} chose the particle spacing.
@@ -62,6 +63,10 @@ struct JobSpec {
   core::FluidSpec fluid;
   core::NumericsSpec numerics;
   core::LinearSpec linear;
+  // "potential": {"cells_x", "cells_y", "cfl" or "dt", "damping_ratio"}; damping_ratio defaults
+  // to the laminar estimate core::laminar_damping_ratio() of the tank and liquid
+  core::PotentialSpec potential;
+  std::string potential_skipped;   // "auto": why the potential step is left out (a limit); else empty
   core::OutputSpec output;
   core::Accelerogram record;       // m/s^2, scaled and windowed: what the run sees
   core::RecordInfo record_source;  // the record as given, before scaling and windowing
@@ -102,7 +107,8 @@ nlohmann::json effective_parameters(const JobSpec& job);
 ///   h_l / L   >= 0.1        not shallow water (bores and hydraulic jumps below);
 ///   eta       <= 0.5 (H - h_l)   well clear of the roof.
 struct ModelChoice {
-  Model model = Model::kSph;  // kLinear or kSph
+  Model model = Model::kSph;  // kLinear, or kSph: beyond linear theory (run_job() then tries the
+                              // potential-flow model first, and SPH where it stops)
   std::string reason;         // the figures and the limit that decided
   double linear_peak = 0.0;   // m, the linear prediction's peak |eta| at the walls
 };
