@@ -12,6 +12,7 @@ add_library(slosh_core
   src/sph/ab4_crank_nicolson.cpp
   src/sph/symplectic.cpp
   src/free_surface.cpp
+  src/wall_loads.cpp
   src/run.cpp
   src/ensemble.cpp
   src/quality.cpp

@@ -197,13 +197,54 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
     for (std::size_t i = 0; i < nm; ++i) shape[p][i] = std::cos(modes[i].k * output.probes[p].x);
   }
   result.force.assign(n_out, 0.0);
+  // pressure gauges: the wall point (x, y) and per mode cos(k_n x) cosh(k_n y) / (k_n tanh(k_n h)
+  // cosh(k_n h)), the factor of beta_n'' in the potential's rate (THEORY.md 1.4)
+  struct Gauge {
+    double x = 0.0, y = 0.0;  // m
+    bool roof = false;
+    std::vector<double> shape;
+  };
+  std::vector<Gauge> gauges;
+  for (const PressureProbe& probe : output.pressure_probes) {
+    PressureSeries series;
+    series.probe = probe;
+    series.pressure.assign(n_out, 0.0);
+    result.pressure_probes.push_back(std::move(series));
+    Gauge g;
+    g.roof = probe.wall == Wall::kRoof;
+    g.x = probe.wall == Wall::kLeft ? 0.0 : probe.wall == Wall::kRight ? L : probe.at;
+    g.y = probe.wall == Wall::kLeft || probe.wall == Wall::kRight ? probe.at : 0.0;
+    for (const SloshMode& m : modes)
+      g.shape.push_back(std::cos(m.k * g.x) *
+                        (g.y <= h ? std::cosh(m.k * g.y) / std::cosh(m.k * h) : 1.0) /
+                        (m.k * std::tanh(m.k * h)));
+    gauges.push_back(std::move(g));
+  }
+  LoadSeries& loads = result.loads;
+  loads.moment_ebp.assign(n_out, 0.0);
+  loads.moment_ibp.assign(n_out, 0.0);
+  loads.roof_force.assign(n_out, 0.0);
+  loads.filter =
+      "linear potential theory (THEORY.md 1.4): p = rho g (h - y) - rho a_g (x - L/2) - rho "
+      "dphi/dt, below the still level; above it rho g (eta - (y - h)) where positive; no roof "
+      "contact (roof gauges and roof force 0)";
+  // per-mode moment factors of beta_n'' (N m/m per m/s^2): the walls' (2 rho / k^2) h_n with
+  // h_n = h [1 - (cosh kh - 1)/(kh sinh kh)], the bottom's 2 rho / (k^3 sinh kh) (THEORY.md 1.4;
+  // docs/loads.md derives both)
+  std::vector<double> ebp_weight(nm), bottom_weight(nm);
+  for (std::size_t i = 0; i < nm; ++i) {
+    const double k = modes[i].k, kh = k * h;
+    ebp_weight[i] = 2.0 * rho / (k * k) * h * (1.0 - (std::cosh(kh) - 1.0) / (kh * std::sinh(kh)));
+    bottom_weight[i] = 2.0 * rho / (k * k * k * std::sinh(kh));
+  }
   result.diagnostics.kinetic_energy.assign(n_out, 0.0);
   result.diagnostics.mass_initial = rho * L * h;
   result.diagnostics.mass_final = rho * L * h;
 
   // per-mode factors: force weight 2/k^2 (THEORY.md 1.4) and the kinetic energy per beta'^2,
   // rho L / (4 k tanh(k h)) from (rho/2) int phi eta_t dx at the surface
-  std::vector<double> force_weight(nm), energy_weight(nm), beta(nm, 0.0), rate(nm, 0.0);
+  std::vector<double> force_weight(nm), energy_weight(nm), beta(nm, 0.0), rate(nm, 0.0),
+      modal_accel(nm, 0.0);
   for (std::size_t i = 0; i < nm; ++i) {
     force_weight[i] = 2.0 / (modes[i].k * modes[i].k);
     energy_weight[i] = rho * L / (4.0 * modes[i].k * std::tanh(modes[i].k * h));
@@ -211,14 +252,32 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
 
   // records the modal state at one output time; false when it is no longer finite
   auto record_output = [&](std::size_t j, double a) {
-    double modal_force = 0.0, energy = 0.0;
+    double modal_force = 0.0, energy = 0.0, modal_ebp = 0.0, modal_bottom = 0.0;
     for (std::size_t i = 0; i < nm; ++i) {
       const double w = modes[i].omega;
       const double accel = modes[i].participation * a - 2.0 * zeta * w * rate[i] - w * w * beta[i];
       modal_force += force_weight[i] * accel;
+      modal_ebp += ebp_weight[i] * accel;
+      modal_bottom += bottom_weight[i] * accel;
       energy += energy_weight[i] * rate[i] * rate[i];
+      modal_accel[i] = accel;
     }
     result.force[j] = rho * (L * h * a - modal_force);
+    // overturning moments about (L/2, 0): the rigid part rho a L h^2/2 (walls) and rho a L^3/12
+    // (bottom), less the modal parts
+    loads.moment_ebp[j] = rho * a * L * h * h / 2.0 - modal_ebp;
+    loads.moment_ibp[j] = loads.moment_ebp[j] + rho * a * L * L * L / 12.0 - modal_bottom;
+    for (std::size_t g = 0; g < gauges.size(); ++g) {
+      const Gauge& gauge = gauges[g];
+      double dynamic = 0.0;
+      for (std::size_t i = 0; i < nm; ++i) dynamic += gauge.shape[i] * modal_accel[i];
+      // below the still level the linear pressure; above it the same carried up
+      // hydrostatically from the still level (rho g eta there), where positive
+      const double pressure =
+          rho * kGravity * (h - gauge.y) - rho * a * (gauge.x - 0.5 * L) - rho * dynamic;
+      result.pressure_probes[g].pressure[j] =
+          gauge.roof ? 0.0 : gauge.y <= h ? pressure : std::max(0.0, pressure);
+    }
     result.diagnostics.kinetic_energy[j] = energy;
     bool finite = std::isfinite(result.force[j]);
     for (std::size_t p = 0; p < shape.size(); ++p) {
@@ -262,6 +321,9 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
   result.force.resize(kept);
   result.diagnostics.kinetic_energy.resize(kept);
   for (ProbeSeries& series : result.probes) series.elevation.resize(kept);
+  for (PressureSeries& series : result.pressure_probes) series.pressure.resize(kept);
+  for (auto* series : {&loads.moment_ebp, &loads.moment_ibp, &loads.roof_force})
+    series->resize(kept);
   result.end_time = result.time.back();
 
   compute_peaks(result);

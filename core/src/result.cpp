@@ -16,7 +16,44 @@ const char* to_string(RunStatus status) {
   return "?";
 }
 
+const char* to_string(Wall wall) {
+  switch (wall) {
+    case Wall::kLeft: return "left";
+    case Wall::kRight: return "right";
+    case Wall::kBottom: return "bottom";
+    case Wall::kRoof: return "roof";
+  }
+  return "?";
+}
+
+namespace {
+
+// The largest value (or |value| when abs) of a series at the result's times, and its time;
+// zero for an empty series.
+void series_peak(const std::vector<double>& v, const std::vector<double>& time, bool abs,
+                 double& peak, double& t_peak) {
+  peak = 0.0;
+  t_peak = 0.0;
+  bool first = true;
+  for (std::size_t k = 0; k < v.size() && k < time.size(); ++k) {
+    const double e = abs ? std::abs(v[k]) : v[k];
+    if (first || e > peak) {
+      peak = e;
+      t_peak = time[k];
+      first = false;
+    }
+  }
+}
+
+}  // namespace
+
 void compute_peaks(RunResult& result) {
+  for (PressureSeries& series : result.pressure_probes)
+    series_peak(series.pressure, result.time, false, series.max, series.t_max);
+  LoadSeries& l = result.loads;
+  series_peak(l.moment_ebp, result.time, true, l.moment_ebp_max_abs, l.moment_ebp_t_max);
+  series_peak(l.moment_ibp, result.time, true, l.moment_ibp_max_abs, l.moment_ibp_t_max);
+  series_peak(l.roof_force, result.time, false, l.roof_force_max, l.roof_force_t_max);
   for (ProbeSeries& series : result.probes) {
     ProbePeak peak;
     peak.max = -std::numeric_limits<double>::infinity();

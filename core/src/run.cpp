@@ -10,6 +10,7 @@
 #include "slosh/core/integrator.hpp"
 #include "slosh/core/quality.hpp"
 #include "slosh/core/sph.hpp"
+#include "slosh/core/wall_loads.hpp"
 
 namespace slosh::core {
 namespace {
@@ -189,6 +190,22 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     series.elevation.reserve(n_out);
     result.probes.push_back(std::move(series));
   }
+  for (const PressureProbe& probe : output.pressure_probes) {
+    PressureSeries series;
+    series.probe = probe;
+    series.pressure.reserve(n_out);
+    result.pressure_probes.push_back(std::move(series));
+  }
+  LoadSeries& loads = result.loads;
+  for (auto* series : {&loads.moment_ebp, &loads.moment_ibp, &loads.roof_force})
+    series->reserve(n_out);
+  loads.filter =
+      "wall pressure: Shepard average (Wendland C2 kernel of support h) of the fluid particles' "
+      "Tait pressures carried hydrostatically to the wall point, p_j + rho_j f.(r_w - r_j) with "
+      "f the tank-frame body force; a point whose kernel sum is below 1/4 is dry (0); each "
+      "series is the time average over [t - force_window, t] of the values measured at the end "
+      "of every k-th step (k = force_window / (20 dt), at least 1) and held until the next; "
+      "moments and roof force integrate the wall profiles (cells of min(dx, dy))";
 
   SimState s = make_initial_state(p, control.perturbation_seed);
   set_threads(s, control.threads);
@@ -208,6 +225,38 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   MeasureGrid grid;
   Sampler sampler(p.particles);
   ForceIntegral force;
+  // the wall loads, averaged over the force window like the base shear: measured at the end of
+  // every stride-th step (at least 20 measurements per window at the largest step) and held
+  // until the next, which depends on the step count alone, not on the output; channel
+  // g < gauges is gauge g, then the EBP and IBP moments and the roof force
+  WallPressureMeter meter(p, output.pressure_probes);
+  const std::size_t gauges = output.pressure_probes.size(), channels = gauges + 3;
+  std::vector<ForceIntegral> load_integral(channels);
+  std::vector<double> load_value(channels, 0.0);
+  const std::int64_t stride =
+      std::max<std::int64_t>(1, std::int64_t(std::floor(output.force_window / (20.0 * p.dt))));
+  auto measure_loads = [&](double a_g) {
+    const Particles& f = s.particles;
+    meter.measure(f.x.data(), f.y.data(), f.rho.data(), f.p.data(), -a_g, -kGravity);
+    for (std::size_t g = 0; g < gauges; ++g) load_value[g] = meter.probe_pressure()[g];
+    load_value[gauges] = meter.loads().moment_ebp;
+    load_value[gauges + 1] = meter.loads().moment_ibp;
+    load_value[gauges + 2] = meter.loads().roof_force;
+  };
+  // peaks over every step of the windowed loads: max for the gauges and the roof, max |.| for
+  // the moments
+  std::vector<double> load_peak(channels, 0.0), load_peak_t(channels, t0);
+  auto track_load_peaks = [&](double t) {
+    for (std::size_t c = 0; c < channels; ++c) {
+      const double m = load_integral[c].mean(t, output.force_window);
+      const bool absolute = c == gauges || c == gauges + 1;
+      const double v = absolute ? std::abs(m) : m;
+      if (v > load_peak[c]) {
+        load_peak[c] = v;
+        load_peak_t[c] = t;
+      }
+    }
+  };
   double pairs_sum = 0.0;  // pairs within h, summed over the samples
   auto sample = [&](const StateView& view) {
     pairs_sum += double(pairs_within_support(p, s));
@@ -216,6 +265,11 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     for (ProbeSeries& series : result.probes)
       series.elevation.push_back(probe_elevation(p, grid, series.probe.x));
     result.force.push_back(force.mean(view.t, output.force_window));
+    for (std::size_t g = 0; g < gauges; ++g)
+      result.pressure_probes[g].pressure.push_back(load_integral[g].mean(view.t, output.force_window));
+    loads.moment_ebp.push_back(load_integral[gauges].mean(view.t, output.force_window));
+    loads.moment_ibp.push_back(load_integral[gauges + 1].mean(view.t, output.force_window));
+    loads.roof_force.push_back(load_integral[gauges + 2].mean(view.t, output.force_window));
     diag.kinetic_energy.push_back(kinetic_energy(p, view.u, view.v));
   };
   auto snapshot = [&](const StateView& view) {
@@ -229,6 +283,11 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   compute_rates(p, s, record.at(s.time), initial_rates);
   force.start(t0, s.diagnostics.wall_force, output.force_window, p.dt);
   double force_peak = std::abs(s.diagnostics.wall_force), force_peak_t = t0;  // N/m, s
+  measure_loads(record.at(s.time));
+  for (std::size_t c = 0; c < channels; ++c) {
+    load_integral[c].start(t0, load_value[c], output.force_window, p.dt);
+    load_peak[c] = c == gauges || c == gauges + 1 ? std::abs(load_value[c]) : load_value[c];
+  }
   sample(view_of(s));
   while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));
 
@@ -259,6 +318,8 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
     const StepStatus status =
         integrator.advance(p, s, dt, record.at(s.time), record.at(s.time + dt));
     force.add_step(s.time, s.diagnostics.wall_force);
+    if (k % stride == 0) measure_loads(record.at(s.time));
+    for (std::size_t c = 0; c < channels; ++c) load_integral[c].add_step(s.time, load_value[c]);
     diag.max_speed = std::max(diag.max_speed, s.diagnostics.max_speed);
     if (!status.ok) {
       result.status = RunStatus::kDiverged;
@@ -277,6 +338,7 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
       force_peak = std::abs(f);
       force_peak_t = s.time;
     }
+    track_load_peaks(s.time);
     if ((k & 255) == 0) {
       if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
         result.status = RunStatus::kCancelled;
@@ -314,6 +376,16 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   compute_peaks(result);
   result.force_max_abs = force_peak;
   result.force_t_max = force_peak_t;
+  for (std::size_t g = 0; g < gauges; ++g) {
+    result.pressure_probes[g].max = load_peak[g];
+    result.pressure_probes[g].t_max = load_peak_t[g];
+  }
+  loads.moment_ebp_max_abs = load_peak[gauges];
+  loads.moment_ebp_t_max = load_peak_t[gauges];
+  loads.moment_ibp_max_abs = load_peak[gauges + 1];
+  loads.moment_ibp_t_max = load_peak_t[gauges + 1];
+  loads.roof_force_max = load_peak[gauges + 2];
+  loads.roof_force_t_max = load_peak_t[gauges + 2];
   if (result.status == RunStatus::kSucceeded) assess_quality(p, result);
   diag.wall_seconds = seconds_since(start);
   return result;

@@ -21,6 +21,19 @@ struct Probe {
   double x = 0.0;  // m from the left wall
 };
 
+/// A wall of the rectangular tank: the two side walls (x = 0 and x = L), the bottom (y = 0) and
+/// the roof (y = H).
+enum class Wall { kLeft, kRight, kBottom, kRoof };
+const char* to_string(Wall wall);
+
+/// A pressure gauge on a wall: at is the height above the bottom on a side wall, the distance
+/// from the left wall on the bottom and the roof.
+struct PressureProbe {
+  std::string name;
+  Wall wall = Wall::kLeft;
+  double at = 0.0;  // m
+};
+
 /// What a run records. Times are in the record's time base (s).
 struct OutputSpec {
   double interval = 0.01;               // s between samples of the time series
@@ -30,6 +43,7 @@ struct OutputSpec {
   // series do not depend on how often they are sampled.
   double force_window = 0.01;
   std::vector<Probe> probes;            // free-surface gauges
+  std::vector<PressureProbe> pressure_probes;  // wall pressure gauges (docs/loads.md)
   std::vector<double> snapshot_times;   // s, particle snapshots (SPH only), ascending
 };
 
@@ -49,6 +63,29 @@ struct ProbeSeries {
   Probe probe;
   std::vector<double> elevation;  // m above the still level, one per entry of RunResult::time
   ProbePeak peak;
+};
+
+/// Pressure history at one wall gauge, and its largest value.
+struct PressureSeries {
+  PressureProbe probe;
+  std::vector<double> pressure;  // Pa, gauge (hydrostatic included), one per RunResult::time
+  double max = 0.0;              // Pa, largest pressure
+  double t_max = 0.0;            // s
+};
+
+/// The design loads of the liquid on the tank per metre of breadth (docs/loads.md): the
+/// overturning moments about the centre line of the bottom, counter-clockwise positive (x to
+/// the right, y up), so that a tank accelerating toward +x sees a positive moment, and the
+/// force on the roof. The weight of the liquid at rest has no moment about the centre line
+/// (the at-rest pressures are symmetric), so at rest both moments are zero.
+struct LoadSeries {
+  std::vector<double> moment_ebp;  // N m/m, side-wall pressures only (ACI 350.3 "EBP")
+  std::vector<double> moment_ibp;  // N m/m, side walls and bottom (ACI 350.3 "IBP")
+  std::vector<double> roof_force;  // N/m, upward positive, zero while the liquid is below it
+  double moment_ebp_max_abs = 0.0, moment_ebp_t_max = 0.0;  // N m/m, s
+  double moment_ibp_max_abs = 0.0, moment_ibp_t_max = 0.0;  // N m/m, s
+  double roof_force_max = 0.0, roof_force_t_max = 0.0;      // N/m, s
+  std::string filter;  // how the model obtains the pressures (what is averaged, what ignored)
 };
 
 /// The state of every particle at one instant, and the free-surface outline (seed eq. 19).
@@ -155,6 +192,8 @@ struct RunResult {
   double force_max_abs = 0.0;   // N per m; for SPH the largest |windowed force| over every
                                 // time step, so it does not depend on the output interval
   double force_t_max = 0.0;     // s
+  std::vector<PressureSeries> pressure_probes;  // in the order of OutputSpec::pressure_probes
+  LoadSeries loads;             // moments and roof force, at RunResult::time
   std::vector<Snapshot> snapshots;
   Diagnostics diagnostics;
   // an ensemble's members and statistics; the series and peaks above are member 0's
@@ -162,7 +201,8 @@ struct RunResult {
   std::optional<Quality> quality;  // SPH results (assess_quality(), quality.hpp)
 };
 
-/// Fills the peak fields of a result from its series (probe max/min, max |force|).
+/// Fills the peak fields of a result from its series (probe max/min, max |force|, gauge
+/// pressure max, max |moment|, roof force max).
 void compute_peaks(RunResult& result);
 
 }  // namespace slosh::core
