@@ -474,7 +474,7 @@ paths:
     get:
       tags: [results]
       summary: The time series as CSV
-      description: "Header `t,<probe names...>,force,kinetic_energy`, one row per output time."
+      description: "Header `t,<probe names...>,force,kinetic_energy,moment_ebp,moment_ibp,roof_force,pressure_<gauge names...>`, one row per output time."
       operationId: getResultCsv
       responses:
         "200":
@@ -494,6 +494,7 @@ paths:
       summary: The engine's HDF5 file
       description: |
         `/parameters` (attributes), `/record/{time,accel}`, `/time`, `/probes/<name>`, `/force`,
+        `/pressure_probes/<name>` (attributes `wall`, `at`), `/moment/{ebp,ibp}`, `/roof_force`,
         `/peaks`, `/diagnostics`, `/snapshots/<i>/{position,velocity,density,pressure,surface}`.
         Sent as an attachment named `<id>.h5`.
       operationId: getResultH5
@@ -936,6 +937,20 @@ components:
                 properties:
                   name: {type: string}
                   x: {type: number}
+            pressure_probes:
+              type: array
+              description: >-
+                Wall pressure gauges (docs/loads.md); none by default. `at` is the height above
+                the bottom on a side wall, the distance from the left wall on the bottom and the
+                roof. Names are unique (1-64 characters without / \ , " or control characters).
+              items:
+                type: object
+                additionalProperties: false
+                required: [name, wall, at]
+                properties:
+                  name: {type: string}
+                  wall: {type: string, enum: [left, right, bottom, roof]}
+                  at: {type: number, minimum: 0, description: "m along the wall."}
             snapshots:
               description: A list of times, or {"every", "start", "end"}.
               oneOf:
@@ -1007,9 +1022,69 @@ components:
           description: >-
             N/m, horizontal force of the walls on the liquid per metre of breadth; for SPH the
             average over output.force_window before each time.
+        pressure_probes:
+          type: object
+          description: One entry per output.pressure_probes gauge (docs/loads.md).
+          additionalProperties:
+            type: object
+            properties:
+              wall: {type: string, enum: [left, right, bottom, roof]}
+              at: {type: number, description: "m along the wall."}
+              pressure:
+                type: array
+                items: {type: number, nullable: true}
+                description: Pa, gauge pressure (hydrostatic included), one per time.
+        moment:
+          type: object
+          description: >-
+            N m/m, overturning moments of the liquid's loads on the tank per metre of breadth
+            about the centre line of the bottom, counter-clockwise positive (x right, y up): a
+            tank accelerating toward +x sees a positive moment; zero at rest (docs/loads.md).
+          properties:
+            ebp:
+              type: array
+              items: {type: number, nullable: true}
+              description: Side-wall pressures only (ACI 350.3 EBP), one per time.
+            ibp:
+              type: array
+              items: {type: number, nullable: true}
+              description: Side walls and bottom (ACI 350.3 IBP), one per time.
+        roof_force:
+          type: array
+          items: {type: number, nullable: true}
+          description: N/m, the liquid's force on the roof, upward positive, one per time.
+        pressure_filter:
+          type: string
+          nullable: true
+          description: How the model obtains the wall pressures (what is averaged, over what).
         peaks:
           type: object
           properties:
+            pressure_probes:
+              type: object
+              additionalProperties:
+                type: object
+                properties:
+                  max: {type: number}
+                  t: {type: number}
+            moment:
+              type: object
+              properties:
+                ebp:
+                  type: object
+                  properties:
+                    max_abs: {type: number}
+                    t: {type: number}
+                ibp:
+                  type: object
+                  properties:
+                    max_abs: {type: number}
+                    t: {type: number}
+            roof_force:
+              type: object
+              properties:
+                max: {type: number}
+                t: {type: number}
             probes:
               type: object
               additionalProperties:

@@ -425,6 +425,9 @@ int collect(const Plan& p) {
     row["quality_failed"] = nullptr;
     row["ensemble_peaks"] = json::object();  // probe: {"mean", "sd"} of the members' maxima
     row["base_shear_max_mean_per_m"] = nullptr;
+    row["moment_ebp_max_abs_per_m"] = nullptr;  // N m/m, docs/loads.md
+    row["moment_ibp_max_abs_per_m"] = nullptr;
+    row["roof_force_max_per_m"] = nullptr;      // N/m
     row["base_shear_max_sd_per_m"] = nullptr;
     const fs::path result_file = result_path(p, task, ".json");
     const fs::path exit_file = result_path(p, task, ".exit");
@@ -458,6 +461,13 @@ int collect(const Plan& p) {
         row["base_shear_max_per_m"] = force;
         if (force.is_number())
           row["base_shear_max"] = force.get<double>() * row["breadth"].get<double>();
+        // the design loads (absent from results written before they existed)
+        const json& pk = r.at("peaks");
+        if (pk.contains("moment")) {
+          row["moment_ebp_max_abs_per_m"] = pk["moment"].at("ebp").at("max_abs");
+          row["moment_ibp_max_abs_per_m"] = pk["moment"].at("ibp").at("max_abs");
+        }
+        if (pk.contains("roof_force")) row["roof_force_max_per_m"] = pk["roof_force"].at("max");
         row["wall_seconds"] = r.at("diagnostics").at("wall_seconds");
         if (r.contains("quality") && r["quality"].is_object()) {
           row["quality"] = r["quality"].at("verdict");
@@ -536,8 +546,8 @@ int collect(const Plan& p) {
       "tank_height_m,breadth_m,model,status";
   for (const std::string& name : probes) csv += ",peak_" + name + "_m";
   csv +=
-      ",peak_m,peak_probe,base_shear_max_N_per_m,base_shear_max_N,freeboard,margin_m,"
-      "wall_seconds,members";
+      ",peak_m,peak_probe,base_shear_max_N_per_m,base_shear_max_N,moment_ebp_max_abs_N_m_per_m,"
+      "moment_ibp_max_abs_N_m_per_m,roof_force_max_N_per_m,freeboard,margin_m,wall_seconds,members";
   for (const std::string& name : probes) csv += ",peak_" + name + "_mean_m,peak_" + name + "_sd_m";
   csv += ",base_shear_max_mean_N_per_m,base_shear_max_sd_N_per_m,quality,quality_failed,reason\n";
   for (const json& r : rows) {
@@ -552,7 +562,9 @@ int collect(const Plan& p) {
       line += cell(r["peaks"].value(name, json(nullptr)));
     }
     for (const char* key : {"peak", "peak_probe", "base_shear_max_per_m", "base_shear_max",
-                            "freeboard_verdict", "margin", "wall_seconds", "members"}) {
+                            "moment_ebp_max_abs_per_m", "moment_ibp_max_abs_per_m",
+                            "roof_force_max_per_m", "freeboard_verdict", "margin", "wall_seconds",
+                            "members"}) {
       line += ',';
       line += cell(r[key]);
     }

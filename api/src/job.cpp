@@ -455,6 +455,42 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
         job.output.probes.push_back(probe);
       }
     }
+    if (f.has("pressure_probes")) {
+      const json& probes = f.raw("pressure_probes");
+      if (!probes.is_array())
+        throw ValidationError("output.pressure_probes", "must be a list of {name, wall, at}");
+      if (probes.size() > ctx.limits.max_probes)
+        throw ValidationError("output.pressure_probes", "more than the limit max_probes = " +
+                                                            std::to_string(ctx.limits.max_probes));
+      std::set<std::string> names;
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        Fields pf(probes[k], "output.pressure_probes[" + std::to_string(k) + "]");
+        core::PressureProbe probe;
+        probe.name = pf.required_string("name");
+        if (probe.name.empty() || probe.name.size() > 64 ||
+            probe.name.find_first_of("/\\,\"\n\r\t") != std::string::npos)
+          throw ValidationError(pf.at("name"), "must be 1-64 characters without / \\ , \" or control characters");
+        if (!names.insert(probe.name).second)
+          throw ValidationError(pf.at("name"), "duplicate pressure probe name \"" + probe.name + "\"");
+        const std::string wall = pf.required_string("wall");
+        if (wall == "left") probe.wall = core::Wall::kLeft;
+        else if (wall == "right") probe.wall = core::Wall::kRight;
+        else if (wall == "bottom") probe.wall = core::Wall::kBottom;
+        else if (wall == "roof") probe.wall = core::Wall::kRoof;
+        else
+          throw ValidationError(pf.at("wall"), "must be \"left\", \"right\", \"bottom\" or \"roof\", got \"" +
+                                                   wall + "\"");
+        probe.at = pf.number("at");
+        const bool side = probe.wall == core::Wall::kLeft || probe.wall == core::Wall::kRight;
+        const double extent = side ? job.tank.height : job.tank.length;
+        if (!(probe.at >= 0.0 && probe.at <= extent))
+          throw ValidationError(pf.at("at"), std::string(side ? "height above the bottom" : "distance from the left wall") +
+                                                 " must be within the " + wall + " wall [0, " + fmt(extent) +
+                                                 "] m, got " + fmt(probe.at));
+        pf.finish();
+        job.output.pressure_probes.push_back(probe);
+      }
+    }
     if (f.has("snapshots"))
       job.output.snapshot_times = parse_snapshots(f.raw("snapshots"), job.start, job.end, ctx.limits);
     f.finish();
@@ -523,6 +559,10 @@ json effective_parameters(const JobSpec& job) {
   const core::NumericsSpec& n = job.numerics;
   json probes = json::array();
   for (const core::Probe& probe : job.output.probes) probes.push_back({{"name", probe.name}, {"x", probe.x}});
+  json pressure_probes = json::array();
+  for (const core::PressureProbe& probe : job.output.pressure_probes)
+    pressure_probes.push_back(
+        {{"name", probe.name}, {"wall", core::to_string(probe.wall)}, {"at", probe.at}});
   const core::RecordInfo scaled = job.record.info();
   json e = {
       {"model", to_string(job.model)},
@@ -542,6 +582,7 @@ json effective_parameters(const JobSpec& job) {
                       {"end", job.end}}},
       {"output", {{"interval", job.output.interval}, {"force_window", job.output.force_window},
                   {"probes", probes},
+                  {"pressure_probes", pressure_probes},
                   {"snapshots", job.output.snapshot_times}}},
   };
   const core::CodeCheck cc = core::code_check(job.tank, job.fluid, job.record);

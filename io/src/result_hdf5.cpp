@@ -291,9 +291,40 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     }
   }
 
+  // wall pressure gauges and loads (docs/loads.md)
+  {
+    Hid gauges = w.group(file, "/", "pressure_probes");
+    for (const core::PressureSeries& series : result.pressure_probes) {
+      const std::string where = "/pressure_probes/" + series.probe.name;
+      Hid set = w.dataset(gauges.get(), "/pressure_probes", series.probe.name, series.pressure);
+      w.attribute(set.get(), where, "wall", std::string(core::to_string(series.probe.wall)));
+      w.attribute(set.get(), where, "at", series.probe.at);
+      units(w, set, where, "Pa");
+    }
+    Hid moment = w.group(file, "/", "moment");
+    units(w, w.dataset(moment.get(), "/moment", "ebp", result.loads.moment_ebp), "/moment/ebp",
+          "N m/m");
+    units(w, w.dataset(moment.get(), "/moment", "ibp", result.loads.moment_ibp), "/moment/ibp",
+          "N m/m");
+    units(w, w.dataset(file, "/", "roof_force", result.loads.roof_force), "/roof_force", "N/m");
+    w.attribute(file, "/", "pressure_filter", result.loads.filter);
+  }
+
   // peaks of the whole run
   {
     Hid peaks = w.group(file, "/", "peaks");
+    for (const core::PressureSeries& series : result.pressure_probes) {
+      const std::string key = "pressure_probes." + series.probe.name;
+      w.attribute(peaks.get(), "/peaks", key + ".max", series.max);
+      w.attribute(peaks.get(), "/peaks", key + ".t", series.t_max);
+    }
+    const core::LoadSeries& l = result.loads;
+    w.attribute(peaks.get(), "/peaks", "moment.ebp.max_abs", l.moment_ebp_max_abs);
+    w.attribute(peaks.get(), "/peaks", "moment.ebp.t", l.moment_ebp_t_max);
+    w.attribute(peaks.get(), "/peaks", "moment.ibp.max_abs", l.moment_ibp_max_abs);
+    w.attribute(peaks.get(), "/peaks", "moment.ibp.t", l.moment_ibp_t_max);
+    w.attribute(peaks.get(), "/peaks", "roof_force.max", l.roof_force_max);
+    w.attribute(peaks.get(), "/peaks", "roof_force.t", l.roof_force_t_max);
     for (const core::ProbeSeries& series : result.probes) {
       const std::string& name = series.probe.name;
       w.attribute(peaks.get(), "/peaks", name + ".max", series.peak.max);

@@ -154,6 +154,17 @@ json result_to_json(const core::RunResult& result, const json& effective,
     probe_peaks[series.probe.name] = peak_to_json(series.peak);
   }
 
+  // wall pressure gauges and loads (docs/loads.md)
+  json pressure_probes = json::object();
+  json pressure_peaks = json::object();
+  for (const core::PressureSeries& series : result.pressure_probes) {
+    pressure_probes[series.probe.name] = {{"wall", core::to_string(series.probe.wall)},
+                                          {"at", number(series.probe.at)},
+                                          {"pressure", thinned(series.pressure, kept)}};
+    pressure_peaks[series.probe.name] = {{"max", number(series.max)}, {"t", number(series.t_max)}};
+  }
+  const core::LoadSeries& loads = result.loads;
+
   // snapshots inside the time window
   json snapshots = json::array();
   if (options.snapshots) {
@@ -182,9 +193,18 @@ json result_to_json(const core::RunResult& result, const json& effective,
       {"time", thinned(result.time, kept)},
       {"probes", std::move(probes)},
       {"force", thinned(result.force, kept)},
+      {"pressure_probes", std::move(pressure_probes)},
+      {"moment", {{"ebp", thinned(loads.moment_ebp, kept)}, {"ibp", thinned(loads.moment_ibp, kept)}}},
+      {"roof_force", thinned(loads.roof_force, kept)},
+      {"pressure_filter", loads.filter.empty() ? json(nullptr) : json(loads.filter)},
       {"peaks",
        {{"probes", std::move(probe_peaks)},
-        {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}}}},
+        {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}},
+        {"pressure_probes", std::move(pressure_peaks)},
+        {"moment",
+         {{"ebp", {{"max_abs", number(loads.moment_ebp_max_abs)}, {"t", number(loads.moment_ebp_t_max)}}},
+          {"ibp", {{"max_abs", number(loads.moment_ibp_max_abs)}, {"t", number(loads.moment_ibp_t_max)}}}}},
+        {"roof_force", {{"max", number(loads.roof_force_max)}, {"t", number(loads.roof_force_t_max)}}}}},
       {"quality", std::move(quality)},
       {"ensemble", std::move(ensemble)},
       {"snapshots", std::move(snapshots)},
@@ -207,12 +227,22 @@ std::string result_to_csv(const core::RunResult& result) {
     out.push_back(',');
     append_field(out, series.probe.name);
   }
-  out += ",force,kinetic_energy\n";
+  out += ",force,kinetic_energy,moment_ebp,moment_ibp,roof_force";
+  for (const core::PressureSeries& series : result.pressure_probes) {
+    out.push_back(',');
+    append_field(out, "pressure_" + series.probe.name);
+  }
+  out.push_back('\n');
   for (std::size_t i = 0; i < result.time.size(); ++i) {
     append_number(out, result.time[i]);
     for (const core::ProbeSeries& series : result.probes) append_cell(out, series.elevation, i);
     append_cell(out, result.force, i);
     append_cell(out, result.diagnostics.kinetic_energy, i);
+    append_cell(out, result.loads.moment_ebp, i);
+    append_cell(out, result.loads.moment_ibp, i);
+    append_cell(out, result.loads.roof_force, i);
+    for (const core::PressureSeries& series : result.pressure_probes)
+      append_cell(out, series.pressure, i);
     out.push_back('\n');
   }
   return out;
@@ -325,6 +355,49 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   }
   r.force_max_abs = number(peaks.at("force").at("max_abs"));
   r.force_t_max = number(peaks.at("force").at("t"));
+  // absent from results written before the loads existed
+  if (doc.contains("pressure_probes") && doc["pressure_probes"].is_object()) {
+    const json& gauges = doc["pressure_probes"];
+    std::vector<std::string> gauge_names;
+    const json* listed = nullptr;
+    if (doc.contains("effective") && doc["effective"].contains("output") &&
+        doc["effective"]["output"].contains("pressure_probes"))
+      listed = &doc["effective"]["output"]["pressure_probes"];
+    if (listed && listed->is_array() && listed->size() == gauges.size()) {
+      for (const json& p : *listed) gauge_names.push_back(p.at("name").get<std::string>());
+    } else {
+      for (auto it = gauges.begin(); it != gauges.end(); ++it) gauge_names.push_back(it.key());
+    }
+    for (const std::string& name : gauge_names) {
+      const json& g = gauges.at(name);
+      core::PressureSeries series;
+      series.probe.name = name;
+      const std::string wall = g.at("wall").get<std::string>();
+      for (core::Wall w : {core::Wall::kLeft, core::Wall::kRight, core::Wall::kBottom, core::Wall::kRoof})
+        if (wall == core::to_string(w)) series.probe.wall = w;
+      series.probe.at = number(g.at("at"));
+      series.pressure = numbers(g.at("pressure"));
+      const json& peak = peaks.at("pressure_probes").at(name);
+      series.max = number(peak.at("max"));
+      series.t_max = number(peak.at("t"));
+      r.pressure_probes.push_back(std::move(series));
+    }
+  }
+  if (doc.contains("moment") && doc["moment"].is_object()) {
+    core::LoadSeries& l = r.loads;
+    l.moment_ebp = numbers(doc["moment"].at("ebp"));
+    l.moment_ibp = numbers(doc["moment"].at("ibp"));
+    l.roof_force = numbers(doc.at("roof_force"));
+    if (doc.contains("pressure_filter") && doc["pressure_filter"].is_string())
+      l.filter = doc["pressure_filter"].get<std::string>();
+    const json& m = peaks.at("moment");
+    l.moment_ebp_max_abs = number(m.at("ebp").at("max_abs"));
+    l.moment_ebp_t_max = number(m.at("ebp").at("t"));
+    l.moment_ibp_max_abs = number(m.at("ibp").at("max_abs"));
+    l.moment_ibp_t_max = number(m.at("ibp").at("t"));
+    l.roof_force_max = number(peaks.at("roof_force").at("max"));
+    l.roof_force_t_max = number(peaks.at("roof_force").at("t"));
+  }
   // absent from results written before the verdict existed
   if (doc.contains("quality") && !doc.at("quality").is_null()) {
     core::Quality q;

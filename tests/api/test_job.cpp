@@ -53,6 +53,24 @@ TEST(JobDocument, PaperPresetIsThePaper) {
   EXPECT_DOUBLE_EQ(job.output.probes[1].x, 0.2);
 }
 
+// Pressure gauges are parsed in order and echoed in the effective parameters; none by default.
+TEST(JobDocument, PressureProbes) {
+  json doc = base_job();
+  EXPECT_TRUE(parse_job(doc).output.pressure_probes.empty());
+  doc["output"] = {{"pressure_probes", {{{"name", "wall_low"}, {"wall", "right"}, {"at", 0.02}},
+                                        {{"name", "lid"}, {"wall", "roof"}, {"at", 0.4}}}}};
+  const JobSpec job = parse_job(doc);
+  ASSERT_EQ(job.output.pressure_probes.size(), 2u);
+  EXPECT_EQ(job.output.pressure_probes[0].wall, core::Wall::kRight);
+  EXPECT_DOUBLE_EQ(job.output.pressure_probes[0].at, 0.02);
+  EXPECT_EQ(job.output.pressure_probes[1].wall, core::Wall::kRoof);
+  const json e = effective_parameters(job)["output"]["pressure_probes"];
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[1]["name"], "lid");
+  EXPECT_EQ(e[1]["wall"], "roof");
+  EXPECT_DOUBLE_EQ(e[1]["at"].get<double>(), 0.4);
+}
+
 TEST(JobDocument, OverridesAndUnits) {
   json doc = base_job();
   doc["numerics"] = {{"preset", "paper"}, {"particles_x", 120}, {"dt", 2.5e-5}, {"beta", 2.5}};
@@ -148,6 +166,25 @@ TEST(JobDocument, ErrorsNameTheField) {
   doc = base_job();
   doc["output"] = {{"probes", {{{"name", "a"}, {"x", 0.1}}, {{"name", "a"}, {"x", 0.2}}}}};
   expect_error(doc, "output.probes[1].name", "duplicate");
+
+  // wall pressure gauges: a list, unique names, a known wall, a position on it
+  doc["output"] = {{"pressure_probes", {{"name", "a"}}}};
+  expect_error(doc, "output.pressure_probes", "must be a list");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "left"}, {"at", 0.01}},
+                                        {{"name", "a"}, {"wall", "right"}, {"at", 0.02}}}}};
+  expect_error(doc, "output.pressure_probes[1].name", "duplicate");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "front"}, {"at", 0.01}}}}};
+  expect_error(doc, "output.pressure_probes[0].wall", "must be \"left\", \"right\", \"bottom\" or \"roof\"");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "left"}, {"at", 0.41}}}}};
+  expect_error(doc, "output.pressure_probes[0].at", "within the left wall [0, 0.4]");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "bottom"}, {"at", -0.01}}}}};
+  expect_error(doc, "output.pressure_probes[0].at", "within the bottom wall");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "roof"}}}}};
+  expect_error(doc, "output.pressure_probes[0].at", "is required");
+  doc["output"] = {{"pressure_probes", {{{"name", "a"}, {"wall", "roof"}, {"at", 0.1}, {"y", 1}}}}};
+  expect_error(doc, "output.pressure_probes[0].y", "unknown field");
+  doc["output"] = {{"pressure_probes", {{{"name", "a/b"}, {"wall", "roof"}, {"at", 0.1}}}}};
+  expect_error(doc, "output.pressure_probes[0].name", "without");
   doc = base_job();
   doc["output"] = {{"snapshots", {0.02, 7.0}}};
   expect_error(doc, "output.snapshots[1]", "must be within the excitation window");

@@ -60,6 +60,9 @@ int expect_identical(const Observed& a, const Observed& b, const std::string& wh
     EXPECT_EQ(a.result.force[ka], b.result.force[kb]) << what << ", force at t = " << t;
     EXPECT_EQ(a.result.diagnostics.kinetic_energy[ka], b.result.diagnostics.kinetic_energy[kb])
         << what << ", kinetic energy at t = " << t;
+    EXPECT_EQ(a.result.loads.moment_ebp[ka], b.result.loads.moment_ebp[kb]) << what << ", EBP at t = " << t;
+    EXPECT_EQ(a.result.loads.moment_ibp[ka], b.result.loads.moment_ibp[kb]) << what << ", IBP at t = " << t;
+    EXPECT_EQ(a.result.loads.roof_force[ka], b.result.loads.roof_force[kb]) << what << ", roof at t = " << t;
     for (const core::ProbeSeries& pb : b.result.probes)
       for (const core::ProbeSeries& pa : a.result.probes)
         if (pa.probe.name == pb.probe.name) {
@@ -69,6 +72,8 @@ int expect_identical(const Observed& a, const Observed& b, const std::string& wh
   EXPECT_EQ(a.result.diagnostics.steps, b.result.diagnostics.steps) << what;
   EXPECT_EQ(a.result.end_time, b.result.end_time) << what;
   EXPECT_EQ(a.result.force_max_abs, b.result.force_max_abs) << what;
+  EXPECT_EQ(a.result.loads.moment_ebp_max_abs, b.result.loads.moment_ebp_max_abs) << what;
+  EXPECT_EQ(a.result.loads.moment_ibp_t_max, b.result.loads.moment_ibp_t_max) << what;
   EXPECT_EQ(a.result.diagnostics.max_density_deviation, b.result.diagnostics.max_density_deviation)
       << what;
   return common;
@@ -93,6 +98,9 @@ TEST_P(Observation, DoesNotChangeTheRun) {
   json coarse = doc;  // every second sample, one probe
   coarse["output"]["interval"] = 0.02;
   coarse["output"]["probes"] = json::array({{{"name", "right"}, {"x", 0.39}}});
+  coarse["output"]["pressure_probes"] =
+      json::array({{{"name", "p"}, {"wall", "left"}, {"at", 0.02}},
+                   {{"name", "q"}, {"wall", "bottom"}, {"at", 0.2}}});
   const int n = expect_identical(reference, run(coarse), "interval 0.02 s, one probe");
   EXPECT_EQ(n, static_cast<int>(reference.result.time.size() / 2) + 1);
 

@@ -70,7 +70,7 @@ TEST_F(CliTest, RunWritesTheResultsAndExitsZero) {
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "t,left,force,kinetic_energy");
+  EXPECT_EQ(header, "t,left,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
 }
 
 TEST_F(CliTest, InvalidJobExitsOneNamingTheField) {
@@ -205,6 +205,11 @@ TEST_F(CliTest, EnsembleRunsPrintsAndCollectsItsStatistics) {
   EXPECT_EQ(mean, task.at("ensemble_peaks").at("left").at("mean").get<double>());
   EXPECT_GE(std::stod(column("peak_left_sd_m")), 0.0);
   EXPECT_GT(std::stod(column("base_shear_max_mean_N_per_m")), 0.0);
+  // the design loads' peaks (docs/loads.md), member 0's as the series
+  EXPECT_EQ(std::stod(column("moment_ibp_max_abs_N_m_per_m")),
+            task.at("moment_ibp_max_abs_per_m").get<double>());
+  EXPECT_GT(std::stod(column("moment_ebp_max_abs_N_m_per_m")), 0.0);
+  EXPECT_EQ(std::stod(column("roof_force_max_N_per_m")), 0.0);  // 0.1 m of water, 0.3 m below the roof
 }
 
 }  // namespace

@@ -68,6 +68,22 @@ core::RunResult make_result() {
   r.diagnostics.mass_initial = 500.0;
   r.diagnostics.mass_final = 499.9;
   r.diagnostics.kinetic_energy = {0.0, 0.1, 0.4, 0.3, 0.2};
+  core::PressureSeries gauge;
+  gauge.probe = {"wall_a", core::Wall::kLeft, 0.02};
+  gauge.pressure = {100.0, 110.0, 120.0, 90.0, 95.0};
+  gauge.max = 120.0;
+  gauge.t_max = 0.2;
+  r.pressure_probes = {gauge};
+  r.loads.moment_ebp = {0.0, 0.5, -1.0, 0.25, 0.125};
+  r.loads.moment_ibp = {0.0, 1.5, -2.0, 0.75, 0.375};
+  r.loads.roof_force = {0.0, 0.0, 0.0, 4.0, 0.0};
+  r.loads.moment_ebp_max_abs = 1.0;
+  r.loads.moment_ebp_t_max = 0.2;
+  r.loads.moment_ibp_max_abs = 2.0;
+  r.loads.moment_ibp_t_max = 0.2;
+  r.loads.roof_force_max = 4.0;
+  r.loads.roof_force_t_max = 0.3;
+  r.loads.filter = "a test filter";
   return r;
 }
 
@@ -192,6 +208,23 @@ TEST(ResultJson, HasEveryKeyAndTheValuesRoundTrip) {
   EXPECT_DOUBLE_EQ(peaks["probes"]["right"]["t_min"].get<double>(), 0.2);
   EXPECT_DOUBLE_EQ(peaks["force"]["max_abs"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(peaks["force"]["t"].get<double>(), 0.2);
+
+  // wall pressure and loads (docs/loads.md)
+  EXPECT_EQ(doc["pressure_probes"]["wall_a"]["wall"], "left");
+  EXPECT_DOUBLE_EQ(doc["pressure_probes"]["wall_a"]["at"].get<double>(), 0.02);
+  EXPECT_EQ(doc["pressure_probes"]["wall_a"]["pressure"].get<std::vector<double>>(),
+            r.pressure_probes[0].pressure);
+  EXPECT_EQ(doc["moment"]["ebp"].get<std::vector<double>>(), r.loads.moment_ebp);
+  EXPECT_EQ(doc["moment"]["ibp"].get<std::vector<double>>(), r.loads.moment_ibp);
+  EXPECT_EQ(doc["roof_force"].get<std::vector<double>>(), r.loads.roof_force);
+  EXPECT_EQ(doc["pressure_filter"], "a test filter");
+  EXPECT_DOUBLE_EQ(peaks["pressure_probes"]["wall_a"]["max"].get<double>(), 120.0);
+  EXPECT_DOUBLE_EQ(peaks["pressure_probes"]["wall_a"]["t"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ebp"]["max_abs"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ibp"]["max_abs"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ibp"]["t"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["roof_force"]["max"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(peaks["roof_force"]["t"].get<double>(), 0.3);
 
   ASSERT_EQ(doc["snapshots"].size(), 1u);
   const json& s = doc["snapshots"][0];
@@ -326,11 +359,14 @@ TEST(ResultCsv, HeaderAndOneRowPerSample) {
   const core::RunResult r = make_result();
   const std::vector<std::string> lines = lines_of(result_to_csv(r));
   ASSERT_EQ(lines.size(), 1 + r.time.size());
-  EXPECT_EQ(lines[0], "t,left,right,force,kinetic_energy");
-  EXPECT_EQ(lines[2], "0.1,0.01,-0.01,1.5,0.1");
+  EXPECT_EQ(lines[0],
+            "t,left,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force,pressure_wall_a");
+  EXPECT_EQ(lines[2], "0.1,0.01,-0.01,1.5,0.1,0.5,1.5,0,110");
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> fields = fields_of(lines[i]);
-    ASSERT_EQ(fields.size(), 5u) << lines[i];
+    ASSERT_EQ(fields.size(), 9u) << lines[i];
+    EXPECT_EQ(std::strtod(fields[6].c_str(), nullptr), r.loads.moment_ibp[i - 1]);
+    EXPECT_EQ(std::strtod(fields[8].c_str(), nullptr), r.pressure_probes[0].pressure[i - 1]);
     // shortest round-trip formatting: the text reads back to the very same double
     EXPECT_EQ(std::strtod(fields[0].c_str(), nullptr), r.time[i - 1]);
     EXPECT_EQ(std::strtod(fields[1].c_str(), nullptr), r.probes[0].elevation[i - 1]);
@@ -346,7 +382,7 @@ TEST(ResultCsv, FullPrecisionAndMissingValues) {
   const std::vector<std::string> lines = lines_of(result_to_csv(r));
   ASSERT_EQ(lines.size(), 6u);
   EXPECT_EQ(std::strtod(fields_of(lines[2])[0].c_str(), nullptr), 0.1 + 0.2);
-  EXPECT_EQ(fields_of(lines[5]).size(), 5u);
+  EXPECT_EQ(fields_of(lines[5]).size(), 9u);
   EXPECT_EQ(fields_of(lines[5])[4], "");
 }
 
@@ -354,12 +390,15 @@ TEST(ResultCsv, QuotesNamesPerRfc4180) {
   core::RunResult r = make_result();
   r.probes[0].probe.name = "a,b";
   r.probes[1].probe.name = "say \"hi\"";
-  EXPECT_EQ(lines_of(result_to_csv(r))[0], "t,\"a,b\",\"say \"\"hi\"\"\",force,kinetic_energy");
+  r.pressure_probes[0].probe.name = "c,d";
+  EXPECT_EQ(lines_of(result_to_csv(r))[0],
+            "t,\"a,b\",\"say \"\"hi\"\"\",force,kinetic_energy,moment_ebp,moment_ibp,roof_force,"
+            "\"pressure_c,d\"");
 }
 
 TEST(ResultCsv, NoSamplesGivesTheHeaderOnly) {
   core::RunResult r;
-  EXPECT_EQ(result_to_csv(r), "t,force,kinetic_energy\n");
+  EXPECT_EQ(result_to_csv(r), "t,force,kinetic_energy,moment_ebp,moment_ibp,roof_force\n");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -461,6 +500,22 @@ TEST_F(ResultHdf5, SeriesRoundTrip) {
   EXPECT_EQ(read_dataset(file.get(), "/probes/right").values, r.probes[1].elevation);
 
   EXPECT_EQ(read_dataset(file.get(), "/force").values, r.force);
+  // wall pressure and loads (docs/loads.md)
+  EXPECT_EQ(read_dataset(file.get(), "/pressure_probes/wall_a").values,
+            r.pressure_probes[0].pressure);
+  const H5 gauge(H5Dopen2(file.get(), "/pressure_probes/wall_a", H5P_DEFAULT), H5Dclose);
+  EXPECT_EQ(read_string(gauge.get(), "wall"), "left");
+  EXPECT_DOUBLE_EQ(read_number(gauge.get(), "at"), 0.02);
+  EXPECT_EQ(read_string(gauge.get(), "units"), "Pa");
+  EXPECT_EQ(read_dataset(file.get(), "/moment/ebp").values, r.loads.moment_ebp);
+  EXPECT_EQ(read_dataset(file.get(), "/moment/ibp").values, r.loads.moment_ibp);
+  EXPECT_EQ(read_dataset(file.get(), "/roof_force").values, r.loads.roof_force);
+  {
+    const H5 peaks(H5Gopen2(file.get(), "/peaks", H5P_DEFAULT), H5Gclose);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "pressure_probes.wall_a.max"), 120.0);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "moment.ibp.max_abs"), 2.0);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "roof_force.t"), 0.3);
+  }
   EXPECT_EQ(read_dataset(file.get(), "/diagnostics/kinetic_energy").values,
             r.diagnostics.kinetic_energy);
 
@@ -661,6 +716,16 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_EQ(back.snapshots[0].position[2].y, r.snapshots[0].position[2].y);
   EXPECT_EQ(back.diagnostics.steps, r.diagnostics.steps);
   EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
+  ASSERT_EQ(back.pressure_probes.size(), 1u);
+  EXPECT_EQ(back.pressure_probes[0].probe.name, "wall_a");
+  EXPECT_EQ(back.pressure_probes[0].probe.wall, core::Wall::kLeft);
+  EXPECT_EQ(back.pressure_probes[0].pressure, r.pressure_probes[0].pressure);
+  EXPECT_EQ(back.pressure_probes[0].t_max, r.pressure_probes[0].t_max);
+  EXPECT_EQ(back.loads.moment_ibp, r.loads.moment_ibp);
+  EXPECT_EQ(back.loads.roof_force, r.loads.roof_force);
+  EXPECT_EQ(back.loads.moment_ebp_max_abs, r.loads.moment_ebp_max_abs);
+  EXPECT_EQ(back.loads.roof_force_t_max, r.loads.roof_force_t_max);
+  EXPECT_EQ(back.loads.filter, r.loads.filter);
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
 }
 

@@ -652,7 +652,7 @@ TEST_F(ServerTest, JsonJobRunsAndServesEveryResultForm) {
   EXPECT_EQ(r->get_header_value("X-Content-Type-Options"), "nosniff");
   const std::vector<std::string> rows = lines_of(r->body);
   ASSERT_EQ(rows.size(), kShortSamples + 1);
-  EXPECT_EQ(rows[0], "t,left,centre,right,force,kinetic_energy");
+  EXPECT_EQ(rows[0], "t,left,centre,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
   for (std::size_t i = 1; i < rows.size(); ++i)
     EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 5) << rows[i];
   EXPECT_EQ(std::stod(rows[2].substr(0, rows[2].find(','))), result["time"][1].get<double>());
@@ -855,7 +855,7 @@ TEST_F(ServerTest, EnsembleJobServesItsStatisticsAndEveryMembersSeries) {
   const auto csv = c.Get("/v1/jobs/" + id + "/result.csv");
   ASSERT_TRUE(csv);
   EXPECT_EQ(lines_of(csv->body).size(), kShortSamples + 1);
-  EXPECT_EQ(lines_of(csv->body)[0], "t,left,centre,right,force,kinetic_energy");
+  EXPECT_EQ(lines_of(csv->body)[0], "t,left,centre,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
 }
 
 TEST_F(ServerTest, DivergedJobServesItsPartialResults) {
