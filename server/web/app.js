@@ -381,6 +381,19 @@ function updateFrameNote() {
   }
 }
 
+// The pressure gauges of the form, "wall@m, ...", as output.pressure_probes (named wall_m).
+function pressureGauges() {
+  const text = $("pressure-gauges").value.trim();
+  if (!text) return [];
+  return text.split(/[,;]\s*|\s+/).filter((t) => t).map((item) => {
+    const m = /^(left|right|bottom|roof)@([0-9.eE+-]+)$/.exec(item.trim());
+    if (!m || !Number.isFinite(Number(m[2]))) {
+      throw new Error(`Pressure gauge "${item}": write wall@m, wall one of left, right, bottom, roof.`);
+    }
+    return { name: `${m[1]}_${m[2]}`, wall: m[1], at: Number(m[2]) };
+  });
+}
+
 function jobDocument() {
   if (!state.record) throw new Error("Upload or pick a record first.");
   const model = $("model").value;
@@ -391,6 +404,8 @@ function jobDocument() {
     excitation: { record: { id: state.record.id } },
     output: { interval: numberOf("interval") || 0.01 },
   };
+  const gauges = pressureGauges();
+  if (gauges.length) doc.output.pressure_probes = gauges;
   for (const [id, key] of [["scale-to-pga", "scale_to_pga"], ["start", "start"], ["end", "end"]]) {
     const v = numberOf(id);
     if (v !== null) doc.excitation[key] = v;
@@ -529,6 +544,7 @@ async function loadResult(job) {
   showPeaks(result);
   showFreeboard(result);
   drawElevations();
+  drawLoads();
   setDownloads(job.id);
   await loadFrames(job, result);
 }
@@ -558,8 +574,54 @@ function showPeaks(result) {
   at.textContent = fixed(force.t, 2);
   at.dataset.peak = "force.t";
   f.append(value, " N/m per metre of breadth, at ", at, " s");
+  showLoadPeaks(result);
   showQuality(result);
   showEnsemble(result);
+}
+
+// The overturning moments and the roof force beside the base shear, and the gauges' peaks.
+function showLoadPeaks(result) {
+  const peaks = result.peaks || {};
+  const m = $("moment-peak");
+  m.replaceChildren();
+  const strong = (text, key) => {
+    const e = document.createElement("strong");
+    e.textContent = text;
+    e.dataset.peak = key;
+    return e;
+  };
+  const span = (text, key) => {
+    const e = document.createElement("span");
+    e.textContent = text;
+    e.dataset.peak = key;
+    return e;
+  };
+  const moment = peaks.moment || {};
+  for (const [label, key] of [["EBP (walls)", "ebp"], ["IBP (walls and bottom)", "ibp"]]) {
+    const p = moment[key] || {};
+    m.append(`max |overturning moment| ${label} `, strong(fixed(p.max_abs, 2), `moment.${key}.max_abs`),
+             " N m/m at ", span(fixed(p.t, 2), `moment.${key}.t`), " s; ");
+  }
+  const roof = peaks.roof_force || {};
+  m.append("max roof force ", strong(fixed(roof.max, 1), "roof_force.max"), " N/m at ",
+           span(fixed(roof.t, 2), "roof_force.t"), " s");
+  const table = $("pressure-peaks");
+  const body = table.tBodies[0];
+  body.replaceChildren();
+  const gauges = result.pressure_probes || {};
+  const gaugePeaks = peaks.pressure_probes || {};
+  table.hidden = !Object.keys(gauges).length;
+  for (const [name, g] of Object.entries(gauges)) {
+    const p = gaugePeaks[name] || {};
+    const row = body.insertRow();
+    const cells = [[name, null], [g.wall, null], [fixed(g.at, 3), null], [fixed(p.max, 1), "max"],
+                   [fixed(p.t, 2), "t"]];
+    for (const [text, key] of cells) {
+      const cell = row.insertCell();
+      cell.textContent = text;
+      if (key) cell.dataset.peak = `pressure_probes.${name}.${key}`;
+    }
+  }
 }
 
 // The verdict on an SPH result and its checks, each with its value, limit and reason.
@@ -658,6 +720,32 @@ function showFreeboard(result) {
                          : "; simulated peak reaches the roof";
     verdict.append(sim);
   }
+}
+
+// The wall pressure at the gauges, the base shear and the overturning moments. Returns the
+// points drawn in each chart.
+function drawLoads() {
+  const result = state.result;
+  const drawn = { pressure: 0, force: 0, moment: 0 };
+  if (!result) return drawn;
+  const gauges = Object.entries(result.pressure_probes || {});
+  $("pressure-block").hidden = !gauges.length;
+  $("pressure-filter").textContent = result.pressure_filter ? `Filter: ${result.pressure_filter}.` : "";
+  if (gauges.length) {
+    drawn.pressure = lineChart($("pressure-chart"), gauges.map(([name, g], k) => ({
+      label: `${name} (${g.wall}, ${fixed(g.at, 3)} m)`, x: result.time, y: g.pressure,
+      colour: kSeriesColours[k % kSeriesColours.length],
+    })), { xLabel: "t (s)", yLabel: "pressure (Pa)" });
+  }
+  drawn.force = lineChart($("force-chart"), [{ label: "base shear", x: result.time, y: result.force || [],
+                                               colour: kSeriesColours[0] }],
+                          { xLabel: "t (s)", yLabel: "N/m" });
+  const moment = result.moment || {};
+  drawn.moment = lineChart($("moment-chart"), [
+    { label: "EBP (walls)", x: result.time, y: moment.ebp || [], colour: kSeriesColours[1] },
+    { label: "IBP (walls and bottom)", x: result.time, y: moment.ibp || [], colour: kSeriesColours[2] },
+  ], { xLabel: "t (s)", yLabel: "N m/m" });
+  return drawn;
 }
 
 function drawElevations() {
@@ -930,6 +1018,7 @@ function init() {
     clearTimeout(resizeTimer);
     resizeTimer = setTimeout(() => {
       drawElevations();
+      drawLoads();
       drawFrame();
       if (state.record) showRecord(state.record.id).catch(report);
     }, 150);
@@ -939,6 +1028,6 @@ function init() {
 }
 
 // hooks for tests and the console: what is drawn and what was fetched
-window.slosh = { state, drawFrame, drawElevations };
+window.slosh = { state, drawFrame, drawElevations, drawLoads };
 
 init();

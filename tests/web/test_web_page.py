@@ -256,6 +256,15 @@ def run(args, tmp, started):
     force = result["peaks"]["force"]
     check_close(shown["force.max_abs"], force["max_abs"], 0.05 + 1e-9, "max |force| (N/m)")
     check_close(shown["force.t"], force["t"], 0.005 + 1e-9, "time of max |force| (s)")
+    # the design loads shown are the API's: the moments beside the base shear, the gauges
+    for key in ("ebp", "ibp"):
+        m = result["peaks"]["moment"][key]
+        check_close(shown[f"moment.{key}.max_abs"], m["max_abs"], 0.005 + 1e-9, f"max |{key}| (N m/m)")
+        check_close(shown[f"moment.{key}.t"], m["t"], 0.005 + 1e-9, f"time of max |{key}| (s)")
+    gauges = result["peaks"]["pressure_probes"]
+    check(set(gauges) == {"left_0.02", "left_0.06", "right_0.02"}, f"pressure gauges {gauges}")
+    for name, p in gauges.items():
+        check_close(shown[f"pressure_probes.{name}.max"], p["max"], 0.05 + 1e-9, f"{name} max (Pa)")
 
     # the verdict shown is the result's
     quality = session.execute(DATA_TEXTS, "quality")
@@ -276,6 +285,9 @@ def run(args, tmp, started):
 
     # the chart and the animation are drawn
     check_canvas(session, "elevation-chart", 0.01, 3, "elevation chart")
+    check_canvas(session, "pressure-chart", 0.01, 3, "wall pressure chart")
+    check_canvas(session, "force-chart", 0.005, 2, "base shear chart")
+    check_canvas(session, "moment-chart", 0.005, 3, "overturning moment chart")
     check_canvas(session, "particles", 0.02, 8, "particle animation")
     frames = server.api(f"/v1/jobs/{job_id}/frames?max_frames=400")
     page_frames = session.execute("return window.slosh.state.frames.count")
