@@ -869,6 +869,21 @@ components:
             scale: {type: number, description: "Scale the record by this factor."}
             start: {type: number}
             end: {type: number}
+            vertical:
+              type: object
+              additionalProperties: false
+              required: [record]
+              description: >-
+                Vertical shaking, positive up, on the same window as the horizontal record: a
+                record in any form `record` takes (a stored one by `{"id"}` included; not as a
+                multipart part), scaled on its own. SPH feels -(g + a_v) along y; the linear
+                model adds the rigid rho a_v (h - y) to its pressures and ignores parametric
+                sloshing (its pressure_filter says so); model auto runs SPH when the vertical
+                peak exceeds 0.3 g.
+              properties:
+                record: {type: object, description: "As excitation.record."}
+                scale_to_pga: {type: number, description: "Scale the vertical record to this peak (g)."}
+                scale: {type: number, description: "Scale the vertical record by this factor."}
         numerics:
           # numerics schema: generated from the table in api/src/numerics_table.cpp by "cmake --build build --target openapi_numerics"; do not edit
           {

@@ -57,7 +57,16 @@ const std::vector<std::string>& preset_names() {
 }
 
 core::SimParams sim_params(const JobSpec& job) {
-  return core::derive_params(job.tank, job.fluid, job.numerics, job.record.info().pga);
+  double peak = job.record.info().pga;  // m/s^2
+  if (job.vertical) {
+    const double g = core::kGravity, v = g + job.vertical->info().pga;
+    peak = std::sqrt(std::max(0.0, peak * peak + v * v - g * g));
+  }
+  return core::derive_params(job.tank, job.fluid, job.numerics, peak);
+}
+
+core::GroundMotion ground_motion(const JobSpec& job) {
+  return {job.record, job.vertical ? &*job.vertical : nullptr};
 }
 
 namespace {
@@ -159,9 +168,11 @@ core::Accelerogram parse_text_record(const std::string& text,
   }
 }
 
-// excitation.record in any of its forms: a path, inline text, an array, or a stored id
-core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::string& name) {
-  Fields f(j, "excitation.record");
+// excitation.record (or the record at `where`) in any of its forms: a path, inline text, an
+// array, or a stored id
+core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::string& name,
+                                const std::string& where = "excitation.record") {
+  Fields f(j, where);
   std::optional<io::RecordFormat> format;
   if (f.has("format")) {
     const std::string s = f.string("format", "");
@@ -171,8 +182,8 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   const int forms = int(f.has("path")) + int(f.has("data")) + int(f.has("accel")) +
                     int(f.has("id")) + int(f.has("synthetic"));
   if (forms != 1)
-    throw ValidationError("excitation.record", "needs exactly one of \"path\", \"data\", "
-                                               "\"accel\", \"id\" or \"synthetic\"");
+    throw ValidationError(where, "needs exactly one of \"path\", \"data\", "
+                                 "\"accel\", \"id\" or \"synthetic\"");
   std::optional<double> dt;
   if (f.has("dt")) dt = f.bounded("dt", std::nullopt, 0.0, 10.0, true);
 
@@ -245,10 +256,32 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   f.string("name", "");
   f.finish();
   if (rec.accel().size() > ctx.limits.max_record_points)
-    throw ValidationError("excitation.record", "has " + std::to_string(rec.accel().size()) +
-                                                   " samples, more than the limit max_record_points = " +
-                                                   std::to_string(ctx.limits.max_record_points));
+    throw ValidationError(where, "has " + std::to_string(rec.accel().size()) +
+                                     " samples, more than the limit max_record_points = " +
+                                     std::to_string(ctx.limits.max_record_points));
   return rec;
+}
+
+// The factor of "scale_to_pga" (g) or "scale" in the object f, at most one of them, for a
+// record whose peak is pga (m/s^2); 1 when neither. The scaled peak bounds every scaled sample,
+// so it must be finite (a denormal PGA scaled to 1 g needs an infinite factor).
+double parse_scale(Fields& f, double pga) {
+  if (f.has("scale_to_pga") && f.has("scale"))
+    throw ValidationError(f.at("scale"), "give either scale or scale_to_pga, not both");
+  double scale = 1.0;
+  if (f.has("scale_to_pga")) {
+    const double target = f.bounded("scale_to_pga", std::nullopt, 0.0, 100.0, true);
+    if (!(pga > 0.0))
+      throw ValidationError(f.at("scale_to_pga"), "the record's PGA is zero, it cannot be scaled");
+    scale = target * core::kGravity / pga;
+  } else if (f.has("scale")) {
+    scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
+  }
+  if (!std::isfinite(pga * scale))
+    throw ValidationError(f.at(f.has("scale_to_pga") ? "scale_to_pga" : "scale"),
+                          "the scaled record's peak is out of range (scale " + fmt(scale) +
+                              ", record PGA " + fmt(pga) + " m/s^2)");
+  return scale;
 }
 
 // The numerics block, read through its table (numerics_table.hpp): the preset gives the
@@ -387,23 +420,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     if (!f.has("record")) throw ValidationError("excitation.record", "is required");
     core::Accelerogram rec = parse_record(f.raw("record"), ctx, job.record_name);
     job.record_source = rec.info();
-    if (f.has("scale_to_pga") && f.has("scale"))
-      throw ValidationError("excitation.scale", "give either scale or scale_to_pga, not both");
-    job.scale = 1.0;
-    if (f.has("scale_to_pga")) {
-      const double pga = f.bounded("scale_to_pga", std::nullopt, 0.0, 100.0, true);
-      if (!(job.record_source.pga > 0.0))
-        throw ValidationError("excitation.scale_to_pga", "the record's PGA is zero, it cannot be scaled");
-      job.scale = pga * core::kGravity / job.record_source.pga;
-    } else if (f.has("scale")) {
-      job.scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
-    }
-    // the scaled peak bounds every scaled sample: finite peak, finite record (a denormal PGA
-    // scaled to 1 g needs an infinite factor)
-    if (!std::isfinite(job.record_source.pga * job.scale))
-      throw ValidationError(f.has("scale_to_pga") ? "excitation.scale_to_pga" : "excitation.scale",
-                            "the scaled record's peak is out of range (scale " + fmt(job.scale) +
-                                ", record PGA " + fmt(job.record_source.pga) + " m/s^2)");
+    job.scale = parse_scale(f, job.record_source.pga);
     const double rec_start = rec.start_time(), rec_end = rec.end_time();
     job.start = f.number("start", rec_start);
     job.end = f.number("end", rec_end);
@@ -417,8 +434,19 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       throw ValidationError("excitation.end", "a window of " + fmt(job.end - job.start) +
                                                   " s exceeds the limit max_duration = " +
                                                   fmt(ctx.limits.max_duration) + " s");
+    // a vertical record, positive up, scaled on its own, on the same window (THEORY.md 3.4)
+    std::optional<core::Accelerogram> vertical;
+    if (f.has("vertical")) {
+      Fields vf(f.raw("vertical"), f.at("vertical"));
+      if (!vf.has("record")) throw ValidationError(vf.at("record"), "is required");
+      vertical = parse_record(vf.raw("record"), ctx, job.vertical_name, vf.at("record"));
+      job.vertical_source = vertical->info();
+      job.vertical_scale = parse_scale(vf, job.vertical_source.pga);
+      vf.finish();
+    }
     f.finish();
     job.record = rec.scaled(job.scale).window(job.start, job.end);
+    if (vertical) job.vertical = vertical->scaled(job.vertical_scale).window(job.start, job.end);
   }
 
   // output
@@ -564,6 +592,16 @@ json effective_parameters(const JobSpec& job) {
     pressure_probes.push_back(
         {{"name", probe.name}, {"wall", core::to_string(probe.wall)}, {"at", probe.at}});
   const core::RecordInfo scaled = job.record.info();
+  json vertical_echo = nullptr;
+  if (job.vertical) {
+    const core::RecordInfo v = job.vertical->info();
+    vertical_echo = {{"record", job.vertical_name},
+                     {"npts", job.vertical_source.npts},
+                     {"record_pga_g", job.vertical_source.pga_g},
+                     {"scale", job.vertical_scale},
+                     {"pga_g", v.pga_g},
+                     {"pga_time", v.pga_time}};
+  }
   json e = {
       {"model", to_string(job.model)},
       {"tank", {{"length", job.tank.length}, {"breadth", job.tank.breadth},
@@ -579,7 +617,8 @@ json effective_parameters(const JobSpec& job) {
                       {"pga_g", scaled.pga_g},
                       {"pga_time", scaled.pga_time},
                       {"start", job.start},
-                      {"end", job.end}}},
+                      {"end", job.end},
+                      {"vertical", vertical_echo}}},
       {"output", {{"interval", job.output.interval}, {"force_window", job.output.force_window},
                   {"probes", probes},
                   {"pressure_probes", pressure_probes},
@@ -616,8 +655,10 @@ json effective_parameters(const JobSpec& job) {
     e["time_step"] = core::to_string(n.time_step);
     if (n.time_step == core::TimeStepMode::kAuto) {
       // the criteria for the liquid at rest (flow speed 0.1 c0) under the record's peak
+      const double vertical_pga = job.vertical ? job.vertical->info().pga : 0.0;
       const core::TimeStepLimits l = core::time_step_limits(
-          n.integrator, p.h, p.c0, p.nu, 0.1 * p.c0, std::hypot(core::kGravity, job.record.info().pga));
+          n.integrator, p.h, p.c0, p.nu, 0.1 * p.c0,
+          std::hypot(core::kGravity + vertical_pga, job.record.info().pga));
       e["dt_limits"] = {{"acoustic", l.acoustic}, {"body_force", l.body_force},
                         {"viscous", l.viscous}, {"safety", n.dt_safety}};
     }

@@ -16,7 +16,7 @@ core::RunResult linear_at_walls(const JobSpec& job) {
   core::OutputSpec walls;
   walls.interval = job.output.interval;
   walls.probes = {{"left", 0.0}, {"right", job.tank.length}};
-  return core::run_linear(job.tank, job.fluid, job.linear, job.record, walls);
+  return core::run_linear(job.tank, job.fluid, job.linear, ground_motion(job), walls);
 }
 
 }  // namespace
@@ -27,6 +27,10 @@ ModelChoice choose_model(const JobSpec& job) {
   constexpr double kMaxSlope = 0.1;
   constexpr double kMinDepthOverLength = 0.1;
   constexpr double kMaxFreeboardShare = 0.5;
+  // a vertical peak above this (g) sends the job to SPH: the effective gravity g + a_v then
+  // varies by 30 %, fifteen times the 4 zeta g (0.02 g at 0.5 %) above which a mode can grow
+  // parametrically (THEORY.md 3.4), which the linear model ignores
+  constexpr double kMaxVerticalPeak = 0.3;
   const core::RunResult lin = linear_at_walls(job);
   double peak = 0.0;
   for (const core::ProbeSeries& s : lin.probes)
@@ -40,6 +44,12 @@ ModelChoice choose_model(const JobSpec& job) {
   if (lin.status != core::RunStatus::kSucceeded) {
     choice.model = Model::kSph;
     choice.reason = "the linear model failed: " + lin.reason;
+  } else if (job.vertical && job.vertical->info().pga_g > kMaxVerticalPeak) {
+    std::snprintf(buf, sizeof buf,
+                  "vertical peak %.3g g > %.3g g (parametric sloshing, which the linear model "
+                  "ignores), SPH",
+                  job.vertical->info().pga_g, kMaxVerticalPeak);
+    choice.reason = buf;
   } else if (h / L < kMinDepthOverLength) {
     std::snprintf(buf, sizeof buf, "shallow water: h/L = %.3g < %.3g (bores), SPH", h / L,
                   kMinDepthOverLength);
@@ -77,13 +87,13 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
   }
   core::RunResult result;
   if (model == Model::kLinear) {
-    result = core::run_linear(job.tank, job.fluid, job.linear, job.record, job.output);
+    result = core::run_linear(job.tank, job.fluid, job.linear, ground_motion(job), job.output);
     if (job.ensemble)
       why += "; no ensemble: the linear model is deterministic, its members would be identical";
   } else if (job.ensemble) {
-    result = core::run_ensemble(sim_params(job), job.record, job.output, *job.ensemble, control);
+    result = core::run_ensemble(sim_params(job), ground_motion(job), job.output, *job.ensemble, control);
   } else {
-    result = core::run_sph(sim_params(job), job.record, job.output, control);
+    result = core::run_sph(sim_params(job), ground_motion(job), job.output, control);
   }
   result.model_choice = why;
   return result;

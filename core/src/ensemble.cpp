@@ -71,8 +71,9 @@ class ProgressBoard {
 
 }  // namespace
 
-RunResult run_ensemble(const SimParams& p, const Accelerogram& record, const OutputSpec& output,
+RunResult run_ensemble(const SimParams& p, const GroundMotion& motion, const OutputSpec& output,
                        const EnsembleSpec& ensemble, const RunControl& control) {
+  const Accelerogram& record = motion.horizontal;
   const Clock::time_point start = Clock::now();
   const int n = ensemble.members;
   std::vector<RunResult> results(n);
@@ -91,7 +92,7 @@ RunResult run_ensemble(const SimParams& p, const Accelerogram& record, const Out
       OutputSpec o = output;
       if (k > 0) o.snapshot_times.clear();
       try {
-        results[k] = run_sph(p, record, o, c);
+        results[k] = run_sph(p, motion, o, c);
       } catch (...) {
         errors[k] = std::current_exception();
       }

@@ -163,7 +163,8 @@ double sloshing_omega(double length, double depth, int n) {
 }
 
 RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearSpec& spec,
-                     const Accelerogram& record, const OutputSpec& output) {
+                     const GroundMotion& motion, const OutputSpec& output) {
+  const Accelerogram& record = motion.horizontal;
   const auto wall_start = std::chrono::steady_clock::now();
   assert(spec.damping_ratio >= 0.0 && spec.modes >= 1 && output.interval > 0.0);
   const double L = tank.length, h = tank.fill_height, rho = fluid.density;
@@ -228,6 +229,10 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
       "linear potential theory (THEORY.md 1.4): p = rho g (h - y) - rho a_g (x - L/2) - rho "
       "dphi/dt, below the still level; above it rho g (eta - (y - h)) where positive; no roof "
       "contact (roof gauges and roof force 0)";
+  if (motion.vertical)
+    loads.filter +=
+        "; vertical shaking adds only the rigid rho a_v (h - y): the parametric (Mathieu) "
+        "sloshing it can drive is ignored (THEORY.md 3.4)";
   // per-mode moment factors of beta_n'' (N m/m per m/s^2): the walls' (2 rho / k^2) h_n with
   // h_n = h [1 - (cosh kh - 1)/(kh sinh kh)], the bottom's 2 rho / (k^3 sinh kh) (THEORY.md 1.4;
   // docs/loads.md derives both)
@@ -267,14 +272,15 @@ RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearS
     // (bottom), less the modal parts
     loads.moment_ebp[j] = rho * a * L * h * h / 2.0 - modal_ebp;
     loads.moment_ibp[j] = loads.moment_ebp[j] + rho * a * L * L * L / 12.0 - modal_bottom;
+    const double a_v = motion.vertical ? motion.vertical->at(result.time[j]) : 0.0;  // m/s^2
     for (std::size_t g = 0; g < gauges.size(); ++g) {
       const Gauge& gauge = gauges[g];
       double dynamic = 0.0;
       for (std::size_t i = 0; i < nm; ++i) dynamic += gauge.shape[i] * modal_accel[i];
       // below the still level the linear pressure; above it the same carried up
       // hydrostatically from the still level (rho g eta there), where positive
-      const double pressure =
-          rho * kGravity * (h - gauge.y) - rho * a * (gauge.x - 0.5 * L) - rho * dynamic;
+      const double pressure = rho * (kGravity + a_v) * (h - gauge.y) -
+                              rho * a * (gauge.x - 0.5 * L) - rho * dynamic;
       result.pressure_probes[g].pressure[j] =
           gauge.roof ? 0.0 : gauge.y <= h ? pressure : std::max(0.0, pressure);
     }

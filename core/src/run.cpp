@@ -154,8 +154,9 @@ Snapshot take_snapshot(const SimParams& p, const StateView& s, MeasureGrid& grid
 
 }  // namespace
 
-RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSpec& output,
+RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSpec& output,
                   const RunControl& control) {
+  const Accelerogram& record = motion.horizontal;
   const Clock::time_point start = Clock::now();
   RunResult result;
   result.model = "sph";
@@ -235,9 +236,9 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   std::vector<double> load_value(channels, 0.0);
   const std::int64_t stride =
       std::max<std::int64_t>(1, std::int64_t(std::floor(output.force_window / (20.0 * p.dt))));
-  auto measure_loads = [&](double a_g) {
+  auto measure_loads = [&](GroundAccel a_g) {
     const Particles& f = s.particles;
-    meter.measure(f.x.data(), f.y.data(), f.rho.data(), f.p.data(), -a_g, -kGravity);
+    meter.measure(f.x.data(), f.y.data(), f.rho.data(), f.p.data(), -a_g.x, -(kGravity + a_g.y));
     for (std::size_t g = 0; g < gauges; ++g) load_value[g] = meter.probe_pressure()[g];
     load_value[gauges] = meter.loads().moment_ebp;
     load_value[gauges + 1] = meter.loads().moment_ibp;
@@ -280,10 +281,10 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
   // the state at t0, with the wall force of the initial rates
   refresh_neighbours(p, s);
   ParticleRates initial_rates;
-  compute_rates(p, s, record.at(s.time), initial_rates);
+  compute_rates(p, s, motion.at(s.time), initial_rates);
   force.start(t0, s.diagnostics.wall_force, output.force_window, p.dt);
   double force_peak = std::abs(s.diagnostics.wall_force), force_peak_t = t0;  // N/m, s
-  measure_loads(record.at(s.time));
+  measure_loads(motion.at(s.time));
   for (std::size_t c = 0; c < channels; ++c) {
     load_integral[c].start(t0, load_value[c], output.force_window, p.dt);
     load_peak[c] = c == gauges || c == gauges + 1 ? std::abs(load_value[c]) : load_value[c];
@@ -316,9 +317,9 @@ RunResult run_sph(const SimParams& p, const Accelerogram& record, const OutputSp
         (next_snap < snap_times.size() && snap_times[next_snap] < s.time + dt - eps);
     if (observed) sampler.keep(s);
     const StepStatus status =
-        integrator.advance(p, s, dt, record.at(s.time), record.at(s.time + dt));
+        integrator.advance(p, s, dt, motion.at(s.time), motion.at(s.time + dt));
     force.add_step(s.time, s.diagnostics.wall_force);
-    if (k % stride == 0) measure_loads(record.at(s.time));
+    if (k % stride == 0) measure_loads(motion.at(s.time));
     for (std::size_t c = 0; c < channels; ++c) load_integral[c].add_step(s.time, load_value[c]);
     diag.max_speed = std::max(diag.max_speed, s.diagnostics.max_speed);
     if (!status.ok) {

@@ -65,6 +65,7 @@ json state_to_json(const JobState& s, bool with_effective) {
             {"error", text_or_null(s.error)},
             {"reason", text_or_null(s.reason)},
             {"record_id", text_or_null(s.record_id)}};
+  if (!s.vertical_record_id.empty()) j["vertical_record_id"] = s.vertical_record_id;
   if (with_effective) j["effective"] = s.effective;
   return j;
 }
@@ -86,6 +87,7 @@ JobState state_from_json(const json& j) {
     s.error = text_of(j, "error");
     s.reason = text_of(j, "reason");
     s.record_id = text_of(j, "record_id");
+    s.vertical_record_id = j.contains("vertical_record_id") ? text_of(j, "vertical_record_id") : "";
     s.effective = j.at("effective");
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("status.json: ") + e.what());

@@ -26,14 +26,25 @@ namespace {
 constexpr std::size_t kCachedResults = 4;               // results kept in memory
 constexpr auto kCancelWait = std::chrono::seconds(10);  // DELETE waits this long at most
 
+// the record object of a (validated) job document: excitation.record, or with vertical
+// excitation.vertical.record; null when absent
+const json* record_object(const json& document, bool vertical) {
+  if (!document.is_object() || !document.contains("excitation")) return nullptr;
+  const json* at = &document["excitation"];
+  if (vertical) {
+    if (!at->is_object() || !at->contains("vertical")) return nullptr;
+    at = &(*at)["vertical"];
+  }
+  if (!at->is_object() || !at->contains("record")) return nullptr;
+  return &(*at)["record"];
+}
+
 // the stored record a (validated) job document names by id, empty if none
-std::string referenced_record(const json& document) {
-  if (!document.is_object() || !document.contains("excitation")) return {};
-  const json& excitation = document["excitation"];
-  if (!excitation.is_object() || !excitation.contains("record")) return {};
-  const json& record = excitation["record"];
-  if (!record.is_object() || !record.contains("id") || !record["id"].is_string()) return {};
-  return record["id"].get<std::string>();
+std::string referenced_record(const json& document, bool vertical = false) {
+  const json* record = record_object(document, vertical);
+  if (!record || !record->is_object() || !record->contains("id") || !(*record)["id"].is_string())
+    return {};
+  return (*record)["id"].get<std::string>();
 }
 
 // Rethrows the exception being handled, a write to the data directory that failed, as the
@@ -196,7 +207,9 @@ void Service::delete_record(const std::string& id) {
   std::vector<std::string> users;
   for (const auto& [job_id, job] : jobs_) {
     std::lock_guard job_lock(job->mutex);
-    if (job->state.record_id == id && is_active(job->state.status)) users.push_back(job_id);
+    if ((job->state.record_id == id || job->state.vertical_record_id == id) &&
+        is_active(job->state.status))
+      users.push_back(job_id);
   }
   if (!users.empty()) {
     std::string list;
@@ -242,6 +255,7 @@ JobState Service::submit(const json& document, const json& effective, const Pars
   state.created = utc_now();
   state.effective = effective;
   state.record_id = pending ? pending->meta.id : referenced_record(document);
+  state.vertical_record_id = referenced_record(document, true);
 
   // files first: a job is visible (and can run) only once it is on disk
   if (pending) add_record(*pending);
@@ -266,6 +280,11 @@ JobState Service::submit(const json& document, const json& effective, const Pars
       undo();
       throw api::ValidationError("excitation.record.id",
                                  "no record with id \"" + state.record_id + "\"");
+    }
+    if (!state.vertical_record_id.empty() && !records_.find(state.vertical_record_id)) {
+      undo();
+      throw api::ValidationError("excitation.vertical.record.id",
+                                 "no record with id \"" + state.vertical_record_id + "\"");
     }
     if (!queue_.try_push(state.id)) {
       undo();
@@ -581,19 +600,22 @@ void Service::run(Job& job) {
 // the same JobSpec
 json Service::standalone_document(const std::string& id) const {
   json document = files_.read_document(id);
-  const std::string record_id = referenced_record(document);
-  if (record_id.empty()) return document;
-  const std::optional<RecordMeta> meta = records_.find(record_id);
-  if (!meta) throw std::runtime_error("record " + record_id + " is gone");
-  json inline_record = {
-      {"format", io::to_string(meta->format)},
-      {"data", io::read_text_file((options_.data_dir / "records" / record_id / "record.txt").string())},
-      {"name", meta->name}};
-  if (meta->format == io::RecordFormat::kCsv) {
-    inline_record["units"] = meta->units;
-    if (meta->dt) inline_record["dt"] = *meta->dt;
+  for (const bool vertical : {false, true}) {
+    const std::string record_id = referenced_record(document, vertical);
+    if (record_id.empty()) continue;
+    const std::optional<RecordMeta> meta = records_.find(record_id);
+    if (!meta) throw std::runtime_error("record " + record_id + " is gone");
+    json inline_record = {
+        {"format", io::to_string(meta->format)},
+        {"data", io::read_text_file((options_.data_dir / "records" / record_id / "record.txt").string())},
+        {"name", meta->name}};
+    if (meta->format == io::RecordFormat::kCsv) {
+      inline_record["units"] = meta->units;
+      if (meta->dt) inline_record["dt"] = *meta->dt;
+    }
+    json& excitation = document["excitation"];
+    (vertical ? excitation["vertical"]["record"] : excitation["record"]) = std::move(inline_record);
   }
-  document["excitation"]["record"] = std::move(inline_record);
   return document;
 }
 

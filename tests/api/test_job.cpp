@@ -71,6 +71,70 @@ TEST(JobDocument, PressureProbes) {
   EXPECT_DOUBLE_EQ(e[1]["at"].get<double>(), 0.4);
 }
 
+// excitation.vertical: a record in any form, scaled on its own, on the horizontal window; its
+// errors name their path; model auto sends a vertical peak above 0.3 g to SPH.
+TEST(JobDocument, VerticalExcitation) {
+  json doc = base_job();
+  EXPECT_FALSE(parse_job(doc).vertical);
+  doc["excitation"]["vertical"] = {
+      {"record", {{"dt", 0.01}, {"accel", {0.0, 0.2, -0.4, 0.1, 0.0, 0.3}}, {"units", "g"}}},
+      {"scale_to_pga", 0.1}};
+  doc["excitation"]["end"] = 0.03;
+  const JobSpec job = parse_job(doc);
+  ASSERT_TRUE(job.vertical);
+  EXPECT_NEAR(job.vertical->info().pga_g, 0.1, 1e-12);     // 0.4 g scaled to 0.1 g
+  EXPECT_DOUBLE_EQ(job.vertical->end_time(), 0.03);        // the horizontal window
+  EXPECT_NEAR(job.vertical_scale, 0.25, 1e-12);
+  const json e = effective_parameters(job)["excitation"]["vertical"];
+  EXPECT_NEAR(e["pga_g"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(e["record_pga_g"].get<double>(), 0.4, 1e-12);
+  EXPECT_TRUE(effective_parameters(parse_job(base_job()))["excitation"]["vertical"].is_null());
+
+  json bad = doc;
+  bad["excitation"]["vertical"].erase("record");
+  expect_error(bad, "excitation.vertical.record", "is required");
+  bad = doc;
+  bad["excitation"]["vertical"]["record"] = {{"dt", 0.01}};
+  expect_error(bad, "excitation.vertical.record", "needs exactly one of");
+  bad = doc;
+  bad["excitation"]["vertical"]["scale"] = 2.0;
+  expect_error(bad, "excitation.vertical.scale", "either scale or scale_to_pga");
+  bad = doc;
+  bad["excitation"]["vertical"]["record"]["accel"][2] = "x";
+  expect_error(bad, "excitation.vertical.record.accel[2]", "must be a finite number");
+  bad = doc;
+  bad["excitation"]["vertical"]["record"] = {{"id", "0123"}};
+  expect_error(bad, "excitation.vertical.record.id", "stored records are not available");
+  bad = doc;
+  bad["excitation"]["vertical"]["extra"] = 1;
+  expect_error(bad, "excitation.vertical.extra", "unknown field");
+  // a stored record by id, as for the horizontal one
+  ParseContext ctx;
+  ctx.resolver = [](const std::string& id) -> std::optional<core::Accelerogram> {
+    if (id != "stored") return std::nullopt;
+    return core::Accelerogram::uniform(0.01, {0.0, 1.0, -2.0, 0.0}, 0.0, "stored");
+  };
+  json by_id = doc;
+  by_id["excitation"]["vertical"] = {{"record", {{"id", "stored"}}}, {"scale", 1.5}};
+  const JobSpec stored = parse_job(by_id, ctx);
+  ASSERT_TRUE(stored.vertical);
+  EXPECT_NEAR(stored.vertical->info().pga, 3.0, 1e-12);
+  EXPECT_EQ(stored.vertical_name, "stored");
+
+  // model auto: a small horizontal motion, linear unless the vertical peak exceeds 0.3 g
+  json small = base_job();
+  small["model"] = "auto";
+  small["excitation"]["scale_to_pga"] = 0.001;
+  EXPECT_EQ(choose_model(parse_job(small)).model, Model::kLinear);
+  small["excitation"]["vertical"] = {{"record", {{"dt", 0.01}, {"accel", {0.0, 0.5, 0.0}}}},
+                                     {"scale_to_pga", 0.29}};
+  EXPECT_EQ(choose_model(parse_job(small)).model, Model::kLinear);
+  small["excitation"]["vertical"]["scale_to_pga"] = 0.31;
+  const ModelChoice choice = choose_model(parse_job(small));
+  EXPECT_EQ(choice.model, Model::kSph);
+  EXPECT_NE(choice.reason.find("vertical peak 0.31 g"), std::string::npos) << choice.reason;
+}
+
 TEST(JobDocument, OverridesAndUnits) {
   json doc = base_job();
   doc["numerics"] = {{"preset", "paper"}, {"particles_x", 120}, {"dt", 2.5e-5}, {"beta", 2.5}};

@@ -249,7 +249,87 @@ TEST(SphLoads, ConstantHorizontalAccelerationGivesTheTiltedHydrostaticField) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 4. The linear model's loads: its moments are the integrals of its own wall pressures
+// 4. A constant vertical acceleration
+
+// The liquid rests 0.3 s, then a_v rises as (1 - cos)/2 from 0 to 0.5 g over 1 s and stays for
+// 0.5 s; the liquid feels g + a_v, so its hydrostatic pressure rho (g + a_v)(h - y) is
+// (1 + a_v/g) times that at rest (THEORY.md 3.4), and a flat surface stays flat: no sloshing,
+// no base shear, no moment. Each gauge's mean over the last 0.4 s is compared with (1 + a_v/g)
+// times its own mean at rest (0.1-0.3 s), which takes out what the gauge reads at rest beside
+// rho g (h - y) (the bottom gauge of the settled Wendland lattice reads about 5 % high, the
+// pressure of the layer next to the mirrored ghosts); what is left is the level: the surface
+// is level within dx/2 (SphRest), so the ratio is known within (dx/2) / (h - y) of the gauge's
+// depth. The moments within the same level error's moment (1 + a_v/g) rho g h^2 dx/2
+// (ConstantHorizontal... above), the base shear within its force on a wall, (1 + a_v/g)
+// rho g h dx/2. The ramp's time scale (1 s) is 100 times the acoustic period, so the
+// compression follows it quasi-statically.
+TEST(SphLoads, ConstantVerticalAccelerationScalesThePressures) {
+  const double av = 0.5 * kGravity, rest = 0.3, ramp = 1.0, duration = 1.8;
+  const Accelerogram horizontal = record_of(duration, [](double) { return 0.0; });
+  const Accelerogram vertical = record_of(duration, [=](double t) {
+    return t < rest ? 0.0 : t < rest + ramp ? 0.5 * av * (1.0 - std::cos(kPi * (t - rest) / ramp)) : av;
+  });
+  // the time step for the largest body force, g + a_v (derive_params takes the horizontal peak
+  // whose hypot with g gives it)
+  const double peak = std::sqrt((kGravity + av) * (kGravity + av) - kGravity * kGravity);
+  const SimParams p = derive_params(TankSpec{}, FluidSpec{}, fast_numerics(60), peak);
+  OutputSpec out;
+  out.interval = 0.01;
+  const std::vector<double> heights = {0.02, 0.05, 0.08};
+  out.pressure_probes = side_gauges(heights);
+  out.pressure_probes.push_back({"bottom_mid", Wall::kBottom, 0.2});
+  const RunResult r = run_sph(p, GroundMotion(horizontal, &vertical), out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  const double h = p.tank.fill_height, dx = p.dx, scale = 1.0 + av / kGravity;
+  auto shaken = [&](const std::vector<double>& v) { return mean_over(r.time, v, 1.4, duration); };
+  for (std::size_t g = 0; g < out.pressure_probes.size(); ++g) {
+    const PressureProbe& probe = out.pressure_probes[g];
+    const double y = probe.wall == Wall::kBottom ? 0.0 : probe.at;
+    const double at_rest = mean_over(r.time, r.pressure_probes[g].pressure, 0.1, rest);
+    const double ratio = shaken(r.pressure_probes[g].pressure) / at_rest;
+    const double tol = scale * 0.5 * dx / (h - y);
+    std::printf("[ measured ] constant a_v = 0.5 g: %s %.1f Pa at rest (rho g (h - y) = %.1f), "
+                "ratio %.4f (1 + a_v/g = %.2f, tolerance %.4f)\n",
+                probe.name.c_str(), at_rest, kRho * kGravity * (h - y), ratio, scale, tol);
+    EXPECT_NEAR(ratio, scale, tol) << probe.name;
+  }
+  const double tol_m = scale * kRho * kGravity * h * h * 0.5 * dx;
+  const double tol_f = scale * kRho * kGravity * h * 0.5 * dx;
+  std::printf("[ measured ]   EBP %.2e, IBP %.2e N m/m (tolerance %.3f), base shear %.2e N/m "
+              "(tolerance %.2f)\n",
+              shaken(r.loads.moment_ebp), shaken(r.loads.moment_ibp), tol_m, shaken(r.force), tol_f);
+  EXPECT_NEAR(shaken(r.loads.moment_ebp), 0.0, tol_m);
+  EXPECT_NEAR(shaken(r.loads.moment_ibp), 0.0, tol_m);
+  EXPECT_NEAR(shaken(r.force), 0.0, tol_f);
+}
+
+// The linear model adds the rigid rho a_v (h - y) to its gauge pressures and nothing to its
+// moments or elevations (THEORY.md 3.4), and says it ignores parametric sloshing.
+TEST(LinearLoads, VerticalShakingAddsTheRigidPressureOnly) {
+  const TankSpec tank;
+  const Accelerogram h = record_of(3.0, [](double t) { return 0.3 * std::sin(2 * kPi * t); });
+  const Accelerogram v = record_of(3.0, [](double t) { return 2.0 * std::sin(2 * kPi * 3.0 * t); });
+  OutputSpec out;
+  out.interval = 0.05;
+  out.pressure_probes = {{"l", Wall::kLeft, 0.03}, {"b", Wall::kBottom, 0.1}};
+  const RunResult plain = run_linear(tank, FluidSpec{}, LinearSpec{}, h, out);
+  const RunResult both = run_linear(tank, FluidSpec{}, LinearSpec{}, GroundMotion(h, &v), out);
+  ASSERT_EQ(plain.time.size(), both.time.size());
+  for (std::size_t j = 0; j < plain.time.size(); ++j) {
+    const double av = v.at(plain.time[j]);
+    EXPECT_NEAR(both.pressure_probes[0].pressure[j] - plain.pressure_probes[0].pressure[j],
+                kRho * av * (tank.fill_height - 0.03), 1e-9);
+    EXPECT_NEAR(both.pressure_probes[1].pressure[j] - plain.pressure_probes[1].pressure[j],
+                kRho * av * tank.fill_height, 1e-9);
+    EXPECT_EQ(both.loads.moment_ibp[j], plain.loads.moment_ibp[j]);
+    EXPECT_EQ(both.force[j], plain.force[j]);
+  }
+  EXPECT_NE(both.loads.filter.find("parametric"), std::string::npos) << both.loads.filter;
+  EXPECT_EQ(plain.loads.filter.find("parametric"), std::string::npos) << plain.loads.filter;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. The linear model's loads: its moments are the integrals of its own wall pressures
 
 // The linear model gives the moments in closed form (modal sums, docs/loads.md) and the gauge
 // pressures from the potential; integrating the gauge pressures numerically over the walls
@@ -320,7 +400,7 @@ TEST(LinearLoads, MomentsAreTheIntegralsOfTheWallPressures) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 5. Small harmonic forcing: wall pressure against linear potential theory
+// 6. Small harmonic forcing: wall pressure against linear potential theory
 
 // The off-resonance case of SphHarmonic (test_sph.cpp: a_g = A sin(2 pi f t), f = 0.7 f1,
 // A = 0.25 m/s^2, a sin^2 ramp over two periods, 7 s; linear: 9.4 mm at the wall, k1 eta = 0.07)

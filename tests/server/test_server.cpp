@@ -947,6 +947,30 @@ TEST_F(ServerTest, RecordInUseCannotBeDeleted) {
   EXPECT_EQ(r->status, 204);
 }
 
+// A stored record used as excitation.vertical is in use too, and an unknown one is 422 naming
+// the vertical record's field.
+TEST_F(ServerTest, VerticalRecordByIdIsInUseAndMustExist) {
+  auto c = client();
+  const std::string record = upload_pulse(c);
+  json document = long_job();
+  document["excitation"]["vertical"] = {{"record", {{"id", record}}}, {"scale_to_pga", 0.1}};
+  const std::string id = submit(c, document);
+  wait_for(c, id, running);
+  const json job = body_of(c.Get("/v1/jobs/" + id));
+  EXPECT_EQ(job["vertical_record_id"], record);
+  EXPECT_NEAR(job["effective"]["excitation"]["vertical"]["pga_g"].get<double>(), 0.1, 1e-12);
+  const std::string message = expect_error(c.Delete("/v1/records/" + record), 409, "conflict");
+  EXPECT_NE(message.find(id), std::string::npos) << message;
+  ASSERT_EQ(body_of(c.Delete("/v1/jobs/" + id))["status"], "cancelled");
+
+  json unknown = long_job();
+  unknown["excitation"]["vertical"] = {{"record", {{"id", std::string(32, 'a')}}}};
+  const auto r = c.Post("/v1/jobs", unknown.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(json::parse(r->body)["error"]["field"], "excitation.vertical.record.id") << r->body;
+}
+
 // ---- error answers
 
 TEST_F(ServerTest, MalformedRequestsAre400) {

@@ -23,7 +23,7 @@ constexpr double kAB[4][4] = {
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
 // (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
 // Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History.
-StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, double a_g) {
+StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel a_g) {
   update_neighbours(p, s);
   // rates F (acceleration) and G (density rate) at step k
   h.head = (h.head + 1) & 3;
@@ -133,8 +133,8 @@ class Ab4CrankNicolson final : public TimeIntegrator {
   bool variable_step(const SimParams&) const override { return false; }
   double step_size(const SimParams& p, const SimState&, double) const override { return p.dt; }
   void prepare(const SimParams& p, SimState& s) const override { history(p, s); }
-  StepStatus advance(const SimParams& p, SimState& s, double, double a_start,
-                     double) const override {
+  StepStatus advance(const SimParams& p, SimState& s, double, GroundAccel a_start,
+                     GroundAccel) const override {
     return step_ab4(p, s, history(p, s), a_start);
   }
 };

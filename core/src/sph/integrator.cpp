@@ -21,7 +21,7 @@ const TimeIntegrator& integrator_for(Integrator kind) {
   return sph::ab4_crank_nicolson();
 }
 
-StepStatus step(const SimParams& p, SimState& s, double a_g) {
+StepStatus step(const SimParams& p, SimState& s, GroundAccel a_g) {
   return integrator_for(p.numerics.integrator).advance(p, s, p.dt, a_g, a_g);
 }
 

@@ -31,11 +31,11 @@ void update_neighbours(const SimParams& p, SimState& s);
 
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
 // one) and scatters its sums from sorted into fluid order: the accelerations, with the body
-// force per unit mass in the tank frame (inertial -a_g along x, gravity along -y), into
+// force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into
 // du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
 // rate into drho_out when it has one.
 template <Pass kPass>
-void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, double* dv_out,
+void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
               double* drho_out);
 
 // What the update loop of a step found: the largest density deviation and its particle, a

@@ -10,7 +10,7 @@ namespace slosh::core {
 namespace sph {
 
 template <Pass kPass>
-void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, double* dv_out,
+void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
               double* drho_out) {
   static_assert(NeighbourLists::kChunks == 2);
   NeighbourLists& nl = s.neighbours;
@@ -29,7 +29,7 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
   job.hydrostatic_diffusion = p.numerics.diffusion_form == DiffusionForm::kFourtakas ? 1.0 : 0.0;
   job.gamma = p.numerics.gamma;
   job.rho0 = p.fluid.density;
-  job.gravity_over_gamma = kGravity / p.numerics.gamma;
+  job.gravity_over_gamma = (kGravity + a_g.y) / p.numerics.gamma;
   job.b_tait = p.b_tait;
   job.artificial = p.numerics.artificial_viscosity;
   job.c0 = p.c0;
@@ -53,27 +53,27 @@ void run_pass(const SimParams& p, SimState& s, double a_g, double* du_out, doubl
   if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
   if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
   // from sorted into fluid order, with the body force per unit mass in the tank frame
-  // (inertial -a_g along x, gravity along -y)
+  // (inertial -a_g along x, gravity and the inertial -a_v along -y: -(g + a_v))
   for (int a = 0; a < total; ++a) {
     const int k = nl.order[a];
     if (k >= n) continue;
     if constexpr (kMomentum) {
-      du_out[k] = nl.sax[a] - a_g;
-      dv_out[k] = nl.say[a] - kGravity;
+      du_out[k] = nl.sax[a] - a_g.x;
+      dv_out[k] = nl.say[a] - (kGravity + a_g.y);
     }
     if constexpr (kDensity) drho_out[k] = nl.sdrho[a];
   }
 }
 
 
-template void run_pass<Pass::kFused>(const SimParams&, SimState&, double, double*, double*, double*);
-template void run_pass<Pass::kGradient>(const SimParams&, SimState&, double, double*, double*, double*);
-template void run_pass<Pass::kContinuity>(const SimParams&, SimState&, double, double*, double*, double*);
-template void run_pass<Pass::kForce>(const SimParams&, SimState&, double, double*, double*, double*);
+template void run_pass<Pass::kFused>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);
+template void run_pass<Pass::kGradient>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);
+template void run_pass<Pass::kContinuity>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);
+template void run_pass<Pass::kForce>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);
 
 }  // namespace sph
 
-void compute_rates(const SimParams& p, SimState& s, double a_g, ParticleRates& rates) {
+void compute_rates(const SimParams& p, SimState& s, GroundAccel a_g, ParticleRates& rates) {
   rates.resize(p.particles);
   sph::run_pass<sph::Pass::kFused>(p, s, a_g, rates.du.data(), rates.dv.data(),
                                    rates.drho.data());

@@ -23,8 +23,8 @@ SymplecticRates& rates_of(const SimParams& p, SimState& s) {
 }  // namespace
 }  // namespace sph
 
-StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, double a_g_start,
-                           double a_g_end) {
+StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAccel a_g_start,
+                           GroundAccel a_g_end) {
   SymplecticRates& rates = sph::rates_of(p, s);
   const int n = p.particles;
   double* __restrict x = s.particles.x.data();
@@ -146,8 +146,8 @@ class StormerVerlet final : public TimeIntegrator {
     return left < 2.0 * limit ? left / std::ceil(left / limit - 1e-9) : limit;
   }
   void prepare(const SimParams& p, SimState& s) const override { rates_of(p, s); }
-  StepStatus advance(const SimParams& p, SimState& s, double dt, double a_start,
-                     double a_end) const override {
+  StepStatus advance(const SimParams& p, SimState& s, double dt, GroundAccel a_start,
+                     GroundAccel a_end) const override {
     return step_symplectic(p, s, dt, a_start, a_end);
   }
 };

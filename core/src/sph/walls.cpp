@@ -36,11 +36,12 @@ void MirroredGhosts::build(const SimParams& p, const Particles& fluid, WallGhost
   }
 }
 
-void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, double a_g) {
+void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAccel a_g) {
   const Particles& fluid = s.particles;
   NeighbourLists& nl = s.neighbours;
   const int n = p.particles, total = n + s.ghosts.count;
   const bool hydrostatic = p.numerics.hydrostatic_ghosts;
+  const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
   for (int a = 0; a < total; ++a) {
     const int k = nl.order[a];
     if (k < n) {
@@ -51,7 +52,7 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, double a_g
     double pg = fluid.p[src];
     if (hydrostatic)
       pg += fluid.rho[src] *
-            (-a_g * (nl.kin[4 * a] - fluid.x[src]) - kGravity * (nl.kin[4 * a + 1] - fluid.y[src]));
+            (fx * (nl.kin[4 * a] - fluid.x[src]) + fy * (nl.kin[4 * a + 1] - fluid.y[src]));
     nl.mat[4 * a + 2] = pg / (fluid.rho[src] * fluid.rho[src]);
   }
 }

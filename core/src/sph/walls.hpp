@@ -17,9 +17,9 @@ struct MirroredGhosts {
 
   // p / rho^2 of fluid and ghosts into the sorted records (mat[4 a + 2]). Ghosts take the
   // pressure of their source (seed eq. 14) or, with hydrostatic_ghosts, that pressure plus
-  // rho f . (x_ghost - x_source) for the body force f = (-a_g, -g), so that a liquid in
+  // rho f . (x_ghost - x_source) for the body force f = (-a_g.x, -(g + a_g.y)), so that a liquid in
   // hydrostatic equilibrium sees the same pressure gradient across the wall as inside it.
-  static void gather_pressure(const SimParams& p, SimState& s, double a_g);
+  static void gather_pressure(const SimParams& p, SimState& s, GroundAccel a_g);
 
   // Bounce-back (seed eq. 15): within br of a wall of the L x H tank, a velocity component
   // toward it is reversed and scaled by the restitution e. Returns whether any component was.

@@ -68,13 +68,23 @@ struct JobSpec {
   std::string record_name;
   double scale = 1.0;              // factor applied to the record
   double start = 0.0, end = 0.0;   // s, the window in the record's time base
+  // "excitation.vertical": a second record, positive up, scaled on its own and windowed like
+  // the horizontal one (m/s^2); none = horizontal shaking only
+  std::optional<core::Accelerogram> vertical;
+  core::RecordInfo vertical_source;  // the vertical record as given
+  std::string vertical_name;
+  double vertical_scale = 1.0;
   std::optional<ResolutionChoice> resolution;  // set when the resolution was chosen by "auto"
   std::optional<core::EnsembleSpec> ensemble;  // "ensemble": {"members", "seed"}; SPH only
 };
 
 /// The run parameters of a job's SPH model (core::derive_params with the record's peak
-/// acceleration, which an automatic time step needs).
+/// acceleration, which an automatic time step needs; with a vertical record, the peak whose
+/// body force hypot(g, peak) equals the largest hypot(a_h, g + a_v) of the two peaks).
 core::SimParams sim_params(const JobSpec& job);
+
+/// The ground motion of a job: its record and, when given, its vertical record.
+core::GroundMotion ground_motion(const JobSpec& job);
 
 /// Looks up a stored record by id (the service's records); nullopt when unknown.
 using RecordResolver = std::function<std::optional<core::Accelerogram>(const std::string& id)>;
@@ -100,7 +110,8 @@ nlohmann::json effective_parameters(const JobSpec& job);
 ///   eta / h_l <= 0.1        small amplitude relative to depth;
 ///   k_1 eta   <= 0.1        small slope, k_1 = pi / L;
 ///   h_l / L   >= 0.1        not shallow water (bores and hydraulic jumps below);
-///   eta       <= 0.5 (H - h_l)   well clear of the roof.
+///   eta       <= 0.5 (H - h_l)   well clear of the roof;
+/// and, with a vertical record, its peak at most 0.3 g (parametric sloshing, THEORY.md 3.4).
 struct ModelChoice {
   Model model = Model::kSph;  // kLinear or kSph
   std::string reason;         // the figures and the limit that decided

@@ -12,6 +12,16 @@ namespace slosh::core {
 /// the value of the seed paper (section 2).
 inline constexpr double kGravity = 9.81;
 
+/// The tank's rigid acceleration at one instant (m/s^2): horizontal along +x and vertical,
+/// positive up. A number converts to a horizontal acceleration alone, as the engine took it
+/// before vertical shaking existed.
+struct GroundAccel {
+  double x = 0.0;  // m/s^2, horizontal
+  double y = 0.0;  // m/s^2, vertical, positive up
+  constexpr GroundAccel(double horizontal = 0.0, double vertical = 0.0)  // NOLINT: implicit
+      : x(horizontal), y(vertical) {}
+};
+
 /// Summary figures of a record, as reported to users.
 struct RecordInfo {
   std::size_t npts = 0;   // number of samples
@@ -65,6 +75,18 @@ class Accelerogram {
   std::string name_;
   bool uniform_ = false;       // samples at exact multiples of dt_ from time_[0]
   double dt_ = 0.0;            // s, spacing when uniform_
+};
+
+/// The ground motion that drives a run: the horizontal record (m/s^2, along +x) and, when given,
+/// a vertical one (m/s^2, positive up) on the same window. A record alone converts to it:
+/// horizontal shaking only. Holds references: it lives no longer than the records.
+struct GroundMotion {
+  const Accelerogram& horizontal;
+  const Accelerogram* vertical = nullptr;
+  GroundMotion(const Accelerogram& h, const Accelerogram* v = nullptr)  // NOLINT: implicit
+      : horizontal(h), vertical(v) {}
+  /// Both components at time t (s), zero outside their records.
+  GroundAccel at(double t) const { return {horizontal.at(t), vertical ? vertical->at(t) : 0.0}; }
 };
 
 /// A deterministic synthetic ground motion for examples and defaults: a sum of 40 sinusoids

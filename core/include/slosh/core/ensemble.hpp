@@ -31,7 +31,7 @@ std::uint64_t member_perturbation_seed(std::uint64_t seed, int member);
 /// share of the whole ensemble's simulated time. When a member diverges the others go on and
 /// the result's status is kDiverged with that member's reason; a cancellation stops all.
 /// Diagnostics are member 0's, except wall_seconds, the ensemble's wall time.
-RunResult run_ensemble(const SimParams& params, const Accelerogram& record,
+RunResult run_ensemble(const SimParams& params, const GroundMotion& motion,
                        const OutputSpec& output, const EnsembleSpec& ensemble,
                        const RunControl& control = {});
 

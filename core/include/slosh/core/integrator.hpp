@@ -32,8 +32,8 @@ class TimeIntegrator {
   virtual void prepare(const SimParams& params, SimState& state) const = 0;
   /// Advances the state by dt under the ground acceleration a_start (m/s^2) at the start of
   /// the step and a_end at its end, with the end-of-step checks of step() (sph.hpp).
-  virtual StepStatus advance(const SimParams& params, SimState& state, double dt, double a_start,
-                             double a_end) const = 0;
+  virtual StepStatus advance(const SimParams& params, SimState& state, double dt,
+                             GroundAccel a_start, GroundAccel a_end) const = 0;
 };
 
 /// The integrator of a kind: the one place that maps an Integrator to its type.

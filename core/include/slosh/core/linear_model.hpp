@@ -37,8 +37,11 @@ double sloshing_omega(double length, double depth, int n);
 /// at the probes are eta(x) = sum beta_n cos(k_n x) (x from the left wall), the force
 /// F/B = rho [L h a_g - sum (2/k_n^2) beta_n''] (THEORY.md 1.4). Output times and peaks follow
 /// OutputSpec like run_sph(); snapshots are not produced.
+/// A vertical component of the motion adds the rigid pressure rho a_v (h - y) to the gauges
+/// (THEORY.md 3.4) and nothing else: its moments vanish about the centre line, and the
+/// parametric (Mathieu) sloshing it can drive is ignored, as the result's pressure_filter says.
 RunResult run_linear(const TankSpec& tank, const FluidSpec& fluid, const LinearSpec& spec,
-                     const Accelerogram& record, const OutputSpec& output);
+                     const GroundMotion& motion, const OutputSpec& output);
 
 /// Free decay from the tilted surface eta_0(x) = -theta (x - L/2) with zero velocity
 /// (THEORY.md 1.3, the Faltinsen 1978 cross-check): elevation at x (m from the left wall)

@@ -36,7 +36,9 @@ struct RunControl {
 /// failure ends the run with status kDiverged and the reason; a cancellation with kCancelled.
 /// With numerics.settle_time > 0 the liquid first settles at rest (settle(), sph.hpp), which is
 /// neither sampled nor cancellable; a failure there ends the run as kDiverged at the start.
-RunResult run_sph(const SimParams& params, const Accelerogram& record, const OutputSpec& output,
+/// The motion's vertical component, when given, adds to gravity: the liquid feels -(g + a_v)
+/// along y in the tank frame.
+RunResult run_sph(const SimParams& params, const GroundMotion& motion, const OutputSpec& output,
                   const RunControl& control = {});
 
 }  // namespace slosh::core

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "slosh/core/accelerogram.hpp"
 #include "slosh/core/params.hpp"
 
 namespace slosh::core {
@@ -210,14 +211,14 @@ struct StepStatus {
   std::string reason;  // what failed and where; empty when ok
 };
 
-/// Advances the state by params.dt under the ground acceleration a_g (m/s^2, the record's value
-/// at state.time), with the integrator of params.numerics. AB4: rates are evaluated at the
+/// Advances the state by params.dt under the ground acceleration a_g (m/s^2, the records' values
+/// at state.time: horizontal, and vertical positive up, which adds to gravity), with the integrator of params.numerics. AB4: rates are evaluated at the
 /// current state and the AB4 history (lower order for the first three steps) advances velocity
 /// and density, Crank-Nicolson the positions; bounce-back is applied to the new velocities.
 /// kSymplectic: step_symplectic() with a_g held over the step. Checks for non-finite values,
 /// particles outside the tank and density deviations beyond
 /// params.numerics.max_density_deviation.
-StepStatus step(const SimParams& params, SimState& state, double a_g);
+StepStatus step(const SimParams& params, SimState& state, GroundAccel a_g);
 
 /// One kick-drift-kick Stormer-Verlet step of length dt (Integrator::kSymplectic), with the
 /// density drifted with the positions, as continuity makes it a function of them:
@@ -230,8 +231,8 @@ StepStatus step(const SimParams& params, SimState& state, double a_g);
 /// step). Three passes over the pairs, the kernel gradients computed once per position. dt may
 /// differ from step to step. Sets state.max_speed and state.max_acceleration for the next
 /// step's time_step_limits(). Checks as step().
-StepStatus step_symplectic(const SimParams& params, SimState& state, double dt, double a_g_start,
-                           double a_g_end);
+StepStatus step_symplectic(const SimParams& params, SimState& state, double dt,
+                           GroundAccel a_g_start, GroundAccel a_g_end);
 
 /// Settles a fresh state at rest (params.numerics.settle_time; nothing when 0): steps it with
 /// a_g = 0 while multiplying the velocities by exp(-dt / settle_damping_time) after each step,
@@ -251,7 +252,8 @@ void refresh_neighbours(const SimParams& params, SimState& state);
 /// the wall force into state.wall_force, without advancing time or touching the integrator's
 /// data; for the run's initial wall force and for tests of the discretisation.
 /// Precondition: refresh_neighbours() was called for the current positions.
-void compute_rates(const SimParams& params, SimState& state, double a_g, ParticleRates& rates);
+void compute_rates(const SimParams& params, SimState& state, GroundAccel a_g,
+                   ParticleRates& rates);
 
 /// Runs the pair loop on `threads` threads (1 or 2; more are capped at kChunks): starts a
 /// helper thread owned by the state, which it stops when the state is destroyed. Results do not

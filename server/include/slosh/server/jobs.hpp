@@ -37,10 +37,12 @@ struct JobState {
   std::string error;              // failed: what went wrong
   std::string reason;             // diverged or cancelled: why the run ended early
   std::string record_id;          // the stored record the job uses, empty if none
+  std::string vertical_record_id; // the stored record of excitation.vertical, empty if none
 };
 
 /// {id, status, progress, sim_time, steps_per_second, eta_seconds, created, started, finished,
-/// effective, error, reason, record_id}, with null for empty strings. with_effective = false
+/// effective, error, reason, record_id}, with null for empty strings, and vertical_record_id
+/// when there is one. with_effective = false
 /// leaves out the (long) effective parameters, as the job list does.
 nlohmann::json state_to_json(const JobState& state, bool with_effective = true);
 
