@@ -641,6 +641,26 @@ json effective_parameters(const JobSpec& job) {
                      {"sloshing_height_aci", cc.sloshing_height_aci},
                      {"freeboard", cc.freeboard},
                      {"freeboard_ok", cc.freeboard_ok}};
+  // the ACI 350.3 load figures per metre of breadth, elastic, beside the simulated peaks
+  const core::AciLoads aci = core::aci_loads(job.tank, job.fluid, cc, job.record,
+                                             job.vertical ? &*job.vertical : nullptr,
+                                             job.output.pressure_probes);
+  json aci_gauges = json::object();
+  for (const core::AciGaugePressure& g : aci.gauges)
+    aci_gauges[g.name] = {{"at", g.at},
+                          {"hydrostatic", g.hydrostatic},
+                          {"impulsive", g.impulsive},
+                          {"convective", g.convective},
+                          {"vertical", g.vertical},
+                          {"combined", g.combined}};
+  e["code_check"]["loads"] = {{"impulsive_shear", aci.impulsive_shear},
+                              {"convective_shear", aci.convective_shear},
+                              {"base_shear", aci.base_shear},
+                              {"moment_ebp", aci.moment_ebp},
+                              {"moment_ibp", aci.moment_ibp},
+                              {"vertical_accel_g", aci.vertical_accel_g},
+                              {"pressure_probes", std::move(aci_gauges)},
+                              {"clauses", aci.clauses}};
   if (job.model != Model::kLinear) {
     e["preset"] = job.preset;
     e["numerics"] = effective_numerics(p);

@@ -39,4 +39,45 @@ CodeCheck code_check(const TankSpec& tank, const FluidSpec& fluid, const Acceler
   return c;
 }
 
+AciLoads aci_loads(const TankSpec& tank, const FluidSpec& fluid, const CodeCheck& c,
+                   const Accelerogram& record, const Accelerogram* vertical,
+                   const std::vector<PressureProbe>& gauges) {
+  const double B = tank.breadth, H = tank.fill_height, rho = fluid.density;
+  AciLoads a;
+  a.impulsive_shear = c.impulsive_mass / B * record.info().pga;
+  a.convective_shear = c.convective_mass / B * c.sa_convective * kGravity;
+  a.base_shear = std::hypot(a.impulsive_shear, a.convective_shear);
+  a.moment_ebp = std::hypot(a.impulsive_shear * c.impulsive_height,
+                            a.convective_shear * c.convective_height);
+  a.moment_ibp = std::hypot(a.impulsive_shear * c.impulsive_height_ibp,
+                            a.convective_shear * c.convective_height_ibp);
+  a.vertical_accel_g = vertical ? vertical->info().pga_g : 0.0;
+  // Housner's linear distribution of a wall force P/2 acting at height hp, Pa at height y
+  auto distribution = [H](double force, double hp, double y) {
+    if (y > H) return 0.0;
+    return 0.5 * force * (4.0 * H - 6.0 * hp - (6.0 * H - 12.0 * hp) * y / H) / (H * H);
+  };
+  for (const PressureProbe& g : gauges) {
+    if (g.wall != Wall::kLeft && g.wall != Wall::kRight) continue;
+    AciGaugePressure p;
+    p.name = g.name;
+    p.at = g.at;
+    p.hydrostatic = g.at < H ? rho * kGravity * (H - g.at) : 0.0;
+    p.impulsive = distribution(a.impulsive_shear, c.impulsive_height, g.at);
+    p.convective = distribution(a.convective_shear, c.convective_height, g.at);
+    p.vertical = a.vertical_accel_g * p.hydrostatic;
+    p.combined = std::sqrt(p.impulsive * p.impulsive + p.convective * p.convective +
+                           p.vertical * p.vertical);
+    a.gauges.push_back(p);
+  }
+  a.clauses =
+      "ACI 350.3-06 (clause numbers as recalled in THEORY.md 3.1 and 3.4, unverified): 4.1.1 "
+      "impulsive and convective forces P_i, P_c (elastic: I = 1, R = 1; the impulsive mass "
+      "with the record's PGA, the convective with its 0.5 %-damped S_a(T_c)); 4.1.2 SRSS base "
+      "shear; 4.2 EBP moment with h_i, h_c; 4.3 IBP moment with h_i', h_c'; 5.3 Housner's linear "
+      "distributions of P_i/2 and P_c/2 along each wall; 4.1.4 vertical p_vy = (a_v/g) q_hy; "
+      "SRSS of the three pressures";
+  return a;
+}
+
 }  // namespace slosh::core

@@ -543,6 +543,7 @@ async function loadResult(job) {
   $("result-summary").textContent = summary;
   showPeaks(result);
   showFreeboard(result);
+  showLoadCheck(result);
   drawElevations();
   drawLoads();
   setDownloads(job.id);
@@ -746,6 +747,41 @@ function drawLoads() {
     { label: "IBP (walls and bottom)", x: result.time, y: moment.ibp || [], colour: kSeriesColours[2] },
   ], { xLabel: "t (s)", yLabel: "N m/m" });
   return drawn;
+}
+
+// The ACI 350.3 load figures of result.effective.code_check.loads beside the simulated peaks.
+function showLoadCheck(result) {
+  const loads = (result.effective && result.effective.code_check && result.effective.code_check.loads) || null;
+  const body = $("load-check").tBodies[0];
+  body.replaceChildren();
+  $("load-clauses").textContent = loads ? loads.clauses : "";
+  if (!loads) return;
+  const peaks = result.peaks || {};
+  const moment = peaks.moment || {};
+  const gaugePeaks = peaks.pressure_probes || {};
+  const rows = [
+    ["base shear (N/m), SRSS of impulsive " + fixed(loads.impulsive_shear, 1) + " and convective " +
+         fixed(loads.convective_shear, 1),
+     fixed(loads.base_shear, 1), peaks.force && fixed(peaks.force.max_abs, 1), "base_shear"],
+    ["overturning moment EBP (N m/m)", fixed(loads.moment_ebp, 2),
+     moment.ebp && fixed(moment.ebp.max_abs, 2), "moment_ebp"],
+    ["overturning moment IBP (N m/m)", fixed(loads.moment_ibp, 2),
+     moment.ibp && fixed(moment.ibp.max_abs, 2), "moment_ibp"],
+  ];
+  for (const [name, g] of Object.entries(loads.pressure_probes || {})) {
+    const sim = gaugePeaks[name];
+    rows.push([`${name}: hydrostatic ${fixed(g.hydrostatic, 0)} + SRSS(impulsive ${fixed(g.impulsive, 0)}, ` +
+                   `convective ${fixed(g.convective, 0)}, vertical ${fixed(g.vertical, 0)}) (Pa)`,
+               fixed(g.hydrostatic + g.combined, 0), sim && fixed(sim.max, 0), `pressure.${name}`]);
+  }
+  for (const [label, aci, sim, key] of rows) {
+    const row = body.insertRow();
+    row.insertCell().textContent = label;
+    const a = row.insertCell();
+    a.textContent = aci;
+    a.dataset.loads = key;
+    row.insertCell().textContent = sim === undefined || sim === null ? "\u2013" : sim;
+  }
 }
 
 function drawElevations() {

@@ -69,6 +69,15 @@ TEST(JobDocument, PressureProbes) {
   EXPECT_EQ(e[1]["name"], "lid");
   EXPECT_EQ(e[1]["wall"], "roof");
   EXPECT_DOUBLE_EQ(e[1]["at"].get<double>(), 0.4);
+  // the ACI 350.3 loads beside them: distributions at the side-wall gauges only
+  const json loads = effective_parameters(job)["code_check"]["loads"];
+  for (const char* key : {"impulsive_shear", "convective_shear", "base_shear", "moment_ebp",
+                          "moment_ibp", "vertical_accel_g", "clauses"})
+    EXPECT_TRUE(loads.contains(key)) << key;
+  EXPECT_GT(loads["base_shear"].get<double>(), 0.0);
+  EXPECT_TRUE(loads["pressure_probes"].contains("wall_low"));
+  EXPECT_FALSE(loads["pressure_probes"].contains("lid"));
+  EXPECT_NEAR(loads["pressure_probes"]["wall_low"]["hydrostatic"].get<double>(), 1000 * 9.81 * 0.08, 1e-9);
 }
 
 // excitation.vertical: a record in any form, scaled on its own, on the horizontal window; its

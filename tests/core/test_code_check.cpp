@@ -74,5 +74,54 @@ TEST(CodeCheck, FirstModeHeightIsTheOneModeLinearPeak) {
   EXPECT_NEAR(c.sloshing_height_aci / c.sloshing_height_first_mode, 1.0 / 0.8106, 0.05);
 }
 
+// The ACI 350.3 loads of the worked example (THEORY.md section 6, per metre of breadth, here a
+// breadth of 2 m to check the division by it): the impulsive mass 11.52 kg/m times the PGA, the
+// convective 27.81 kg/m times S_a(T_c), their SRSS, the moments at the EBP and IBP heights;
+// Housner's wall distributions integrate to half of each force and act at its height (Simpson
+// over 101 gauges, exact for the linear profiles), and the vertical pressure is the peak a_v/g
+// times the hydrostatic one.
+TEST(CodeCheck, AciLoadsOfTheWorkedExample) {
+  TankSpec tank;
+  tank.length = 0.4;
+  tank.height = 0.4;
+  tank.fill_height = 0.1;
+  tank.breadth = 2.0;
+  const Accelerogram rec = harmonic(0.5, 1.0, 5.0, 0.01);
+  const Accelerogram vertical = harmonic(0.2 * kGravity, 3.0, 5.0, 0.01);
+  const CodeCheck c = code_check(tank, FluidSpec{}, rec);
+  const int n = 100;
+  std::vector<PressureProbe> gauges;
+  for (int k = 0; k <= n; ++k) gauges.push_back({std::to_string(k), Wall::kLeft, 0.1 * k / n});
+  gauges.push_back({"floor", Wall::kBottom, 0.2});  // no distribution on the bottom
+  const AciLoads a = aci_loads(tank, FluidSpec{}, c, rec, &vertical, gauges);
+  const double pga = rec.info().pga, sa = c.sa_convective * kGravity;
+  EXPECT_NEAR(a.impulsive_shear, 0.28812 * 40.0 * pga, 5e-5 * 40.0 * pga);
+  EXPECT_NEAR(a.convective_shear, 0.69528 * 40.0 * sa, 5e-5 * 40.0 * sa);
+  EXPECT_DOUBLE_EQ(a.base_shear, std::hypot(a.impulsive_shear, a.convective_shear));
+  EXPECT_DOUBLE_EQ(a.moment_ebp, std::hypot(a.impulsive_shear * c.impulsive_height,
+                                            a.convective_shear * c.convective_height));
+  EXPECT_DOUBLE_EQ(a.moment_ibp, std::hypot(a.impulsive_shear * c.impulsive_height_ibp,
+                                            a.convective_shear * c.convective_height_ibp));
+  EXPECT_NEAR(a.vertical_accel_g, 0.2, 1e-3);  // the sampled sine's peak
+  ASSERT_EQ(a.gauges.size(), std::size_t(n + 1));
+  double fi = 0.0, fc = 0.0, mi = 0.0, mc = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double w = (k == 0 || k == n ? 1.0 : k % 2 ? 4.0 : 2.0) * 0.1 / (3.0 * n);
+    const AciGaugePressure& g = a.gauges[k];
+    fi += w * g.impulsive;
+    fc += w * g.convective;
+    mi += w * g.impulsive * g.at;
+    mc += w * g.convective * g.at;
+    EXPECT_NEAR(g.vertical, a.vertical_accel_g * 1000.0 * kGravity * (0.1 - g.at), 1e-9);
+    EXPECT_NEAR(g.combined, std::sqrt(g.impulsive * g.impulsive + g.convective * g.convective +
+                                      g.vertical * g.vertical), 1e-9);
+  }
+  EXPECT_NEAR(fi, a.impulsive_shear / 2.0, 1e-9);
+  EXPECT_NEAR(fc, a.convective_shear / 2.0, 1e-9);
+  EXPECT_NEAR(mi / fi, c.impulsive_height, 1e-9);
+  EXPECT_NEAR(mc / fc, c.convective_height, 1e-9);
+  EXPECT_FALSE(a.clauses.empty());
+}
+
 }  // namespace
 }  // namespace slosh::core

@@ -283,6 +283,16 @@ def run(args, tmp, started):
           (("NOT OK" not in checks["freeboard_ok"]) == bool(cc["freeboard_ok"])),
           f"verdict {checks['freeboard_ok']!r} for freeboard_ok = {cc['freeboard_ok']}")
 
+    # the loads check shown is the result's code_check.loads
+    loads = cc["loads"]
+    shown_loads = session.execute(DATA_TEXTS, "loads")
+    print("loads check shown:", shown_loads)
+    check_close(shown_loads["base_shear"], loads["base_shear"], 0.05 + 1e-9, "ACI base shear (N/m)")
+    check_close(shown_loads["moment_ibp"], loads["moment_ibp"], 0.005 + 1e-9, "ACI IBP moment (N m/m)")
+    for name, g in loads["pressure_probes"].items():
+        check_close(shown_loads[f"pressure.{name}"], g["hydrostatic"] + g["combined"], 0.5 + 1e-9,
+                    f"ACI pressure at {name} (Pa)")
+
     # the chart and the animation are drawn
     check_canvas(session, "elevation-chart", 0.01, 3, "elevation chart")
     check_canvas(session, "pressure-chart", 0.01, 3, "wall pressure chart")
