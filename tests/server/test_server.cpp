@@ -654,7 +654,7 @@ TEST_F(ServerTest, JsonJobRunsAndServesEveryResultForm) {
   ASSERT_EQ(rows.size(), kShortSamples + 1);
   EXPECT_EQ(rows[0], "t,left,centre,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
   for (std::size_t i = 1; i < rows.size(); ++i)
-    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 5) << rows[i];
+    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 8) << rows[i];
   EXPECT_EQ(std::stod(rows[2].substr(0, rows[2].find(','))), result["time"][1].get<double>());
 
   // HDF5, saved and opened
