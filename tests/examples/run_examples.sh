@@ -94,10 +94,11 @@ d = sys.argv[1]
 with open(d + "/result.h5", "rb") as f:
     assert f.read(8) == b"\x89HDF\r\n\x1a\n", "result.h5 lacks the HDF5 signature"
 rows = list(csv.reader(open(d + "/result.csv")))
-assert rows[0] == ["t", "left", "right", "force", "kinetic_energy"], rows[0]
+assert rows[0] == ["t", "left", "right", "force", "kinetic_energy", "moment_ebp", "moment_ibp",
+                   "roof_force"], rows[0]
 assert len(rows) == 1 + 251, f"{len(rows) - 1} rows, expected 251 (0 to 2.5 s every 0.01 s)"
 for row in rows[1:]:
-    assert len(row) == 5 and all(float(v) == float(v) for v in row), row
+    assert len(row) == 8 and all(float(v) == float(v) for v in row), row
 assert abs(float(rows[-1][0]) - 2.5) < 1e-9, rows[-1]
 r = json.load(open(d + "/result.json"))
 assert r["status"] == "succeeded" and r["model"] == "sph", (r["status"], r["model"])
