@@ -1159,6 +1159,18 @@ components:
                   type: object
                   properties:
                     max_abs: {$ref: "#/components/schemas/EnsembleStats"}
+                moment:
+                  type: object
+                  description: Of the members' max |EBP| and max |IBP| moments (docs/loads.md).
+                  properties:
+                    ebp:
+                      type: object
+                      properties:
+                        max_abs: {$ref: "#/components/schemas/EnsembleStats"}
+                    ibp:
+                      type: object
+                      properties:
+                        max_abs: {$ref: "#/components/schemas/EnsembleStats"}
             member_peaks:
               type: array
               items:
@@ -1182,6 +1194,17 @@ components:
                     properties:
                       max_abs: {type: number}
                       t: {type: number}
+                  moment:
+                    type: object
+                    properties:
+                      ebp:
+                        type: object
+                        properties:
+                          max_abs: {type: number}
+                      ibp:
+                        type: object
+                        properties:
+                          max_abs: {type: number}
         snapshots:
           type: array
           maxItems: 0

@@ -277,6 +277,8 @@ int main(int argc, char** argv) {
       line(("probe " + result.probes[j].probe.name + " min").c_str(), e.probe_min[j], "m");
     }
     line("max |force|", e.force_max_abs, "N/m");
+    line("max |moment EBP|", e.moment_ebp_max_abs, "N m/m");
+    line("max |moment IBP|", e.moment_ibp_max_abs, "N m/m");
   }
   if (result.status != slosh::core::RunStatus::kSucceeded) {
     std::fprintf(stderr, "slosh: %s: %s\n", slosh::core::to_string(result.status), result.reason.c_str());

@@ -33,6 +33,8 @@ EnsembleMember member_of(int k, const RunResult& r) {
   }
   m.force_max_abs = r.force_max_abs;
   m.force_t_max = r.force_t_max;
+  m.moment_ebp_max_abs = r.loads.moment_ebp_max_abs;
+  m.moment_ibp_max_abs = r.loads.moment_ibp_max_abs;
   m.force = r.force;
   return m;
 }
@@ -113,7 +115,7 @@ RunResult run_ensemble(const SimParams& p, const GroundMotion& motion, const Out
   e.seed = ensemble.seed;
   const std::size_t probes = out.probes.size();
   std::vector<std::vector<double>> maxima(probes), minima(probes);
-  std::vector<double> force;
+  std::vector<double> force, ebp, ibp;
   e.member.push_back(member_of(0, out));
   for (int k = 1; k < n; ++k) e.member.push_back(member_of(k, results[k]));
   for (const EnsembleMember& m : e.member) {
@@ -124,12 +126,16 @@ RunResult run_ensemble(const SimParams& p, const GroundMotion& motion, const Out
       minima[j].push_back(m.probes[j].min);
     }
     force.push_back(m.force_max_abs);
+    ebp.push_back(m.moment_ebp_max_abs);
+    ibp.push_back(m.moment_ibp_max_abs);
   }
   for (std::size_t j = 0; j < probes; ++j) {
     e.probe_max.push_back(ensemble_stats(maxima[j]));
     e.probe_min.push_back(ensemble_stats(minima[j]));
   }
   e.force_max_abs = ensemble_stats(force);
+  e.moment_ebp_max_abs = ensemble_stats(ebp);
+  e.moment_ibp_max_abs = ensemble_stats(ibp);
   // the envelope over the members that succeeded (their series all have RunResult::time's
   // length)
   const std::size_t samples = out.time.size();

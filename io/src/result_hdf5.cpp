@@ -370,6 +370,8 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
       stats(result.probes[j].probe.name + ".min", e.probe_min[j]);
     }
     stats("force.max_abs", e.force_max_abs);
+    stats("moment.ebp.max_abs", e.moment_ebp_max_abs);
+    stats("moment.ibp.max_abs", e.moment_ibp_max_abs);
     Hid members = w.group(g, "/ensemble", "members");
     for (const core::EnsembleMember& m : e.member) {
       const std::string name = std::to_string(m.member);

@@ -117,13 +117,17 @@ json ensemble_to_json(const core::RunResult& result, const std::vector<std::size
                        {"end_time", number(m.end_time)},
                        {"probes", std::move(probes)},
                        {"force", {{"max_abs", number(m.force_max_abs)},
-                                  {"t", number(m.force_t_max)}}}});
+                                  {"t", number(m.force_t_max)}}},
+                       {"moment", {{"ebp", {{"max_abs", number(m.moment_ebp_max_abs)}}},
+                                   {"ibp", {{"max_abs", number(m.moment_ibp_max_abs)}}}}}});
   }
   return json{{"members", e.members},
               {"seed", e.seed},
               {"succeeded", e.succeeded},
               {"peaks", {{"probes", std::move(probe_stats)},
-                         {"force", {{"max_abs", stats_to_json(e.force_max_abs)}}}}},
+                         {"force", {{"max_abs", stats_to_json(e.force_max_abs)}}},
+                         {"moment", {{"ebp", {{"max_abs", stats_to_json(e.moment_ebp_max_abs)}}},
+                                     {"ibp", {{"max_abs", stats_to_json(e.moment_ibp_max_abs)}}}}}}},
               {"member_peaks", std::move(members)},
               {"envelope", {{"probes", std::move(envelope)},
                             {"force", {{"low", thinned(e.force_low, kept)},
@@ -297,6 +301,11 @@ core::EnsembleResult ensemble_from_json(const json& j, const std::vector<core::P
     e.probe_min.push_back(stats_from_json(p.at("min")));
   }
   e.force_max_abs = stats_from_json(peaks.at("force").at("max_abs"));
+  // absent from results written before the loads existed
+  if (peaks.contains("moment")) {
+    e.moment_ebp_max_abs = stats_from_json(peaks["moment"].at("ebp").at("max_abs"));
+    e.moment_ibp_max_abs = stats_from_json(peaks["moment"].at("ibp").at("max_abs"));
+  }
   const json& envelope = j.at("envelope");
   for (const core::ProbeSeries& s : probes) {
     e.elevation_low.push_back(numbers(envelope.at("probes").at(s.probe.name).at("low")));
@@ -314,6 +323,10 @@ core::EnsembleResult ensemble_from_json(const json& j, const std::vector<core::P
       member.probes.push_back(peak_from_json(m.at("probes").at(s.probe.name)));
     member.force_max_abs = number(m.at("force").at("max_abs"));
     member.force_t_max = number(m.at("force").at("t"));
+    if (m.contains("moment")) {
+      member.moment_ebp_max_abs = number(m["moment"].at("ebp").at("max_abs"));
+      member.moment_ibp_max_abs = number(m["moment"].at("ibp").at("max_abs"));
+    }
     e.member.push_back(std::move(member));
   }
   return e;

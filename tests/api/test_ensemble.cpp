@@ -135,6 +135,7 @@ TEST(EnsembleRun, MembersAreTheirSeedsRunsAndStatisticsAreOfTheirPeaks) {
     EXPECT_EQ(mk.member, k);
     EXPECT_EQ(mk.force, alone.force) << "member " << k;
     EXPECT_EQ(mk.force_max_abs, alone.force_max_abs) << "member " << k;
+    EXPECT_EQ(mk.moment_ibp_max_abs, alone.loads.moment_ibp_max_abs) << "member " << k;
     for (std::size_t j = 0; j < alone.probes.size(); ++j) {
       EXPECT_EQ(mk.elevation[j], alone.probes[j].elevation) << "member " << k;
       EXPECT_EQ(mk.probes[j].max, alone.probes[j].peak.max) << "member " << k;
@@ -149,11 +150,16 @@ TEST(EnsembleRun, MembersAreTheirSeedsRunsAndStatisticsAreOfTheirPeaks) {
   EXPECT_NE(e.member[2].force, e.member[1].force);
 
   // the statistics are those of the members' peaks
-  std::vector<double> left_max, force;
+  std::vector<double> left_max, force, ebp;
   for (const core::EnsembleMember& mk : e.member) {
     left_max.push_back(mk.probes[0].max);
     force.push_back(mk.force_max_abs);
+    ebp.push_back(mk.moment_ebp_max_abs);
   }
+  EXPECT_EQ(e.moment_ebp_max_abs.mean, core::ensemble_stats(ebp).mean);
+  EXPECT_EQ(e.moment_ebp_max_abs.max, core::ensemble_stats(ebp).max);
+  EXPECT_GT(e.moment_ebp_max_abs.sd, 0.0);
+  EXPECT_EQ(e.member[0].moment_ebp_max_abs, r.loads.moment_ebp_max_abs);
   const core::EnsembleStats lm = core::ensemble_stats(left_max), f = core::ensemble_stats(force);
   EXPECT_EQ(e.probe_max[0].mean, lm.mean);
   EXPECT_EQ(e.probe_max[0].p84, lm.p84);

@@ -97,6 +97,8 @@ core::RunResult make_ensemble_result() {
   e.probe_max = {{0.025, 0.005, 0.02, 0.03, 0.029}, {0.012, 0.002, 0.01, 0.014, 0.0137}};
   e.probe_min = {{-0.015, 0.005, -0.02, -0.01, -0.0108}, {-0.021, 0.001, -0.022, -0.02, -0.0202}};
   e.force_max_abs = {3.5, 0.5, 3.0, 4.0, 3.9};
+  e.moment_ebp_max_abs = {1.5, 0.25, 1.25, 1.75, 1.7};
+  e.moment_ibp_max_abs = {2.5, 0.5, 2.0, 3.0, 2.9};
   for (int k = 0; k < 3; ++k) {
     core::EnsembleMember m;
     m.member = k;
@@ -106,6 +108,8 @@ core::RunResult make_ensemble_result() {
     m.probes = {{0.02 + 0.01 * k, 0.2, -0.01 - 0.005 * k, 0.3}, {0.01 + 0.004 * k, 0.3, -0.02, 0.2}};
     m.force_max_abs = 3.0 + k;
     m.force_t_max = 0.1 * (k + 1);
+    m.moment_ebp_max_abs = 1.25 + 0.25 * k;
+    m.moment_ibp_max_abs = 2.0 + 0.5 * k;
     m.elevation = {{0.0, 0.01 * k, 0.02}, {0.0, -0.01, -0.02 * k}};
     m.force = {0.0, 1.5 * k, -3.0};
     e.member.push_back(m);
@@ -738,6 +742,8 @@ TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   EXPECT_EQ(e.at("succeeded"), 2);
   EXPECT_EQ(e.at("peaks").at("probes").at("left").at("max").at("p84"), 0.029);
   EXPECT_EQ(e.at("peaks").at("force").at("max_abs").at("sd"), 0.5);
+  EXPECT_EQ(e.at("peaks").at("moment").at("ibp").at("max_abs").at("p84"), 2.9);
+  EXPECT_EQ(e.at("member_peaks")[1].at("moment").at("ebp").at("max_abs"), 1.5);
   ASSERT_EQ(e.at("member_peaks").size(), 3u);
   EXPECT_EQ(e.at("member_peaks")[2].at("status"), "diverged");
   EXPECT_EQ(e.at("member_peaks")[1].at("probes").at("right").at("max"), 0.014);
@@ -748,6 +754,9 @@ TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   EXPECT_EQ(back.ensemble->seed, 42u);
   EXPECT_EQ(back.ensemble->probe_min[1].min, -0.022);
   EXPECT_EQ(back.ensemble->force_max_abs.mean, 3.5);
+  EXPECT_EQ(back.ensemble->moment_ebp_max_abs.min, 1.25);
+  EXPECT_EQ(back.ensemble->moment_ibp_max_abs.max, 3.0);
+  EXPECT_EQ(back.ensemble->member[2].moment_ibp_max_abs, 3.0);
   ASSERT_EQ(back.ensemble->member.size(), 3u);
   EXPECT_EQ(back.ensemble->member[2].reason, r.ensemble->member[2].reason);
   EXPECT_EQ(back.ensemble->member[1].probes[0].max, 0.03);

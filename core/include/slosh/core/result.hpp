@@ -138,6 +138,8 @@ struct EnsembleMember {
   std::vector<ProbePeak> probes;    // in the order of RunResult::probes
   double force_max_abs = 0.0;       // N/m, as RunResult::force_max_abs
   double force_t_max = 0.0;         // s
+  double moment_ebp_max_abs = 0.0;  // N m/m, as LoadSeries::moment_ebp_max_abs
+  double moment_ibp_max_abs = 0.0;  // N m/m
   std::vector<std::vector<double>> elevation;  // m, per probe, at RunResult::time (shorter
                                                // when the member stopped early)
   std::vector<double> force;        // N/m, at RunResult::time
@@ -153,6 +155,8 @@ struct EnsembleResult {
   std::vector<EnsembleStats> probe_max;   // per probe: of the members' peak maxima
   std::vector<EnsembleStats> probe_min;   // per probe: of the members' peak minima
   EnsembleStats force_max_abs;            // of the members' max |base shear|
+  EnsembleStats moment_ebp_max_abs;       // of the members' max |EBP moment|
+  EnsembleStats moment_ibp_max_abs;       // of the members' max |IBP moment|
   std::vector<EnsembleMember> member;     // every member, member 0 first
   // the envelope of the members that succeeded at each entry of RunResult::time: per probe the
   // lowest and highest elevation (m), and the lowest and highest force (N/m)
