@@ -474,7 +474,7 @@ paths:
     get:
       tags: [results]
       summary: The time series as CSV
-      description: "Header `t,<probe names...>,force,kinetic_energy`, one row per output time."
+      description: "Header `t,<probe names...>,force,kinetic_energy,moment_ebp,moment_ibp,roof_force,pressure_<gauge names...>`, one row per output time."
       operationId: getResultCsv
       responses:
         "200":
@@ -494,6 +494,7 @@ paths:
       summary: The engine's HDF5 file
       description: |
         `/parameters` (attributes), `/record/{time,accel}`, `/time`, `/probes/<name>`, `/force`,
+        `/pressure_probes/<name>` (attributes `wall`, `at`), `/moment/{ebp,ibp}`, `/roof_force`,
         `/peaks`, `/diagnostics`, `/snapshots/<i>/{position,velocity,density,pressure,surface}`.
         Sent as an attachment named `<id>.h5`.
       operationId: getResultH5
@@ -872,6 +873,21 @@ components:
             scale: {type: number, description: "Scale the record by this factor."}
             start: {type: number}
             end: {type: number}
+            vertical:
+              type: object
+              additionalProperties: false
+              required: [record]
+              description: >-
+                Vertical shaking, positive up, on the same window as the horizontal record: a
+                record in any form `record` takes (a stored one by `{"id"}` included; not as a
+                multipart part), scaled on its own. SPH feels -(g + a_v) along y; the linear
+                model adds the rigid rho a_v (h - y) to its pressures and ignores parametric
+                sloshing (its pressure_filter says so); model auto runs SPH when the vertical
+                peak exceeds 0.3 g.
+              properties:
+                record: {type: object, description: "As excitation.record."}
+                scale_to_pga: {type: number, description: "Scale the vertical record to this peak (g)."}
+                scale: {type: number, description: "Scale the vertical record by this factor."}
         numerics:
           # numerics schema: generated from the table in api/src/numerics_table.cpp by "cmake --build build --target openapi_numerics"; do not edit
           {
@@ -956,6 +972,20 @@ components:
                 properties:
                   name: {type: string}
                   x: {type: number}
+            pressure_probes:
+              type: array
+              description: >-
+                Wall pressure gauges (docs/loads.md); none by default. `at` is the height above
+                the bottom on a side wall, the distance from the left wall on the bottom and the
+                roof. Names are unique (1-64 characters without / \ , " or control characters).
+              items:
+                type: object
+                additionalProperties: false
+                required: [name, wall, at]
+                properties:
+                  name: {type: string}
+                  wall: {type: string, enum: [left, right, bottom, roof]}
+                  at: {type: number, minimum: 0, description: "m along the wall."}
             snapshots:
               description: A list of times, or {"every", "start", "end"}.
               oneOf:
@@ -1028,9 +1058,69 @@ components:
           description: >-
             N/m, horizontal force of the walls on the liquid per metre of breadth; for SPH the
             average over output.force_window before each time.
+        pressure_probes:
+          type: object
+          description: One entry per output.pressure_probes gauge (docs/loads.md).
+          additionalProperties:
+            type: object
+            properties:
+              wall: {type: string, enum: [left, right, bottom, roof]}
+              at: {type: number, description: "m along the wall."}
+              pressure:
+                type: array
+                items: {type: number, nullable: true}
+                description: Pa, gauge pressure (hydrostatic included), one per time.
+        moment:
+          type: object
+          description: >-
+            N m/m, overturning moments of the liquid's loads on the tank per metre of breadth
+            about the centre line of the bottom, counter-clockwise positive (x right, y up): a
+            tank accelerating toward +x sees a positive moment; zero at rest (docs/loads.md).
+          properties:
+            ebp:
+              type: array
+              items: {type: number, nullable: true}
+              description: Side-wall pressures only (ACI 350.3 EBP), one per time.
+            ibp:
+              type: array
+              items: {type: number, nullable: true}
+              description: Side walls and bottom (ACI 350.3 IBP), one per time.
+        roof_force:
+          type: array
+          items: {type: number, nullable: true}
+          description: N/m, the liquid's force on the roof, upward positive, one per time.
+        pressure_filter:
+          type: string
+          nullable: true
+          description: How the model obtains the wall pressures (what is averaged, over what).
         peaks:
           type: object
           properties:
+            pressure_probes:
+              type: object
+              additionalProperties:
+                type: object
+                properties:
+                  max: {type: number}
+                  t: {type: number}
+            moment:
+              type: object
+              properties:
+                ebp:
+                  type: object
+                  properties:
+                    max_abs: {type: number}
+                    t: {type: number}
+                ibp:
+                  type: object
+                  properties:
+                    max_abs: {type: number}
+                    t: {type: number}
+            roof_force:
+              type: object
+              properties:
+                max: {type: number}
+                t: {type: number}
             probes:
               type: object
               additionalProperties:
@@ -1090,6 +1180,18 @@ components:
                   type: object
                   properties:
                     max_abs: {$ref: "#/components/schemas/EnsembleStats"}
+                moment:
+                  type: object
+                  description: Of the members' max |EBP| and max |IBP| moments (docs/loads.md).
+                  properties:
+                    ebp:
+                      type: object
+                      properties:
+                        max_abs: {$ref: "#/components/schemas/EnsembleStats"}
+                    ibp:
+                      type: object
+                      properties:
+                        max_abs: {$ref: "#/components/schemas/EnsembleStats"}
             member_peaks:
               type: array
               items:
@@ -1113,6 +1215,17 @@ components:
                     properties:
                       max_abs: {type: number}
                       t: {type: number}
+                  moment:
+                    type: object
+                    properties:
+                      ebp:
+                        type: object
+                        properties:
+                          max_abs: {type: number}
+                      ibp:
+                        type: object
+                        properties:
+                          max_abs: {type: number}
         snapshots:
           type: array
           maxItems: 0

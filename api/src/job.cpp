@@ -72,7 +72,16 @@ double acoustic_time_ratio(const core::TankSpec& tank, const core::NumericsSpec&
 }
 
 core::SimParams sim_params(const JobSpec& job) {
-  return core::derive_params(job.tank, job.fluid, job.numerics, job.record.info().pga);
+  double peak = job.record.info().pga;  // m/s^2
+  if (job.vertical) {
+    const double g = core::kGravity, v = g + job.vertical->info().pga;
+    peak = std::sqrt(std::max(0.0, peak * peak + v * v - g * g));
+  }
+  return core::derive_params(job.tank, job.fluid, job.numerics, peak);
+}
+
+core::GroundMotion ground_motion(const JobSpec& job) {
+  return {job.record, job.vertical ? &*job.vertical : nullptr};
 }
 
 namespace {
@@ -174,9 +183,11 @@ core::Accelerogram parse_text_record(const std::string& text,
   }
 }
 
-// excitation.record in any of its forms: a path, inline text, an array, or a stored id
-core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::string& name) {
-  Fields f(j, "excitation.record");
+// excitation.record (or the record at `where`) in any of its forms: a path, inline text, an
+// array, or a stored id
+core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::string& name,
+                                const std::string& where = "excitation.record") {
+  Fields f(j, where);
   std::optional<io::RecordFormat> format;
   if (f.has("format")) {
     const std::string s = f.string("format", "");
@@ -186,8 +197,8 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   const int forms = int(f.has("path")) + int(f.has("data")) + int(f.has("accel")) +
                     int(f.has("id")) + int(f.has("synthetic"));
   if (forms != 1)
-    throw ValidationError("excitation.record", "needs exactly one of \"path\", \"data\", "
-                                               "\"accel\", \"id\" or \"synthetic\"");
+    throw ValidationError(where, "needs exactly one of \"path\", \"data\", "
+                                 "\"accel\", \"id\" or \"synthetic\"");
   std::optional<double> dt;
   if (f.has("dt")) dt = f.bounded("dt", std::nullopt, 0.0, 10.0, true);
 
@@ -260,10 +271,32 @@ core::Accelerogram parse_record(const json& j, const ParseContext& ctx, std::str
   f.string("name", "");
   f.finish();
   if (rec.accel().size() > ctx.limits.max_record_points)
-    throw ValidationError("excitation.record", "has " + std::to_string(rec.accel().size()) +
-                                                   " samples, more than the limit max_record_points = " +
-                                                   std::to_string(ctx.limits.max_record_points));
+    throw ValidationError(where, "has " + std::to_string(rec.accel().size()) +
+                                     " samples, more than the limit max_record_points = " +
+                                     std::to_string(ctx.limits.max_record_points));
   return rec;
+}
+
+// The factor of "scale_to_pga" (g) or "scale" in the object f, at most one of them, for a
+// record whose peak is pga (m/s^2); 1 when neither. The scaled peak bounds every scaled sample,
+// so it must be finite (a denormal PGA scaled to 1 g needs an infinite factor).
+double parse_scale(Fields& f, double pga) {
+  if (f.has("scale_to_pga") && f.has("scale"))
+    throw ValidationError(f.at("scale"), "give either scale or scale_to_pga, not both");
+  double scale = 1.0;
+  if (f.has("scale_to_pga")) {
+    const double target = f.bounded("scale_to_pga", std::nullopt, 0.0, 100.0, true);
+    if (!(pga > 0.0))
+      throw ValidationError(f.at("scale_to_pga"), "the record's PGA is zero, it cannot be scaled");
+    scale = target * core::kGravity / pga;
+  } else if (f.has("scale")) {
+    scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
+  }
+  if (!std::isfinite(pga * scale))
+    throw ValidationError(f.at(f.has("scale_to_pga") ? "scale_to_pga" : "scale"),
+                          "the scaled record's peak is out of range (scale " + fmt(scale) +
+                              ", record PGA " + fmt(pga) + " m/s^2)");
+  return scale;
 }
 
 // The numerics block, read through its table (numerics_table.hpp): the preset gives the
@@ -420,23 +453,7 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     if (!f.has("record")) throw ValidationError("excitation.record", "is required");
     core::Accelerogram rec = parse_record(f.raw("record"), ctx, job.record_name);
     job.record_source = rec.info();
-    if (f.has("scale_to_pga") && f.has("scale"))
-      throw ValidationError("excitation.scale", "give either scale or scale_to_pga, not both");
-    job.scale = 1.0;
-    if (f.has("scale_to_pga")) {
-      const double pga = f.bounded("scale_to_pga", std::nullopt, 0.0, 100.0, true);
-      if (!(job.record_source.pga > 0.0))
-        throw ValidationError("excitation.scale_to_pga", "the record's PGA is zero, it cannot be scaled");
-      job.scale = pga * core::kGravity / job.record_source.pga;
-    } else if (f.has("scale")) {
-      job.scale = f.bounded("scale", 1.0, -1000.0, 1000.0, false);
-    }
-    // the scaled peak bounds every scaled sample: finite peak, finite record (a denormal PGA
-    // scaled to 1 g needs an infinite factor)
-    if (!std::isfinite(job.record_source.pga * job.scale))
-      throw ValidationError(f.has("scale_to_pga") ? "excitation.scale_to_pga" : "excitation.scale",
-                            "the scaled record's peak is out of range (scale " + fmt(job.scale) +
-                                ", record PGA " + fmt(job.record_source.pga) + " m/s^2)");
+    job.scale = parse_scale(f, job.record_source.pga);
     const double rec_start = rec.start_time(), rec_end = rec.end_time();
     job.start = f.number("start", rec_start);
     job.end = f.number("end", rec_end);
@@ -450,8 +467,23 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
       throw ValidationError("excitation.end", "a window of " + fmt(job.end - job.start) +
                                                   " s exceeds the limit max_duration = " +
                                                   fmt(ctx.limits.max_duration) + " s");
+    // a vertical record, positive up, scaled on its own, on the same window (THEORY.md 3.4)
+    std::optional<core::Accelerogram> vertical;
+    if (f.has("vertical")) {
+      Fields vf(f.raw("vertical"), f.at("vertical"));
+      if (!vf.has("record")) throw ValidationError(vf.at("record"), "is required");
+      vertical = parse_record(vf.raw("record"), ctx, job.vertical_name, vf.at("record"));
+      job.vertical_source = vertical->info();
+      job.vertical_scale = parse_scale(vf, job.vertical_source.pga);
+      vf.finish();
+    }
     f.finish();
     job.record = rec.scaled(job.scale).window(job.start, job.end);
+    if (vertical) job.vertical = vertical->scaled(job.vertical_scale).window(job.start, job.end);
+    if (vertical && job.model == Model::kPotential)
+      throw ValidationError(f.at("vertical"),
+                            "the potential model takes no vertical excitation (model sph, linear "
+                            "or auto, which runs SPH then)");
   }
 
   // output
@@ -494,6 +526,42 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
                                                 "] m, got " + fmt(probe.x));
         pf.finish();
         job.output.probes.push_back(probe);
+      }
+    }
+    if (f.has("pressure_probes")) {
+      const json& probes = f.raw("pressure_probes");
+      if (!probes.is_array())
+        throw ValidationError("output.pressure_probes", "must be a list of {name, wall, at}");
+      if (probes.size() > ctx.limits.max_probes)
+        throw ValidationError("output.pressure_probes", "more than the limit max_probes = " +
+                                                            std::to_string(ctx.limits.max_probes));
+      std::set<std::string> names;
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        Fields pf(probes[k], "output.pressure_probes[" + std::to_string(k) + "]");
+        core::PressureProbe probe;
+        probe.name = pf.required_string("name");
+        if (probe.name.empty() || probe.name.size() > 64 ||
+            probe.name.find_first_of("/\\,\"\n\r\t") != std::string::npos)
+          throw ValidationError(pf.at("name"), "must be 1-64 characters without / \\ , \" or control characters");
+        if (!names.insert(probe.name).second)
+          throw ValidationError(pf.at("name"), "duplicate pressure probe name \"" + probe.name + "\"");
+        const std::string wall = pf.required_string("wall");
+        if (wall == "left") probe.wall = core::Wall::kLeft;
+        else if (wall == "right") probe.wall = core::Wall::kRight;
+        else if (wall == "bottom") probe.wall = core::Wall::kBottom;
+        else if (wall == "roof") probe.wall = core::Wall::kRoof;
+        else
+          throw ValidationError(pf.at("wall"), "must be \"left\", \"right\", \"bottom\" or \"roof\", got \"" +
+                                                   wall + "\"");
+        probe.at = pf.number("at");
+        const bool side = probe.wall == core::Wall::kLeft || probe.wall == core::Wall::kRight;
+        const double extent = side ? job.tank.height : job.tank.length;
+        if (!(probe.at >= 0.0 && probe.at <= extent))
+          throw ValidationError(pf.at("at"), std::string(side ? "height above the bottom" : "distance from the left wall") +
+                                                 " must be within the " + wall + " wall [0, " + fmt(extent) +
+                                                 "] m, got " + fmt(probe.at));
+        pf.finish();
+        job.output.pressure_probes.push_back(probe);
       }
     }
     if (f.has("snapshots"))
@@ -591,7 +659,21 @@ json effective_parameters(const JobSpec& job) {
   const core::NumericsSpec& n = job.numerics;
   json probes = json::array();
   for (const core::Probe& probe : job.output.probes) probes.push_back({{"name", probe.name}, {"x", probe.x}});
+  json pressure_probes = json::array();
+  for (const core::PressureProbe& probe : job.output.pressure_probes)
+    pressure_probes.push_back(
+        {{"name", probe.name}, {"wall", core::to_string(probe.wall)}, {"at", probe.at}});
   const core::RecordInfo scaled = job.record.info();
+  json vertical_echo = nullptr;
+  if (job.vertical) {
+    const core::RecordInfo v = job.vertical->info();
+    vertical_echo = {{"record", job.vertical_name},
+                     {"npts", job.vertical_source.npts},
+                     {"record_pga_g", job.vertical_source.pga_g},
+                     {"scale", job.vertical_scale},
+                     {"pga_g", v.pga_g},
+                     {"pga_time", v.pga_time}};
+  }
   json e = {
       {"model", to_string(job.model)},
       {"tank", {{"length", job.tank.length}, {"breadth", job.tank.breadth},
@@ -607,9 +689,11 @@ json effective_parameters(const JobSpec& job) {
                       {"pga_g", scaled.pga_g},
                       {"pga_time", scaled.pga_time},
                       {"start", job.start},
-                      {"end", job.end}}},
+                      {"end", job.end},
+                      {"vertical", vertical_echo}}},
       {"output", {{"interval", job.output.interval}, {"force_window", job.output.force_window},
                   {"probes", probes},
+                  {"pressure_probes", pressure_probes},
                   {"snapshots", job.output.snapshot_times}}},
   };
   const core::CodeCheck cc = core::code_check(job.tank, job.fluid, job.record);
@@ -629,6 +713,26 @@ json effective_parameters(const JobSpec& job) {
                      {"sloshing_height_aci", cc.sloshing_height_aci},
                      {"freeboard", cc.freeboard},
                      {"freeboard_ok", cc.freeboard_ok}};
+  // the ACI 350.3 load figures per metre of breadth, elastic, beside the simulated peaks
+  const core::AciLoads aci = core::aci_loads(job.tank, job.fluid, cc, job.record,
+                                             job.vertical ? &*job.vertical : nullptr,
+                                             job.output.pressure_probes);
+  json aci_gauges = json::object();
+  for (const core::AciGaugePressure& g : aci.gauges)
+    aci_gauges[g.name] = {{"at", g.at},
+                          {"hydrostatic", g.hydrostatic},
+                          {"impulsive", g.impulsive},
+                          {"convective", g.convective},
+                          {"vertical", g.vertical},
+                          {"combined", g.combined}};
+  e["code_check"]["loads"] = {{"impulsive_shear", aci.impulsive_shear},
+                              {"convective_shear", aci.convective_shear},
+                              {"base_shear", aci.base_shear},
+                              {"moment_ebp", aci.moment_ebp},
+                              {"moment_ibp", aci.moment_ibp},
+                              {"vertical_accel_g", aci.vertical_accel_g},
+                              {"pressure_probes", std::move(aci_gauges)},
+                              {"clauses", aci.clauses}};
   if (job.model == Model::kSph || job.model == Model::kAuto) {
     e["preset"] = job.preset;
     e["numerics"] = effective_numerics(p);
@@ -643,8 +747,10 @@ json effective_parameters(const JobSpec& job) {
     e["time_step"] = core::to_string(n.time_step);
     if (n.time_step == core::TimeStepMode::kAuto) {
       // the criteria for the liquid at rest (flow speed 0.1 c0) under the record's peak
+      const double vertical_pga = job.vertical ? job.vertical->info().pga : 0.0;
       const core::TimeStepLimits l = core::time_step_limits(
-          n.integrator, p.h, p.c0, p.nu, 0.1 * p.c0, std::hypot(core::kGravity, job.record.info().pga));
+          n.integrator, p.h, p.c0, p.nu, 0.1 * p.c0,
+          std::hypot(core::kGravity + vertical_pga, job.record.info().pga));
       e["dt_limits"] = {{"acoustic", l.acoustic}, {"body_force", l.body_force},
                         {"viscous", l.viscous}, {"safety", n.dt_safety}};
     }

@@ -117,13 +117,17 @@ json ensemble_to_json(const core::RunResult& result, const std::vector<std::size
                        {"end_time", number(m.end_time)},
                        {"probes", std::move(probes)},
                        {"force", {{"max_abs", number(m.force_max_abs)},
-                                  {"t", number(m.force_t_max)}}}});
+                                  {"t", number(m.force_t_max)}}},
+                       {"moment", {{"ebp", {{"max_abs", number(m.moment_ebp_max_abs)}}},
+                                   {"ibp", {{"max_abs", number(m.moment_ibp_max_abs)}}}}}});
   }
   return json{{"members", e.members},
               {"seed", e.seed},
               {"succeeded", e.succeeded},
               {"peaks", {{"probes", std::move(probe_stats)},
-                         {"force", {{"max_abs", stats_to_json(e.force_max_abs)}}}}},
+                         {"force", {{"max_abs", stats_to_json(e.force_max_abs)}}},
+                         {"moment", {{"ebp", {{"max_abs", stats_to_json(e.moment_ebp_max_abs)}}},
+                                     {"ibp", {{"max_abs", stats_to_json(e.moment_ibp_max_abs)}}}}}}},
               {"member_peaks", std::move(members)},
               {"envelope", {{"probes", std::move(envelope)},
                             {"force", {{"low", thinned(e.force_low, kept)},
@@ -153,6 +157,17 @@ json result_to_json(const core::RunResult& result, const json& effective,
                                  {"elevation", thinned(series.elevation, kept)}};
     probe_peaks[series.probe.name] = peak_to_json(series.peak);
   }
+
+  // wall pressure gauges and loads (docs/loads.md)
+  json pressure_probes = json::object();
+  json pressure_peaks = json::object();
+  for (const core::PressureSeries& series : result.pressure_probes) {
+    pressure_probes[series.probe.name] = {{"wall", core::to_string(series.probe.wall)},
+                                          {"at", number(series.probe.at)},
+                                          {"pressure", thinned(series.pressure, kept)}};
+    pressure_peaks[series.probe.name] = {{"max", number(series.max)}, {"t", number(series.t_max)}};
+  }
+  const core::LoadSeries& loads = result.loads;
 
   // snapshots inside the time window
   json snapshots = json::array();
@@ -186,9 +201,18 @@ json result_to_json(const core::RunResult& result, const json& effective,
       {"time", thinned(result.time, kept)},
       {"probes", std::move(probes)},
       {"force", thinned(result.force, kept)},
+      {"pressure_probes", std::move(pressure_probes)},
+      {"moment", {{"ebp", thinned(loads.moment_ebp, kept)}, {"ibp", thinned(loads.moment_ibp, kept)}}},
+      {"roof_force", thinned(loads.roof_force, kept)},
+      {"pressure_filter", loads.filter.empty() ? json(nullptr) : json(loads.filter)},
       {"peaks",
        {{"probes", std::move(probe_peaks)},
-        {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}}}},
+        {"force", {{"max_abs", number(result.force_max_abs)}, {"t", number(result.force_t_max)}}},
+        {"pressure_probes", std::move(pressure_peaks)},
+        {"moment",
+         {{"ebp", {{"max_abs", number(loads.moment_ebp_max_abs)}, {"t", number(loads.moment_ebp_t_max)}}},
+          {"ibp", {{"max_abs", number(loads.moment_ibp_max_abs)}, {"t", number(loads.moment_ibp_t_max)}}}}},
+        {"roof_force", {{"max", number(loads.roof_force_max)}, {"t", number(loads.roof_force_t_max)}}}}},
       {"quality", std::move(quality)},
       {"ensemble", std::move(ensemble)},
       {"snapshots", std::move(snapshots)},
@@ -216,12 +240,22 @@ std::string result_to_csv(const core::RunResult& result) {
     out.push_back(',');
     append_field(out, series.probe.name);
   }
-  out += ",force,kinetic_energy\n";
+  out += ",force,kinetic_energy,moment_ebp,moment_ibp,roof_force";
+  for (const core::PressureSeries& series : result.pressure_probes) {
+    out.push_back(',');
+    append_field(out, "pressure_" + series.probe.name);
+  }
+  out.push_back('\n');
   for (std::size_t i = 0; i < result.time.size(); ++i) {
     append_number(out, result.time[i]);
     for (const core::ProbeSeries& series : result.probes) append_cell(out, series.elevation, i);
     append_cell(out, result.force, i);
     append_cell(out, result.diagnostics.kinetic_energy, i);
+    append_cell(out, result.loads.moment_ebp, i);
+    append_cell(out, result.loads.moment_ibp, i);
+    append_cell(out, result.loads.roof_force, i);
+    for (const core::PressureSeries& series : result.pressure_probes)
+      append_cell(out, series.pressure, i);
     out.push_back('\n');
   }
   return out;
@@ -277,6 +311,11 @@ core::EnsembleResult ensemble_from_json(const json& j, const std::vector<core::P
     e.probe_min.push_back(stats_from_json(p.at("min")));
   }
   e.force_max_abs = stats_from_json(peaks.at("force").at("max_abs"));
+  // absent from results written before the loads existed
+  if (peaks.contains("moment")) {
+    e.moment_ebp_max_abs = stats_from_json(peaks["moment"].at("ebp").at("max_abs"));
+    e.moment_ibp_max_abs = stats_from_json(peaks["moment"].at("ibp").at("max_abs"));
+  }
   const json& envelope = j.at("envelope");
   for (const core::ProbeSeries& s : probes) {
     e.elevation_low.push_back(numbers(envelope.at("probes").at(s.probe.name).at("low")));
@@ -294,6 +333,10 @@ core::EnsembleResult ensemble_from_json(const json& j, const std::vector<core::P
       member.probes.push_back(peak_from_json(m.at("probes").at(s.probe.name)));
     member.force_max_abs = number(m.at("force").at("max_abs"));
     member.force_t_max = number(m.at("force").at("t"));
+    if (m.contains("moment")) {
+      member.moment_ebp_max_abs = number(m["moment"].at("ebp").at("max_abs"));
+      member.moment_ibp_max_abs = number(m["moment"].at("ibp").at("max_abs"));
+    }
     e.member.push_back(std::move(member));
   }
   return e;
@@ -335,6 +378,49 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   }
   r.force_max_abs = number(peaks.at("force").at("max_abs"));
   r.force_t_max = number(peaks.at("force").at("t"));
+  // absent from results written before the loads existed
+  if (doc.contains("pressure_probes") && doc["pressure_probes"].is_object()) {
+    const json& gauges = doc["pressure_probes"];
+    std::vector<std::string> gauge_names;
+    const json* listed = nullptr;
+    if (doc.contains("effective") && doc["effective"].contains("output") &&
+        doc["effective"]["output"].contains("pressure_probes"))
+      listed = &doc["effective"]["output"]["pressure_probes"];
+    if (listed && listed->is_array() && listed->size() == gauges.size()) {
+      for (const json& p : *listed) gauge_names.push_back(p.at("name").get<std::string>());
+    } else {
+      for (auto it = gauges.begin(); it != gauges.end(); ++it) gauge_names.push_back(it.key());
+    }
+    for (const std::string& name : gauge_names) {
+      const json& g = gauges.at(name);
+      core::PressureSeries series;
+      series.probe.name = name;
+      const std::string wall = g.at("wall").get<std::string>();
+      for (core::Wall w : {core::Wall::kLeft, core::Wall::kRight, core::Wall::kBottom, core::Wall::kRoof})
+        if (wall == core::to_string(w)) series.probe.wall = w;
+      series.probe.at = number(g.at("at"));
+      series.pressure = numbers(g.at("pressure"));
+      const json& peak = peaks.at("pressure_probes").at(name);
+      series.max = number(peak.at("max"));
+      series.t_max = number(peak.at("t"));
+      r.pressure_probes.push_back(std::move(series));
+    }
+  }
+  if (doc.contains("moment") && doc["moment"].is_object()) {
+    core::LoadSeries& l = r.loads;
+    l.moment_ebp = numbers(doc["moment"].at("ebp"));
+    l.moment_ibp = numbers(doc["moment"].at("ibp"));
+    l.roof_force = numbers(doc.at("roof_force"));
+    if (doc.contains("pressure_filter") && doc["pressure_filter"].is_string())
+      l.filter = doc["pressure_filter"].get<std::string>();
+    const json& m = peaks.at("moment");
+    l.moment_ebp_max_abs = number(m.at("ebp").at("max_abs"));
+    l.moment_ebp_t_max = number(m.at("ebp").at("t"));
+    l.moment_ibp_max_abs = number(m.at("ibp").at("max_abs"));
+    l.moment_ibp_t_max = number(m.at("ibp").at("t"));
+    l.roof_force_max = number(peaks.at("roof_force").at("max"));
+    l.roof_force_t_max = number(peaks.at("roof_force").at("t"));
+  }
   // absent from results written before the verdict existed
   if (doc.contains("quality") && !doc.at("quality").is_null()) {
     core::Quality q;

@@ -73,6 +73,22 @@ core::RunResult make_result() {
   r.diagnostics.ground_work = {0.0, 0.4, 0.8, 0.9, 1.0};
   r.diagnostics.bounced_repeatedly = 2;
   r.diagnostics.bounce_force_max_abs = 1.5;
+  core::PressureSeries gauge;
+  gauge.probe = {"wall_a", core::Wall::kLeft, 0.02};
+  gauge.pressure = {100.0, 110.0, 120.0, 90.0, 95.0};
+  gauge.max = 120.0;
+  gauge.t_max = 0.2;
+  r.pressure_probes = {gauge};
+  r.loads.moment_ebp = {0.0, 0.5, -1.0, 0.25, 0.125};
+  r.loads.moment_ibp = {0.0, 1.5, -2.0, 0.75, 0.375};
+  r.loads.roof_force = {0.0, 0.0, 0.0, 4.0, 0.0};
+  r.loads.moment_ebp_max_abs = 1.0;
+  r.loads.moment_ebp_t_max = 0.2;
+  r.loads.moment_ibp_max_abs = 2.0;
+  r.loads.moment_ibp_t_max = 0.2;
+  r.loads.roof_force_max = 4.0;
+  r.loads.roof_force_t_max = 0.3;
+  r.loads.filter = "a test filter";
   return r;
 }
 
@@ -86,6 +102,8 @@ core::RunResult make_ensemble_result() {
   e.probe_max = {{0.025, 0.005, 0.02, 0.03, 0.029}, {0.012, 0.002, 0.01, 0.014, 0.0137}};
   e.probe_min = {{-0.015, 0.005, -0.02, -0.01, -0.0108}, {-0.021, 0.001, -0.022, -0.02, -0.0202}};
   e.force_max_abs = {3.5, 0.5, 3.0, 4.0, 3.9};
+  e.moment_ebp_max_abs = {1.5, 0.25, 1.25, 1.75, 1.7};
+  e.moment_ibp_max_abs = {2.5, 0.5, 2.0, 3.0, 2.9};
   for (int k = 0; k < 3; ++k) {
     core::EnsembleMember m;
     m.member = k;
@@ -95,6 +113,8 @@ core::RunResult make_ensemble_result() {
     m.probes = {{0.02 + 0.01 * k, 0.2, -0.01 - 0.005 * k, 0.3}, {0.01 + 0.004 * k, 0.3, -0.02, 0.2}};
     m.force_max_abs = 3.0 + k;
     m.force_t_max = 0.1 * (k + 1);
+    m.moment_ebp_max_abs = 1.25 + 0.25 * k;
+    m.moment_ibp_max_abs = 2.0 + 0.5 * k;
     m.elevation = {{0.0, 0.01 * k, 0.02}, {0.0, -0.01, -0.02 * k}};
     m.force = {0.0, 1.5 * k, -3.0};
     e.member.push_back(m);
@@ -197,6 +217,23 @@ TEST(ResultJson, HasEveryKeyAndTheValuesRoundTrip) {
   EXPECT_DOUBLE_EQ(peaks["probes"]["right"]["t_min"].get<double>(), 0.2);
   EXPECT_DOUBLE_EQ(peaks["force"]["max_abs"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(peaks["force"]["t"].get<double>(), 0.2);
+
+  // wall pressure and loads (docs/loads.md)
+  EXPECT_EQ(doc["pressure_probes"]["wall_a"]["wall"], "left");
+  EXPECT_DOUBLE_EQ(doc["pressure_probes"]["wall_a"]["at"].get<double>(), 0.02);
+  EXPECT_EQ(doc["pressure_probes"]["wall_a"]["pressure"].get<std::vector<double>>(),
+            r.pressure_probes[0].pressure);
+  EXPECT_EQ(doc["moment"]["ebp"].get<std::vector<double>>(), r.loads.moment_ebp);
+  EXPECT_EQ(doc["moment"]["ibp"].get<std::vector<double>>(), r.loads.moment_ibp);
+  EXPECT_EQ(doc["roof_force"].get<std::vector<double>>(), r.loads.roof_force);
+  EXPECT_EQ(doc["pressure_filter"], "a test filter");
+  EXPECT_DOUBLE_EQ(peaks["pressure_probes"]["wall_a"]["max"].get<double>(), 120.0);
+  EXPECT_DOUBLE_EQ(peaks["pressure_probes"]["wall_a"]["t"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ebp"]["max_abs"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ibp"]["max_abs"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(peaks["moment"]["ibp"]["t"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(peaks["roof_force"]["max"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(peaks["roof_force"]["t"].get<double>(), 0.3);
 
   ASSERT_EQ(doc["snapshots"].size(), 1u);
   const json& s = doc["snapshots"][0];
@@ -336,11 +373,14 @@ TEST(ResultCsv, HeaderAndOneRowPerSample) {
   const core::RunResult r = make_result();
   const std::vector<std::string> lines = lines_of(result_to_csv(r));
   ASSERT_EQ(lines.size(), 1 + r.time.size());
-  EXPECT_EQ(lines[0], "t,left,right,force,kinetic_energy");
-  EXPECT_EQ(lines[2], "0.1,0.01,-0.01,1.5,0.1");
+  EXPECT_EQ(lines[0],
+            "t,left,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force,pressure_wall_a");
+  EXPECT_EQ(lines[2], "0.1,0.01,-0.01,1.5,0.1,0.5,1.5,0,110");
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> fields = fields_of(lines[i]);
-    ASSERT_EQ(fields.size(), 5u) << lines[i];
+    ASSERT_EQ(fields.size(), 9u) << lines[i];
+    EXPECT_EQ(std::strtod(fields[6].c_str(), nullptr), r.loads.moment_ibp[i - 1]);
+    EXPECT_EQ(std::strtod(fields[8].c_str(), nullptr), r.pressure_probes[0].pressure[i - 1]);
     // shortest round-trip formatting: the text reads back to the very same double
     EXPECT_EQ(std::strtod(fields[0].c_str(), nullptr), r.time[i - 1]);
     EXPECT_EQ(std::strtod(fields[1].c_str(), nullptr), r.probes[0].elevation[i - 1]);
@@ -356,7 +396,7 @@ TEST(ResultCsv, FullPrecisionAndMissingValues) {
   const std::vector<std::string> lines = lines_of(result_to_csv(r));
   ASSERT_EQ(lines.size(), 6u);
   EXPECT_EQ(std::strtod(fields_of(lines[2])[0].c_str(), nullptr), 0.1 + 0.2);
-  EXPECT_EQ(fields_of(lines[5]).size(), 5u);
+  EXPECT_EQ(fields_of(lines[5]).size(), 9u);
   EXPECT_EQ(fields_of(lines[5])[4], "");
 }
 
@@ -364,12 +404,15 @@ TEST(ResultCsv, QuotesNamesPerRfc4180) {
   core::RunResult r = make_result();
   r.probes[0].probe.name = "a,b";
   r.probes[1].probe.name = "say \"hi\"";
-  EXPECT_EQ(lines_of(result_to_csv(r))[0], "t,\"a,b\",\"say \"\"hi\"\"\",force,kinetic_energy");
+  r.pressure_probes[0].probe.name = "c,d";
+  EXPECT_EQ(lines_of(result_to_csv(r))[0],
+            "t,\"a,b\",\"say \"\"hi\"\"\",force,kinetic_energy,moment_ebp,moment_ibp,roof_force,"
+            "\"pressure_c,d\"");
 }
 
 TEST(ResultCsv, NoSamplesGivesTheHeaderOnly) {
   core::RunResult r;
-  EXPECT_EQ(result_to_csv(r), "t,force,kinetic_energy\n");
+  EXPECT_EQ(result_to_csv(r), "t,force,kinetic_energy,moment_ebp,moment_ibp,roof_force\n");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -471,6 +514,22 @@ TEST_F(ResultHdf5, SeriesRoundTrip) {
   EXPECT_EQ(read_dataset(file.get(), "/probes/right").values, r.probes[1].elevation);
 
   EXPECT_EQ(read_dataset(file.get(), "/force").values, r.force);
+  // wall pressure and loads (docs/loads.md)
+  EXPECT_EQ(read_dataset(file.get(), "/pressure_probes/wall_a").values,
+            r.pressure_probes[0].pressure);
+  const H5 gauge(H5Dopen2(file.get(), "/pressure_probes/wall_a", H5P_DEFAULT), H5Dclose);
+  EXPECT_EQ(read_string(gauge.get(), "wall"), "left");
+  EXPECT_DOUBLE_EQ(read_number(gauge.get(), "at"), 0.02);
+  EXPECT_EQ(read_string(gauge.get(), "units"), "Pa");
+  EXPECT_EQ(read_dataset(file.get(), "/moment/ebp").values, r.loads.moment_ebp);
+  EXPECT_EQ(read_dataset(file.get(), "/moment/ibp").values, r.loads.moment_ibp);
+  EXPECT_EQ(read_dataset(file.get(), "/roof_force").values, r.loads.roof_force);
+  {
+    const H5 peaks(H5Gopen2(file.get(), "/peaks", H5P_DEFAULT), H5Gclose);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "pressure_probes.wall_a.max"), 120.0);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "moment.ibp.max_abs"), 2.0);
+    EXPECT_DOUBLE_EQ(read_number(peaks.get(), "roof_force.t"), 0.3);
+  }
   EXPECT_EQ(read_dataset(file.get(), "/diagnostics/kinetic_energy").values,
             r.diagnostics.kinetic_energy);
   EXPECT_EQ(read_dataset(file.get(), "/diagnostics/ground_work").values,
@@ -675,6 +734,16 @@ TEST(ResultJsonRead, RoundTripsTheResultDocument) {
   EXPECT_EQ(back.diagnostics.kinetic_energy, r.diagnostics.kinetic_energy);
   EXPECT_EQ(back.diagnostics.ground_work, r.diagnostics.ground_work);
   EXPECT_EQ(back.diagnostics.bounce_force_max_abs, r.diagnostics.bounce_force_max_abs);
+  ASSERT_EQ(back.pressure_probes.size(), 1u);
+  EXPECT_EQ(back.pressure_probes[0].probe.name, "wall_a");
+  EXPECT_EQ(back.pressure_probes[0].probe.wall, core::Wall::kLeft);
+  EXPECT_EQ(back.pressure_probes[0].pressure, r.pressure_probes[0].pressure);
+  EXPECT_EQ(back.pressure_probes[0].t_max, r.pressure_probes[0].t_max);
+  EXPECT_EQ(back.loads.moment_ibp, r.loads.moment_ibp);
+  EXPECT_EQ(back.loads.roof_force, r.loads.roof_force);
+  EXPECT_EQ(back.loads.moment_ebp_max_abs, r.loads.moment_ebp_max_abs);
+  EXPECT_EQ(back.loads.roof_force_t_max, r.loads.roof_force_t_max);
+  EXPECT_EQ(back.loads.filter, r.loads.filter);
   EXPECT_THROW(result_from_json(json{{"status", "maybe"}}), std::exception);
 }
 
@@ -710,6 +779,8 @@ TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   EXPECT_EQ(e.at("succeeded"), 2);
   EXPECT_EQ(e.at("peaks").at("probes").at("left").at("max").at("p84"), 0.029);
   EXPECT_EQ(e.at("peaks").at("force").at("max_abs").at("sd"), 0.5);
+  EXPECT_EQ(e.at("peaks").at("moment").at("ibp").at("max_abs").at("p84"), 2.9);
+  EXPECT_EQ(e.at("member_peaks")[1].at("moment").at("ebp").at("max_abs"), 1.5);
   ASSERT_EQ(e.at("member_peaks").size(), 3u);
   EXPECT_EQ(e.at("member_peaks")[2].at("status"), "diverged");
   EXPECT_EQ(e.at("member_peaks")[1].at("probes").at("right").at("max"), 0.014);
@@ -720,6 +791,9 @@ TEST(ResultJsonRead, RoundTripsAnEnsemble) {
   EXPECT_EQ(back.ensemble->seed, 42u);
   EXPECT_EQ(back.ensemble->probe_min[1].min, -0.022);
   EXPECT_EQ(back.ensemble->force_max_abs.mean, 3.5);
+  EXPECT_EQ(back.ensemble->moment_ebp_max_abs.min, 1.25);
+  EXPECT_EQ(back.ensemble->moment_ibp_max_abs.max, 3.0);
+  EXPECT_EQ(back.ensemble->member[2].moment_ibp_max_abs, 3.0);
   ASSERT_EQ(back.ensemble->member.size(), 3u);
   EXPECT_EQ(back.ensemble->member[2].reason, r.ensemble->member[2].reason);
   EXPECT_EQ(back.ensemble->member[1].probes[0].max, 0.03);

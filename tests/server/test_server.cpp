@@ -652,9 +652,9 @@ TEST_F(ServerTest, JsonJobRunsAndServesEveryResultForm) {
   EXPECT_EQ(r->get_header_value("X-Content-Type-Options"), "nosniff");
   const std::vector<std::string> rows = lines_of(r->body);
   ASSERT_EQ(rows.size(), kShortSamples + 1);
-  EXPECT_EQ(rows[0], "t,left,centre,right,force,kinetic_energy");
+  EXPECT_EQ(rows[0], "t,left,centre,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
   for (std::size_t i = 1; i < rows.size(); ++i)
-    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 5) << rows[i];
+    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 8) << rows[i];
   EXPECT_EQ(std::stod(rows[2].substr(0, rows[2].find(','))), result["time"][1].get<double>());
 
   // HDF5, saved and opened
@@ -855,7 +855,7 @@ TEST_F(ServerTest, EnsembleJobServesItsStatisticsAndEveryMembersSeries) {
   const auto csv = c.Get("/v1/jobs/" + id + "/result.csv");
   ASSERT_TRUE(csv);
   EXPECT_EQ(lines_of(csv->body).size(), kShortSamples + 1);
-  EXPECT_EQ(lines_of(csv->body)[0], "t,left,centre,right,force,kinetic_energy");
+  EXPECT_EQ(lines_of(csv->body)[0], "t,left,centre,right,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
 }
 
 TEST_F(ServerTest, DivergedJobServesItsPartialResults) {
@@ -945,6 +945,30 @@ TEST_F(ServerTest, RecordInUseCannotBeDeleted) {
   const auto r = c.Delete("/v1/records/" + record);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 204);
+}
+
+// A stored record used as excitation.vertical is in use too, and an unknown one is 422 naming
+// the vertical record's field.
+TEST_F(ServerTest, VerticalRecordByIdIsInUseAndMustExist) {
+  auto c = client();
+  const std::string record = upload_pulse(c);
+  json document = long_job();
+  document["excitation"]["vertical"] = {{"record", {{"id", record}}}, {"scale_to_pga", 0.1}};
+  const std::string id = submit(c, document);
+  wait_for(c, id, running);
+  const json job = body_of(c.Get("/v1/jobs/" + id));
+  EXPECT_EQ(job["vertical_record_id"], record);
+  EXPECT_NEAR(job["effective"]["excitation"]["vertical"]["pga_g"].get<double>(), 0.1, 1e-12);
+  const std::string message = expect_error(c.Delete("/v1/records/" + record), 409, "conflict");
+  EXPECT_NE(message.find(id), std::string::npos) << message;
+  ASSERT_EQ(body_of(c.Delete("/v1/jobs/" + id))["status"], "cancelled");
+
+  json unknown = long_job();
+  unknown["excitation"]["vertical"] = {{"record", {{"id", std::string(32, 'a')}}}};
+  const auto r = c.Post("/v1/jobs", unknown.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(json::parse(r->body)["error"]["field"], "excitation.vertical.record.id") << r->body;
 }
 
 // ---- error answers

@@ -151,7 +151,7 @@ double elastic_energy(const SimParams& p, const double* rho) {
   return p.mass * p.b_tait / rho0 * sum;
 }
 
-double momentum_x(const SimParams& p, const double* u) {
+double momentum(const SimParams& p, const double* u) {
   double sum = 0.0;
   for (int i = 0; i < p.particles; ++i) sum += u[i];
   return p.mass * sum;
