@@ -27,7 +27,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kRho = 1000.0;  // kg/m^3, FluidSpec's default
 
 // The numerics of the "fast" preset (api/src/job.cpp) at particles_x across: Wendland C2 at
-// beta 3, symplectic with the automatic step, settled 0.5 s.
+// beta 3, symplectic with the automatic step, settled 0.5 s, the hydrostatic density diffusion
+// (delta 0.1, Fourtakas et al. 2019).
 NumericsSpec fast_numerics(int particles_x = 30) {
   NumericsSpec n;
   n.kernel = KernelType::kWendlandC2;
@@ -36,6 +37,8 @@ NumericsSpec fast_numerics(int particles_x = 30) {
   n.particles_x = particles_x;
   n.beta = 3.0;
   n.settle_time = 0.5;
+  n.density_diffusion = 0.1;
+  n.diffusion_form = DiffusionForm::kFourtakas;
   return n;
 }
 
