@@ -815,7 +815,7 @@ components:
     JobDocument:
       type: object
       description: |
-        The job document of the engine (README, "The job document"). Unknown keys are rejected.
+        The job document of the engine (docs/job.md). Unknown keys are rejected.
         Lengths in m, times in s, x from the left wall.
       required: [tank, excitation]
       additionalProperties: false

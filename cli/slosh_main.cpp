@@ -38,7 +38,7 @@ void usage(std::FILE* out) {
                "       slosh campaign plan|slurm|run|collect ...   a grid of jobs (slosh campaign\n"
                "                                    --help)\n"
                "\n"
-               "Runs a sloshing job document (see README.md, 'The job document'). Progress goes\n"
+               "Runs a sloshing job document (see docs/job.md). Progress goes\n"
                "to stderr; --progress FILE also keeps FILE (JSON: fraction, sim_time,\n"
                "steps_per_second, eta_seconds, written atomically) up to date, which is how\n"
                "sloshd --executor slurm follows a run on a cluster node. --ensemble N runs N\n"

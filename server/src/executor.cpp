@@ -25,7 +25,7 @@ ExecutionOutcome LocalExecutor::execute(const ExecutionRequest& request) {
   control.cancel = request.cancel;
   control.progress_interval = kProgressInterval;
   // one thread per job: a second pair-loop thread gained 17% on short runs but lost 30% over
-  // the full paper case on a shared 2-core machine (README, Benchmark); workers scale instead
+  // the full paper case on a shared 2-core machine (docs/physics.md, Benchmark); workers scale instead
   control.threads = request.spec->ensemble ? ensemble_threads_ : 1;
   control.on_progress = request.on_progress;
   try {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The violent chart's table in docs/accuracy.md (section 9) and the violent-regime rows of
-api/src/resolution.cpp are those of docs/speed_violent.csv, the file that
+api/src/resolution.cpp and the presets' violent figures in docs/job.md are those of docs/speed_violent.csv, the file that
 `bench_speed_vs_accuracy violent` wrote.
 
   check_violent_docs.py SOURCE_DIR [--print]
@@ -70,8 +70,8 @@ def main():
             fail(f"api/src/resolution.cpp lacks the violent row {row} ({label})")
     if violent.count("{core::KernelType::") != len(RESOLUTION_ROWS):
         fail("api/src/resolution.cpp has violent rows that docs/speed_violent.csv does not give")
-    # the presets' violent figures in the README's table of presets
-    readme = open(os.path.join(source, "README.md"), encoding="utf-8").read()
+    # the presets' violent figures in the table of presets of docs/job.md
+    readme = open(os.path.join(source, "docs", "job.md"), encoding="utf-8").read()
     for preset in ("paper", "fast", "accurate"):
         r = by_label[preset]
         def pct(x):
@@ -79,8 +79,8 @@ def main():
         cells = f"| {pct(r['peak_error'])} | {pct(r['force_error'])} | {float(r['cpu_s']):.1f} s |"
         if not any(line.startswith(f"| `{preset}` |") and line.endswith(cells)
                    for line in readme.splitlines()):
-            fail(f"README.md's row of {preset} does not end with {cells}")
-    print("check_violent_docs: the violent table, the resolution rows and the README's presets "
+            fail(f"docs/job.md's row of {preset} does not end with {cells}")
+    print("check_violent_docs: the violent table, the resolution rows and the presets of docs/job.md "
           "are docs/speed_violent.csv")
 
 

@@ -1297,11 +1297,11 @@ TEST(ServerCommandLine, BadFlagsExitWithUsage) {
       << output;
 }
 
-// Each connection limit is stated with its flag and its default where users look: the README's
-// command line, OpenAPI's x-connection-limits and --help.
+// Each connection limit is stated with its flag and its default where users look: the command
+// line of docs/usage.md, OpenAPI's x-connection-limits and --help.
 TEST(ServerCommandLine, ConnectionLimitsAreStatedWithTheirDefaults) {
   const slosh::server::ConnectionLimits defaults;
-  const std::string readme = read_file(fs::path(SLOSH_SOURCE_DIR) / "README.md");
+  const std::string readme = read_file(fs::path(SLOSH_SOURCE_DIR) / "docs/usage.md");
   const std::string openapi = read_file(fs::path(SLOSH_SOURCE_DIR) / "api/openapi.yaml");
   std::string help;
   ASSERT_EQ(run_sloshd({"--help"}, help), 0);
