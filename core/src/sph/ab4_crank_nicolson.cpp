@@ -71,7 +71,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   };
   double max_dev = 0.0, disp2 = s.neighbours.max_displacement2, speed2 = 0.0;
   std::int64_t bounces = 0;
-  double bounce_du = 0.0;  // m/s, the sum of the reflections' changes of u
+  double* __restrict bounce_du = s.diagnostics.bounce_du.data();  // m/s, per particle
   bool nonfinite = false, outside = false;
   // a straight loop: flags and maxima only; which particle failed is found below, when one did
   for (int i = 0; i < n; ++i) {
@@ -80,7 +80,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     const double rn = rho[i] + c0 * dr0[i] + c1 * dr1[i] + c2 * dr2[i] + c3 * dr3[i];
     const double xi = x[i], yi = y[i], u_free = un;
     const bool bounce = MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn);
-    bounce_du += un - u_free;
+    bounce_du[i] = un - u_free;
     bounces += bounce;
     bounced[i] += static_cast<std::uint8_t>(bounce & (bounced[i] != 255));  // saturating count
     const double xn = xi + 0.5 * dt * (un + u[i]);
@@ -110,7 +110,11 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     }
   }
   s.diagnostics.bounce_events += bounces;
-  s.diagnostics.bounce_force = p.mass * bounce_du / dt;
+  // the reflections' x-force: summed only in a step that had one
+  double du = 0.0;
+  if (bounces > 0)
+    for (int i = 0; i < n; ++i) du += bounce_du[i];
+  s.diagnostics.bounce_force = p.mass * du / dt;
   s.neighbours.max_displacement2 = disp2;
   s.diagnostics.max_speed = std::sqrt(speed2);
   s.time = t_new;

@@ -97,6 +97,7 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   nl.x_build.assign(n, 0.0);
   nl.y_build.assign(n, 0.0);
   s.diagnostics.bounced.assign(n, 0);
+  s.diagnostics.bounce_du.assign(n, 0.0);
   // lattice of the still liquid with hydrostatic density: p = rho0 g (h_l - y) inverted through
   // the Tait equation (seed eq. 13)
   const double rho0 = p.fluid.density;

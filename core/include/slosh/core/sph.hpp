@@ -181,6 +181,9 @@ struct StateDiagnostics {
                                          // last step on the fluid (the change of x-momentum
                                          // they made, over the step), not in wall_force
   std::vector<std::uint8_t> bounced;     // reflections of each particle, saturating at 255
+  std::vector<double> bounce_du;         // m/s, scratch: each particle's change of u by the
+                                         // reflection of the last AB4 step (0 without one), so
+                                         // that the update loop has no floating-point sum
 };
 
 /// The mutable state of one SPH run, in its parts: the particles, the wall's ghosts, the
