@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/core/linear_model.hpp"
 
 namespace slosh::core {
 
@@ -35,9 +36,8 @@ void assess_quality(const SimParams& p, RunResult& r) {
                            "particles outside the tank at the end: 0 (one that left escaped the "
                            "wall treatment, and its mass is lost)"));
   // the first-mode period (omega_1^2 = g k_1 tanh(k_1 h), THEORY.md 1.2)
-  const double k1 = std::numbers::pi / p.tank.length;
   const double period1 =
-      2.0 * std::numbers::pi / std::sqrt(kGravity * k1 * std::tanh(k1 * p.tank.fill_height));
+      2.0 * std::numbers::pi / sloshing_omega(p.tank.length, p.tank.fill_height, 1);
   const std::size_t n = std::min({d.kinetic_energy.size(), d.potential_energy.size(),
                                   d.elastic_energy.size(), d.ground_work.size(),
                                   d.ground_speed_bound.size()});

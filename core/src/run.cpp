@@ -9,6 +9,7 @@
 
 #include "slosh/core/free_surface.hpp"
 #include "slosh/core/integrator.hpp"
+#include "slosh/core/linear_model.hpp"
 #include "slosh/core/quality.hpp"
 #include "slosh/core/sph.hpp"
 #include "slosh/core/wall_loads.hpp"
@@ -409,9 +410,8 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
   const std::vector<std::uint8_t>& bounced = s.diagnostics.bounced;
   diag.bounced_particles = std::count_if(bounced.begin(), bounced.end(), [](std::uint8_t b) { return b > 0; });
   // more than once per first-mode period (omega_1^2 = g k_1 tanh(k_1 h), THEORY.md 1.2)
-  const double k1 = std::numbers::pi / p.tank.length;
   const double period1 =
-      2.0 * std::numbers::pi / std::sqrt(kGravity * k1 * std::tanh(k1 * p.tank.fill_height));
+      2.0 * std::numbers::pi / sloshing_omega(p.tank.length, p.tank.fill_height, 1);
   const double repeated = std::max(1.0, (s.time - t0) / period1);
   diag.bounced_repeatedly = std::count_if(bounced.begin(), bounced.end(),
                                           [repeated](std::uint8_t b) { return double(b) > repeated; });

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <vector>
 
+#include "records.hpp"
 #include "slosh/core/accelerogram.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
@@ -42,15 +43,7 @@ NumericsSpec fast_numerics(int particles_x = 30) {
   return n;
 }
 
-// A record sampled every 1 ms from a function of time over [0, duration].
-template <class F>
-Accelerogram record_of(double duration, F accel) {
-  const double dt = 0.001;
-  const int n = static_cast<int>(std::lround(duration / dt));
-  std::vector<double> a(n + 1);
-  for (int k = 0; k <= n; ++k) a[k] = accel(k * dt);
-  return Accelerogram::uniform(dt, std::move(a));
-}
+using test::record_of;
 
 // A (1 - cos)/2 ramp from 0 to a over [0, ramp], then a.
 Accelerogram ramp_record(double a, double ramp, double duration) {

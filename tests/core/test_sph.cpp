@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "records.hpp"
 #include "slosh/core/accelerogram.hpp"
 #include "slosh/core/free_surface.hpp"
 #include "slosh/core/linear_model.hpp"
@@ -53,15 +54,7 @@ Accelerogram rest_record(double duration) {
   return Accelerogram::uniform(duration, {0.0, 0.0}, 0.0, "rest");
 }
 
-// A record sampled every 1 ms from a function of time over [0, duration].
-template <class F>
-Accelerogram record_of(double duration, F accel) {
-  const double dt = 0.001;
-  const int n = static_cast<int>(std::lround(duration / dt));
-  std::vector<double> a(n + 1);
-  for (int k = 0; k <= n; ++k) a[k] = accel(k * dt);
-  return Accelerogram::uniform(dt, std::move(a));
-}
+using test::record_of;
 
 double max_abs(const std::vector<double>& v) {
   double m = 0.0;
