@@ -37,8 +37,33 @@ def check(condition, message):
     return condition
 
 
-def run(argv, expect=0):
-    p = subprocess.run(argv, capture_output=True, text=True)
+def slurm_state():
+    """What Slurm says about the node and the jobs, for a failure message."""
+    out = []
+    for argv in (["sinfo", "-N", "-l"], ["squeue", "--states=all", "-o", "%i %K %T %r"]):
+        try:
+            p = subprocess.run(argv, capture_output=True, text=True, timeout=10)
+            out.append(f"$ {' '.join(argv)}\n{p.stdout}{p.stderr}")
+        except (OSError, subprocess.TimeoutExpired) as e:
+            out.append(f"$ {' '.join(argv)}: {e}")
+    return "\n".join(out)
+
+
+# One command of the test may take this long: a task of the campaign takes well under a second,
+# Slurm schedules every second (sched_interval=1), so a minute means something is stuck.
+COMMAND_TIMEOUT = 60.0
+
+
+def run(argv, expect=0, timeout=COMMAND_TIMEOUT):
+    try:
+        p = subprocess.run(argv, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired as e:
+        # what the command wrote before it was stopped (bytes, even with text=True)
+        for part in (e.stdout, e.stderr):
+            if part:
+                sys.stderr.write(part.decode(errors="replace") if isinstance(part, bytes) else part)
+        sys.stderr.write(f"\n{slurm_state()}\n")
+        raise SystemExit(f"{' '.join(argv)}: no answer within {timeout:.0f} s")
     if p.returncode != expect:
         sys.stderr.write(p.stdout + p.stderr)
         raise SystemExit(f"{' '.join(argv)}: exit status {p.returncode}, expected {expect}")

@@ -23,7 +23,29 @@ for tool in munged slurmctld slurmd sbatch squeue scancel sinfo python3; do
 done
 [ "$(id -u)" -eq 0 ] || { echo "SKIP: slurmd must run as root for this test"; exit 77; }
 
+# kill_by_pidfile PIDFILE: SIGKILL to the pid a daemon wrote, if it still runs
+kill_by_pidfile() {
+  local pid
+  [ -s "$1" ] || return 0
+  pid="$(cat "$1")"
+  kill -0 "$pid" 2> /dev/null && kill -KILL "$pid" 2> /dev/null
+  return 0
+}
+
+# A run that was killed outright (SIGKILL, as ctest does on its timeout) cannot stop its daemons,
+# which detach from it: slurmd then keeps its port and its spool and the next run cannot start.
+# Each run writes its own pid to owner.pid; a directory whose owner is gone is such a leftover.
+for stale in "${TMPDIR:-/tmp}"/slosh-slurm-*; do
+  [ -d "$stale" ] || continue
+  owner="$(cat "$stale/owner.pid" 2> /dev/null || true)"
+  if [ -n "$owner" ] && kill -0 "$owner" 2> /dev/null; then continue; fi
+  echo "stopping the daemons left by an earlier run in $stale"
+  for daemon in slurmd slurmctld munged; do kill_by_pidfile "$stale/$daemon.pid"; done
+  rm -rf "$stale"
+done
+
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/slosh-slurm-XXXXXX")"
+echo $$ > "$tmp/owner.pid"
 # munged wants the socket's directories searchable by everyone and the key private
 chmod 755 "$tmp"
 mkdir -m 700 "$tmp/munge"
@@ -100,6 +122,8 @@ done
 echo "Slurm up in $(($(date +%s) - started)) s: node $host, $cpus CPUs, controller port $ctld_port"
 
 # ---- the routes
-python3 "$source_dir/tests/slurm/check_routes.py" --slosh "$slosh" --sloshd "$sloshd" \
-  --work "$tmp/work" || fail "the Slurm routes do not agree (see above)"
+# bounded here, below ctest's TIMEOUT, so that a stuck route fails with its messages and the
+# daemons are stopped by cleanup (ctest's own timeout kills this script before it can)
+timeout -k 10 170 python3 "$source_dir/tests/slurm/check_routes.py" --slosh "$slosh" \
+  --sloshd "$sloshd" --work "$tmp/work" || fail "the Slurm routes do not agree (see above)"
 echo "PASS: slurm routes in $(($(date +%s) - started)) s"
