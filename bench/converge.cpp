@@ -6,7 +6,8 @@
 //
 //   bench_converge [--cases sine05,sine15,elcentro] [--ladder 30,60,120,240] [--members 8]
 //                  [--finest-members 4] [--threads 2] [--duration S] [--scheme reference|paper|
-//                  fast|accurate] [--record RECORD.AT2] [--json OUT.json] [--smoke]
+//                  fast|accurate] [--record RECORD.AT2] [--json OUT.json] [--cache DIR]
+//                  [--smoke]
 //
 // Cases, in the paper's tank (0.4 x 0.4 m, 0.1 m of water): sine05, 0.5 sin(2 pi t) m/s^2 for
 // 10 s (near the first mode, 1.13 Hz; run-up without roof contact); sine15, the same at
@@ -14,6 +15,13 @@
 // ensemble-mean peak elevation at 0.01 m and 0.39 m from the left wall, the ensemble-mean max
 // |base shear|, and the RMS difference of the ensemble-mean elevation at 0.01 m from the finest
 // level's over the window before the finest level's members decorrelate.
+//
+// --cache DIR keeps each level's figures and ensemble-mean series in DIR (one file per case,
+// scheme, resolution, members and duration, written when the level finishes) and reads a level
+// from there instead of running it again: a study that stops (a session's end, a lost machine)
+// goes on where it stopped, and a longer ladder re-uses the shorter one's levels. A file counts
+// for the same effective numerics and excitation only; it does not know the engine's code, so
+// clear the directory when the engine changes.
 //
 // The reference scheme (each choice and its source in docs/convergence.md): Wendland C2 at
 // h = 3 dx; the symplectic integrator with the automatic step, its acoustic criterion on the
@@ -25,6 +33,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -33,6 +42,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slosh/api/job.hpp"
+#include "slosh/api/numerics_table.hpp"
 #include "slosh/api/runner.hpp"
 #include "slosh/core/ensemble.hpp"
 #include "support/violent_cases.hpp"
@@ -46,7 +56,7 @@ struct Options {
   std::vector<int> ladder = {30, 60, 120, 240};
   int members = 8, finest_members = 4, threads = 2;
   double duration = -1.0;  // s; -1: the case's own
-  std::string scheme = "reference", json_out;
+  std::string scheme = "reference", json_out, cache;
   std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
 };
 
@@ -74,6 +84,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--scheme") o.scheme = value();
     else if (a == "--record") o.record = value();
     else if (a == "--json") o.json_out = value();
+    else if (a == "--cache") o.cache = value();
     else if (a == "--smoke") {  // seconds: the pipeline, not the figures
       o.cases = {"sine05"};
       o.ladder = {16, 20, 24};
@@ -134,7 +145,53 @@ struct Level {
   std::string status;
 };
 
-Level run_level(const Options& o, const json& doc, int particles_x, int members) {
+json stats_to_json(const slosh::core::EnsembleStats& s) {
+  return {{"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max}, {"p84", s.p84}};
+}
+
+slosh::core::EnsembleStats stats_from_json(const json& j) {
+  slosh::core::EnsembleStats s;
+  s.mean = j.at("mean").get<double>();
+  s.sd = j.at("sd").get<double>();
+  s.min = j.at("min").get<double>();
+  s.max = j.at("max").get<double>();
+  s.p84 = j.at("p84").get<double>();
+  return s;
+}
+
+json level_to_json(const Level& l) {
+  return {{"particles_x", l.particles_x}, {"members", l.members}, {"succeeded", l.succeeded},
+          {"status", l.status}, {"wall", l.wall}, {"left", stats_to_json(l.left)},
+          {"right", stats_to_json(l.right)}, {"force", stats_to_json(l.force)}, {"time", l.time},
+          {"mean_left", l.mean_left}, {"low_left", l.low_left}, {"high_left", l.high_left}};
+}
+
+Level level_from_json(const json& j) {
+  Level l;
+  l.particles_x = j.at("particles_x").get<int>();
+  l.members = j.at("members").get<int>();
+  l.succeeded = j.at("succeeded").get<int>();
+  l.status = j.at("status").get<std::string>();
+  l.wall = j.at("wall").get<double>();
+  l.left = stats_from_json(j.at("left"));
+  l.right = stats_from_json(j.at("right"));
+  l.force = stats_from_json(j.at("force"));
+  l.time = j.at("time").get<std::vector<double>>();
+  l.mean_left = j.at("mean_left").get<std::vector<double>>();
+  l.low_left = j.at("low_left").get<std::vector<double>>();
+  l.high_left = j.at("high_left").get<std::vector<double>>();
+  return l;
+}
+
+// The file of a level in the cache: what the level's figures depend on is in its name.
+std::string cache_path(const Options& o, const std::string& c, int particles_x, int members) {
+  std::ostringstream name;
+  name << c << "-" << o.scheme << "-" << particles_x << "x-" << members << "m";
+  if (o.duration > 0) name << "-" << o.duration << "s";
+  return (std::filesystem::path(o.cache) / (name.str() + ".json")).string();
+}
+
+slosh::api::JobSpec level_job(const Options& o, const json& doc, int particles_x, int members) {
   slosh::api::JobSpec job;
   try {
     job = slosh::api::parse_job(doc);
@@ -143,6 +200,11 @@ Level run_level(const Options& o, const json& doc, int particles_x, int members)
   }
   job.numerics = scheme_numerics(o.scheme, particles_x);
   job.ensemble = slosh::core::EnsembleSpec{members, 1};
+  return job;
+}
+
+Level compute_level(const Options& o, const slosh::api::JobSpec& job, int particles_x,
+                    int members) {
   slosh::core::RunControl control;
   control.threads = o.threads;
   const slosh::core::RunResult r = slosh::api::run_job(job, control);
@@ -167,6 +229,38 @@ Level run_level(const Options& o, const json& doc, int particles_x, int members)
   l.high_left = e.elevation_high[0];
   std::fprintf(stderr, "bench_converge: %d across, %d members: %s in %.0f s\n", particles_x,
                members, l.status.c_str(), l.wall);
+  return l;
+}
+
+Level run_level(const Options& o, const std::string& c, const json& doc, int particles_x,
+                int members) {
+  const slosh::api::JobSpec job = level_job(o, doc, particles_x, members);
+  if (o.cache.empty()) return compute_level(o, job, particles_x, members);
+  // a cached level counts only for the same effective numerics and excitation
+  const json key = {{"numerics", slosh::api::effective_numerics(slosh::api::sim_params(job))},
+                    {"excitation", doc["excitation"]}};
+  const std::string path = cache_path(o, c, particles_x, members);
+  if (std::ifstream in{path}) {
+    try {
+      const json j = json::parse(in);
+      if (j.at("key") == key) {
+        std::fprintf(stderr, "bench_converge: %d across, %d members: read from %s\n",
+                     particles_x, members, path.c_str());
+        return level_from_json(j.at("level"));
+      }
+      std::fprintf(stderr, "bench_converge: %s holds other numerics or another excitation; "
+                   "running the level again\n", path.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_converge: %s is not a level (%s); running it again\n",
+                   path.c_str(), e.what());
+    }
+  }
+  const Level l = compute_level(o, job, particles_x, members);
+  std::error_code ec;
+  std::filesystem::create_directories(o.cache, ec);
+  std::ofstream file(path);
+  file << json{{"key", key}, {"level", level_to_json(l)}}.dump() << "\n";
+  if (!file) fail("cannot write " + path);
   return l;
 }
 
@@ -206,7 +300,7 @@ int main(int argc, char** argv) {
     std::vector<Level> levels;
     for (std::size_t k = 0; k < o.ladder.size(); ++k) {
       const bool finest = k + 1 == o.ladder.size();
-      levels.push_back(run_level(o, doc, o.ladder[k], finest ? o.finest_members : o.members));
+      levels.push_back(run_level(o, c, doc, o.ladder[k], finest ? o.finest_members : o.members));
     }
     // the decorrelation time of the finest level: the first sample at which its members'
     // envelope at 0.01 m spans more than a tenth of its largest mean elevation

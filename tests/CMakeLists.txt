@@ -131,6 +131,11 @@ set_tests_properties(slosh_bench_validate_linear_quick PROPERTIES LABELS bench T
 add_test(NAME slosh_bench_converge_smoke
          COMMAND $<TARGET_FILE:bench_converge> --smoke)
 set_tests_properties(slosh_bench_converge_smoke PROPERTIES LABELS bench TIMEOUT 120)
+# bench_converge --cache: a study run again reads its levels and gives the same figures
+add_test(NAME slosh_bench_converge_cache
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_converge_cache.sh
+                 $<TARGET_FILE:bench_converge> ${CMAKE_CURRENT_BINARY_DIR}/converge_cache)
+set_tests_properties(slosh_bench_converge_cache PROPERTIES LABELS bench TIMEOUT 120)
 # the ensemble tables of docs/ensembles.md are the files bench_ensemble wrote (default run); an
 # ensemble of another seed agrees with them within its sampling error (label long, minutes)
 add_test(NAME slosh_ensemble_docs
