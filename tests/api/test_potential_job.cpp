@@ -106,7 +106,8 @@ TEST(PotentialJob, LimitsAreNamed) {
 TEST(PotentialJob, RunsThroughRunJob) {
   json doc = potential_job();
   doc["potential"] = {{"cells_x", 20}, {"cells_y", 5}};
-  doc["output"] = {{"snapshots", {{"every", 0.02}}}};
+  doc["output"] = {{"snapshots", {{"every", 0.02}}},
+                   {"pressure_probes", {{{"name", "p_left"}, {"wall", "left"}, {"at", 0.05}}}}};
   const core::RunResult r = run_job(parse_job(doc));
   EXPECT_EQ(r.model, "potential");
   EXPECT_EQ(r.status, core::RunStatus::kSucceeded) << r.reason;
@@ -115,6 +116,15 @@ TEST(PotentialJob, RunsThroughRunJob) {
   EXPECT_EQ(r.snapshots[0].surface.size(), 21u);  // the surface at every node
   EXPECT_TRUE(r.snapshots[0].position.empty());   // no particles
   EXPECT_NEAR(r.snapshots[0].surface[0].y, 0.1, 1e-6);
+  // the loads of docs/loads.md: the gauge near its hydrostatic 490 Pa (the record's 0.002 g
+  // moves it by less than rho a L / 2 = 4 Pa), the moments and the roof force sampled with the rest
+  ASSERT_EQ(r.pressure_probes.size(), 1u);
+  ASSERT_EQ(r.pressure_probes[0].pressure.size(), r.time.size());
+  EXPECT_NEAR(r.pressure_probes[0].pressure[0], 1000.0 * 9.81 * 0.05, 4.0);
+  EXPECT_EQ(r.loads.moment_ebp.size(), r.time.size());
+  EXPECT_EQ(r.loads.moment_ibp.size(), r.time.size());
+  EXPECT_EQ(r.loads.roof_force.size(), r.time.size());
+  EXPECT_NE(r.loads.filter.find("potential"), std::string::npos);
 }
 
 // A harmonic record of amplitude A (in g) at frequency f (Hz) for the given duration, model auto.

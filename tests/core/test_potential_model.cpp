@@ -117,6 +117,36 @@ TEST(PotentialModel, RestStaysAtRest) {
   EXPECT_DOUBLE_EQ(r.diagnostics.mass_initial, 40.0);
 }
 
+// At rest the loads are the hydrostatic field: a gauge reads rho g (h - y) (the field is linear
+// in y, which the interpolation between nodes reproduces), a gauge above the surface reads 0,
+// and the moments cancel by symmetry (each wall carries rho g h^3 / 6 = 1.63 N m/m; 1e-9 is
+// round-off of that).
+TEST(PotentialModel, LoadsAtRestAreHydrostatic) {
+  const TankSpec tank = paper_tank();
+  OutputSpec out;
+  out.probes = {{"left", 0.0}};
+  out.pressure_probes = {{"wall_low", Wall::kLeft, 0.013}, {"wall_high", Wall::kRight, 0.07},
+                         {"dry", Wall::kLeft, 0.15}, {"bottom", Wall::kBottom, 0.123},
+                         {"roof", Wall::kRoof, 0.2}};
+  const RunResult r = run_potential(tank, FluidSpec{}, grid(20, 5), quiet(1.0), out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  ASSERT_EQ(r.pressure_probes.size(), 5u);
+  const double rho_g = 1000.0 * kGravity;
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    EXPECT_NEAR(r.pressure_probes[0].pressure[k], rho_g * (0.1 - 0.013), 1e-9);
+    EXPECT_NEAR(r.pressure_probes[1].pressure[k], rho_g * (0.1 - 0.07), 1e-9);
+    EXPECT_EQ(r.pressure_probes[2].pressure[k], 0.0);
+    EXPECT_NEAR(r.pressure_probes[3].pressure[k], rho_g * 0.1, 1e-9);
+    EXPECT_EQ(r.pressure_probes[4].pressure[k], 0.0);
+  }
+  ASSERT_EQ(r.loads.moment_ebp.size(), r.time.size());
+  ASSERT_EQ(r.loads.roof_force.size(), r.time.size());
+  EXPECT_LT(max_abs(r.loads.moment_ebp), 1e-9);
+  EXPECT_LT(max_abs(r.loads.moment_ibp), 1e-9);
+  EXPECT_EQ(max_abs(r.loads.roof_force), 0.0);
+  EXPECT_FALSE(r.loads.filter.empty());
+}
+
 // Under a constant a_g the damped liquid settles on the tilted surface eta = -(a/g)(x - L/2)
 // with the base shear rho L h a, exactly (THEORY.md 1.3 static check): the equilibrium of the
 // discrete dynamic condition is g eta + a x' = 0 node by node, and the trapezoid rule integrates
@@ -143,6 +173,39 @@ TEST(PotentialModel, ConstantAccelerationTiltsTheSurface) {
   EXPECT_GT(r.probes[0].elevation.back(), 0.0);  // piled up on the left wall for a_g > 0
 }
 
+// The loads of the static tilt, exactly: the field is hydrostatic under the tilted surface,
+// p = rho g (D(x) - y) with D(x) = h - (a/g)(x - L/2), so each side wall carries rho g D^3 / 6
+// and EBP = (rho g / 6)(D0^3 - DL^3) = rho a L h^2 / 2 + rho a^3 L^3 / (24 g^2) (the linear
+// model's rigid term and its cubic correction); the bottom adds rho a L^3 / 12, IBP's rigid
+// term. The moments integrate profiles linear between nodes exactly, so what remains is the
+// settling's residue e^{-zeta omega_1 t} (the tilt's 1e-9 m above) and the mean level's drift
+// (below 2e-7 m above): a level raised by d adds rho g d to every gauge (2e-3 Pa) and
+// rho a L h d to EBP (the walls' depths D0, DL both grow by d; 8e-7 N m/m).
+TEST(PotentialModel, StaticTiltLoadsAreTheTiltedHydrostaticField) {
+  const TankSpec tank = paper_tank();
+  const double a = 0.1, L = tank.length, h = tank.fill_height, rho = 1000.0;
+  const Accelerogram rec = Accelerogram::uniform(0.01, std::vector<double>(801, a));
+  OutputSpec out;
+  out.probes = {{"left", 0.0}};
+  out.pressure_probes = {{"left", Wall::kLeft, 0.02}, {"right", Wall::kRight, 0.02},
+                         {"bottom", Wall::kBottom, 0.05}};
+  const RunResult r = run_potential(tank, FluidSpec{}, grid(20, 5, 0.5), rec, out);
+  ASSERT_EQ(r.status, RunStatus::kSucceeded) << r.reason;
+  const double d0 = h + a * L / (2.0 * kGravity), dl = h - a * L / (2.0 * kGravity);
+  const double ebp = rho * kGravity / 6.0 * (d0 * d0 * d0 - dl * dl * dl);
+  EXPECT_NEAR(ebp, rho * a * L * h * h / 2.0 + rho * a * a * a * L * L * L / (24.0 * kGravity * kGravity),
+              1e-12);
+  const double level = 2e-7;  // m, the drift bound of ConstantAccelerationTiltsTheSurface
+  EXPECT_NEAR(r.loads.moment_ebp.back(), ebp, rho * a * L * h * level);
+  EXPECT_NEAR(r.loads.moment_ibp.back(), ebp + rho * a * L * L * L / 12.0, rho * a * L * h * level);
+  EXPECT_GT(r.loads.moment_ebp.back(), 0.0);  // counter-clockwise for a_g > 0 (docs/loads.md)
+  const double depth_at = [&](double x) { return h - (a / kGravity) * (x - 0.5 * L); }(0.05);
+  const double drift = rho * kGravity * level;  // Pa
+  EXPECT_NEAR(r.pressure_probes[0].pressure.back(), rho * kGravity * (d0 - 0.02), drift);
+  EXPECT_NEAR(r.pressure_probes[1].pressure.back(), rho * kGravity * (dl - 0.02), drift);
+  EXPECT_NEAR(r.pressure_probes[2].pressure.back(), rho * kGravity * depth_at, drift);
+}
+
 // Small amplitude: the linear modal model (THEORY.md section 1, which agrees with linear_ref.py to
 // 3e-9 of the peak, test_linear_model.cpp) within 1 % of the peak (issue 14), both undamped,
 // the modal sum to 400 modes so that its truncation (0.8 % of the quasi-static tilt at 25) does
@@ -155,6 +218,7 @@ TEST(PotentialModel, SmallAmplitudeMatchesLinearModel) {
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.0}, {"quarter", 0.1}, {"right", 0.4}};
+  out.pressure_probes = {{"wall", Wall::kLeft, 0.06}, {"bottom", Wall::kBottom, 0.05}};
   const RunResult p = run_potential(tank, FluidSpec{}, grid(80, 20), rec, out);
   const RunResult l = run_linear(tank, FluidSpec{}, LinearSpec{0.0, 400}, rec, out);
   ASSERT_EQ(p.status, RunStatus::kSucceeded) << p.reason;
@@ -174,6 +238,30 @@ TEST(PotentialModel, SmallAmplitudeMatchesLinearModel) {
   std::printf("[ measured ] small amplitude base shear: peak %.4g N/m, max |difference| = %.3g of it\n",
               f_peak, f_diff / f_peak);
   EXPECT_LT(f_diff, 0.01 * f_peak);
+
+  // the loads: the moments and the dynamic part of the wall pressures (p - rho g (h - y))
+  // against the linear model's exact modal sums (docs/loads.md), within 1 % of their peaks: the
+  // same grid error as the elevations and the base shear (the loads integrate the same
+  // pressures, linear between nodes, whose own error is of the order of dsigma^2 times the
+  // curvature of the dynamic profile, below 1e-3 here)
+  auto compare = [&](const char* what, const std::vector<double>& a, const std::vector<double>& b,
+                     double hydrostatic) {
+    double peak = 0.0, diff = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      peak = std::max(peak, std::abs(b[k] - hydrostatic));
+      diff = std::max(diff, std::abs(a[k] - b[k]));
+    }
+    std::printf("[ measured ] small amplitude %s: dynamic peak %.4g, max |potential - linear| = %.3g of it\n",
+                what, peak, diff / peak);
+    EXPECT_GT(peak, 0.0) << what;
+    EXPECT_LT(diff, 0.01 * peak) << what;
+  };
+  compare("EBP moment (N m/m)", p.loads.moment_ebp, l.loads.moment_ebp, 0.0);
+  compare("IBP moment (N m/m)", p.loads.moment_ibp, l.loads.moment_ibp, 0.0);
+  compare("wall gauge at 0.06 m (Pa)", p.pressure_probes[0].pressure, l.pressure_probes[0].pressure,
+          1000.0 * kGravity * 0.04);
+  compare("bottom gauge at 0.05 m (Pa)", p.pressure_probes[1].pressure, l.pressure_probes[1].pressure,
+          1000.0 * kGravity * 0.1);
 }
 
 // The linear first-mode frequency converges at second order in the grid (central differences in

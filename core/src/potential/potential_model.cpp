@@ -107,12 +107,7 @@ class Model {
     const double ds = lap_.dsigma();
     const Vec& depth = lap_.depth();
     const Vec& ex = lap_.slope();
-    auto pressure = [&](int i, int j) {
-      const double u = lap_.phi_x(field_, i, j), w = lap_.phi_z(field_, i, j);
-      const double z = -h_ + j * ds * depth[i];
-      return -rho_ * (field_t_[std::size_t(i) * (ny_ + 1) + j] + 0.5 * (u * u + w * w) +
-                      geff * z + ag * (x(i) - 0.5 * L_));
-    };
+    auto pressure = [&](int i, int j) { return this->pressure(i, j, ag, geff); };
     auto wall_load = [&](int i) {
       double s = 0.5 * (pressure(i, 0) + pressure(i, ny_));
       for (int j = 1; j < ny_; ++j) s += pressure(i, j);
@@ -140,6 +135,63 @@ class Model {
     o.energy = 0.5 * rho_ * trapezoid_mean(integrand) * L_;
     (void)eta;
     return o;
+  }
+
+  // The Bernoulli pressure (Pa, gauge: hydrostatic included) at node (i, j) of the state of
+  // the last observe() call (which solved for phi_t):
+  //   p = -rho (phi_t + |grad phi|^2 / 2 + g_eff z + a_g x'),   z = -h + sigma_j D_i
+  double pressure(int i, int j, double ag, double geff) const {
+    const double u = lap_.phi_x(field_, i, j), w = lap_.phi_z(field_, i, j);
+    const double z = -h_ + j * lap_.dsigma() * lap_.depth()[i];
+    return -rho_ * (field_t_[std::size_t(i) * (ny_ + 1) + j] + 0.5 * (u * u + w * w) +
+                    geff * z + ag * (x(i) - 0.5 * L_));
+  }
+
+  // The design loads (docs/loads.md, "Sign conventions") at the state of the last observe()
+  // call: the overturning moments about (L/2, 0) of the pressure profiles of the wall columns
+  // and the bottom row, each linear between its nodes and integrated exactly (so that a
+  // hydrostatic field, tilted or not, gives its moments to round-off), and the pressure at
+  // each gauge, linear between the nodes of its column or row; a side-wall gauge above the
+  // surface is dry and reads 0, as do roof gauges (the model stops out of range when the
+  // liquid reaches the roof, so there is no roof load to carry).
+  //   M_left = int_0^D0 p(0, y) y dy,  M_right = -int_0^DL p(L, y) y dy,
+  //   M_bottom = -int_0^L p(x, 0) (x - L/2) dx,  EBP = M_left + M_right,  IBP = EBP + M_bottom
+  void loads(double ag, double geff, const std::vector<PressureProbe>& probes, double& ebp,
+             double& ibp, std::vector<double>& gauges) const {
+    // int over one cell of (p linear from p0 to p1) (s linear from s0 to s1) ds, length len
+    auto cell = [](double p0, double p1, double s0, double s1, double len) {
+      return len * (p0 * s0 / 3.0 + (p0 * s1 + p1 * s0) / 6.0 + p1 * s1 / 3.0);
+    };
+    auto side_moment = [&](int i) {
+      const double dy = lap_.dsigma() * lap_.depth()[i];
+      double m = 0.0;
+      for (int j = 0; j < ny_; ++j)
+        m += cell(pressure(i, j, ag, geff), pressure(i, j + 1, ag, geff), j * dy, (j + 1) * dy, dy);
+      return m;
+    };
+    ebp = side_moment(0) - side_moment(nx_);
+    double bottom = 0.0;
+    for (int i = 0; i < nx_; ++i)
+      bottom -= cell(pressure(i, 0, ag, geff), pressure(i + 1, 0, ag, geff), x(i) - 0.5 * L_,
+                     x(i + 1) - 0.5 * L_, dx_);
+    ibp = ebp + bottom;
+    gauges.assign(probes.size(), 0.0);
+    for (std::size_t g = 0; g < probes.size(); ++g) {
+      const PressureProbe& probe = probes[g];
+      if (probe.wall == Wall::kLeft || probe.wall == Wall::kRight) {
+        const int i = probe.wall == Wall::kLeft ? 0 : nx_;
+        const double q = probe.at / (lap_.dsigma() * lap_.depth()[i]);  // in cells of sigma
+        if (q >= double(ny_)) continue;  // above the surface: dry
+        const int j = std::clamp(int(q), 0, ny_ - 1);
+        const double w = std::max(0.0, q - j);
+        gauges[g] = (1.0 - w) * pressure(i, j, ag, geff) + w * pressure(i, j + 1, ag, geff);
+      } else if (probe.wall == Wall::kBottom) {
+        const double q = std::clamp(probe.at / dx_, 0.0, double(nx_));
+        const int i = std::min(int(q), nx_ - 1);
+        const double w = q - i;
+        gauges[g] = (1.0 - w) * pressure(i, 0, ag, geff) + w * pressure(i + 1, 0, ag, geff);
+      }
+    }
   }
 
   double trapezoid_mean(const Vec& f) const {
@@ -226,6 +278,19 @@ RunResult run_potential(const TankSpec& tank, const FluidSpec& fluid, const Pote
     series.elevation.reserve(n_out);
     result.probes.push_back(std::move(series));
   }
+  for (const PressureProbe& probe : output.pressure_probes) {
+    PressureSeries series;
+    series.probe = probe;
+    series.pressure.reserve(n_out);
+    result.pressure_probes.push_back(std::move(series));
+  }
+  LoadSeries& loads = result.loads;
+  loads.filter =
+      "fully nonlinear potential flow (docs/potential.md): the Bernoulli pressure p = -rho "
+      "(phi_t + |grad phi|^2/2 + (g + a_v) z + a_g (x - L/2)) at the nodes of the wall columns "
+      "and the bottom row, linear between them; a side-wall gauge above the surface reads 0; no "
+      "roof contact (the model stops out of range there: roof gauges and roof force 0)";
+  std::vector<double> gauges;
   result.time.reserve(n_out);
   result.force.reserve(n_out);
   Diagnostics& diag = result.diagnostics;
@@ -318,6 +383,13 @@ RunResult run_potential(const TankSpec& tank, const FluidSpec& fluid, const Pote
       for (ProbeSeries& s : result.probes) s.elevation.push_back(model.elevation_at(eta, s.probe.x));
       result.force.push_back(ob.force);
       diag.kinetic_energy.push_back(ob.energy);
+      double ebp = 0.0, ibp = 0.0;
+      model.loads(ag, ge, output.pressure_probes, ebp, ibp, gauges);
+      loads.moment_ebp.push_back(ebp);
+      loads.moment_ibp.push_back(ibp);
+      loads.roof_force.push_back(0.0);
+      for (std::size_t g = 0; g < gauges.size(); ++g)
+        result.pressure_probes[g].pressure.push_back(gauges[g]);
     }
     if (step == 0)
       while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps)

@@ -85,8 +85,9 @@ struct PotentialStart {
 /// force -a_g(t) x enters the dynamic condition as a_g x, a vertical acceleration a_v(t)
 /// (positive up, optional) as the effective gravity g + a_v. Outputs follow OutputSpec like
 /// run_linear(): the elevation at each probe (linear interpolation between nodes), the base
-/// shear from the Bernoulli wall pressures, the kinetic energy, and at the snapshot times the
-/// surface outline (no particles). The run stops with kOutOfRange, reason and time, where
+/// shear from the Bernoulli wall pressures, the design loads from the same pressures (the wall
+/// pressure gauges and the EBP and IBP moments, docs/loads.md; no roof load), the kinetic
+/// energy, and at the snapshot times the surface outline (no particles). The run stops with kOutOfRange, reason and time, where
 /// potential flow stops (PotentialLimits), with kDiverged on a non-finite state or a failed
 /// factorisation, with kCancelled when control.cancel is set; the series then hold what was
 /// computed until then. Preconditions: cells_x >= 4, cells_y >= 2, 0 < fill < height, and a
