@@ -142,7 +142,9 @@ struct Level {
   std::vector<double> time, mean_left;  // s, m: the ensemble-mean elevation at 0.01 m
   std::vector<double> low_left, high_left;
   double wall = 0.0;
-  std::string status;
+  std::string status, reason;  // reason: the first member's that did not succeed
+  // an ensemble of fewer than two succeeded members has no mean and no spread to speak of
+  bool usable() const { return succeeded >= 2; }
 };
 
 json stats_to_json(const slosh::core::EnsembleStats& s) {
@@ -161,7 +163,8 @@ slosh::core::EnsembleStats stats_from_json(const json& j) {
 
 json level_to_json(const Level& l) {
   return {{"particles_x", l.particles_x}, {"members", l.members}, {"succeeded", l.succeeded},
-          {"status", l.status}, {"wall", l.wall}, {"left", stats_to_json(l.left)},
+          {"status", l.status}, {"reason", l.reason}, {"wall", l.wall},
+          {"left", stats_to_json(l.left)},
           {"right", stats_to_json(l.right)}, {"force", stats_to_json(l.force)}, {"time", l.time},
           {"mean_left", l.mean_left}, {"low_left", l.low_left}, {"high_left", l.high_left}};
 }
@@ -172,6 +175,7 @@ Level level_from_json(const json& j) {
   l.members = j.at("members").get<int>();
   l.succeeded = j.at("succeeded").get<int>();
   l.status = j.at("status").get<std::string>();
+  l.reason = j.value("reason", "");
   l.wall = j.at("wall").get<double>();
   l.left = stats_from_json(j.at("left"));
   l.right = stats_from_json(j.at("right"));
@@ -221,14 +225,18 @@ Level compute_level(const Options& o, const slosh::api::JobSpec& job, int partic
   l.time = r.time;
   l.mean_left.assign(r.time.size(), 0.0);
   for (const slosh::core::EnsembleMember& m : e.member) {
-    if (m.status != slosh::core::RunStatus::kSucceeded) continue;
+    if (m.status != slosh::core::RunStatus::kSucceeded) {
+      if (l.reason.empty()) l.reason = m.reason;
+      continue;
+    }
     for (std::size_t i = 0; i < r.time.size() && i < m.elevation[0].size(); ++i)
       l.mean_left[i] += m.elevation[0][i] / double(e.succeeded);
   }
   l.low_left = e.elevation_low[0];
   l.high_left = e.elevation_high[0];
-  std::fprintf(stderr, "bench_converge: %d across, %d members: %s in %.0f s\n", particles_x,
-               members, l.status.c_str(), l.wall);
+  std::fprintf(stderr, "bench_converge: %d across, %d members: %s (%d succeeded) in %.0f s%s%s\n",
+               particles_x, members, l.status.c_str(), l.succeeded, l.wall,
+               l.reason.empty() ? "" : "; first failure: ", l.reason.c_str());
   return l;
 }
 
@@ -304,42 +312,77 @@ int main(int argc, char** argv) {
     }
     // the decorrelation time of the finest level: the first sample at which its members'
     // envelope at 0.01 m spans more than a tenth of its largest mean elevation
-    const Level& f = levels.back();
+    // the finest level with a usable ensemble is what the others are compared with
+    std::size_t finest = levels.size();
+    for (std::size_t k = levels.size(); k-- > 0;)
+      if (levels[k].usable()) {
+        finest = k;
+        break;
+      }
+    json jc;
+    if (finest == levels.size()) {
+      std::printf("%s (%s scheme): no level has two succeeded members\n", c.c_str(), o.scheme.c_str());
+    }
+    static const Level kNone;
+    const Level& f = finest < levels.size() ? levels[finest] : kNone;
+    // the decorrelation time of that level: the first sample at which its members' envelope
+    // at 0.01 m spans more than a tenth of its largest mean elevation
     double peak = 0.0;
     for (double v : f.mean_left) peak = std::max(peak, std::abs(v));
-    std::size_t t_end = f.time.size();
-    for (std::size_t i = 0; i < f.time.size(); ++i)
+    const std::size_t samples = std::min({f.time.size(), f.low_left.size(), f.high_left.size()});
+    std::size_t t_end = samples;
+    for (std::size_t i = 0; i < samples; ++i)
       if (f.high_left[i] - f.low_left[i] > 0.1 * peak) {
         t_end = i;
         break;
       }
-    json jc = {{"decorrelation_time", t_end < f.time.size() ? json(f.time[t_end]) : json(nullptr)}};
+    jc["decorrelation_time"] = t_end < samples ? json(f.time[t_end]) : json(nullptr);
+    jc["reference_level"] = finest < levels.size() ? json(f.particles_x) : json(nullptr);
+    // the reference level's ensemble-mean elevation at 0.01 m, for comparisons over time
+    // (bench_potential reference)
+    jc["reference_series"] = {{"time", f.time}, {"mean_left", f.mean_left}};
     std::printf("%s (%s scheme): members decorrelate at t = %s s\n", c.c_str(), o.scheme.c_str(),
-                t_end < f.time.size() ? std::to_string(f.time[t_end]).c_str() : "(never)");
+                t_end < samples ? std::to_string(f.time[t_end]).c_str() : "(never)");
     std::printf("%6s %4s %24s %24s %24s %10s %8s\n", "across", "n", "left peak (m)",
                 "right peak (m)", "max |F| (N/m)", "RMS (m)", "wall s");
     for (const Level& l : levels) {
-      // RMS of the ensemble-mean elevation at 0.01 m against the finest, before t_end
+      // RMS of the ensemble-mean elevation at 0.01 m against the reference level, before t_end
       double ss = 0.0;
       std::size_t count = 0;
-      for (std::size_t i = 0; i < t_end && i < l.mean_left.size() && i < f.mean_left.size(); ++i) {
-        ss += (l.mean_left[i] - f.mean_left[i]) * (l.mean_left[i] - f.mean_left[i]);
-        ++count;
-      }
+      if (l.usable())
+        for (std::size_t i = 0; i < t_end && i < l.mean_left.size() && i < f.mean_left.size(); ++i) {
+          ss += (l.mean_left[i] - f.mean_left[i]) * (l.mean_left[i] - f.mean_left[i]);
+          ++count;
+        }
       const double rms = count ? std::sqrt(ss / double(count)) : 0.0;
-      std::printf("%6d %4d %11.5f ± %-10.5f %11.5f ± %-10.5f %11.2f ± %-10.2f %10.5f %8.0f %s\n",
-                  l.particles_x, l.succeeded, l.left.mean, l.left.sd / std::sqrt(double(l.succeeded)),
-                  l.right.mean, l.right.sd / std::sqrt(double(l.succeeded)), l.force.mean,
-                  l.force.sd / std::sqrt(double(l.succeeded)), rms, l.wall, l.status.c_str());
-      jc["levels"].push_back({{"particles_x", l.particles_x}, {"members", l.members},
-                              {"succeeded", l.succeeded}, {"status", l.status},
-                              {"left", stats_json(l.left, l.succeeded)},
-                              {"right", stats_json(l.right, l.succeeded)},
-                              {"force", stats_json(l.force, l.succeeded)},
-                              {"rms_left_vs_finest", rms}, {"wall_seconds", l.wall}});
+      const double n_ok = std::max(1, l.succeeded);
+      std::printf("%6d %4d %11.5f ± %-10.5f %11.5f ± %-10.5f %11.2f ± %-10.2f %10.5f %8.0f %s%s%s\n",
+                  l.particles_x, l.succeeded, l.left.mean, l.left.sd / std::sqrt(n_ok),
+                  l.right.mean, l.right.sd / std::sqrt(n_ok), l.force.mean,
+                  l.force.sd / std::sqrt(n_ok), rms, l.wall, l.status.c_str(),
+                  l.reason.empty() ? "" : ": ", l.reason.c_str());
+      json jl = {{"particles_x", l.particles_x}, {"members", l.members},
+                 {"succeeded", l.succeeded}, {"status", l.status},
+                 {"rms_left_vs_finest", l.usable() ? json(rms) : json(nullptr)},
+                 {"wall_seconds", l.wall}};
+      if (!l.reason.empty()) jl["reason"] = l.reason;
+      if (l.usable()) {
+        jl["left"] = stats_json(l.left, l.succeeded);
+        jl["right"] = stats_json(l.right, l.succeeded);
+        jl["force"] = stats_json(l.force, l.succeeded);
+      }
+      jc["levels"].push_back(jl);
     }
+    // Richardson over the three finest levels of the ladder, when all three are usable
     const std::size_t n = levels.size();
     const Level &a = levels[n - 3], &b = levels[n - 2], &z = levels[n - 1];
+    if (!(a.usable() && b.usable() && z.usable())) {
+      std::printf("  no convergence figures: the three finest levels do not all have two succeeded "
+                  "members\n");
+      jc["richardson"] = nullptr;
+      out["cases"][c] = jc;
+      continue;
+    }
     for (const char* q : {"left", "right", "force"}) {
       auto mean = [&](const Level& l) {
         return std::string(q) == "left" ? l.left.mean : std::string(q) == "right" ? l.right.mean

@@ -49,8 +49,8 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
   if (name == "accurate") return beyond_the_paper(80, 4.0);
   // beta 3, 30 across, with the hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019):
   // in the gentle regime frequency 0.32 %, forced peak 3.1 %; in the violent one (docs/
-  // convergence.md, case (i), 8-member ensembles) -13.8 % on the wall peaks and +2.4 % on the
-  // max base shear, where without the diffusion it gave -24.5 % and +55 % (docs/accuracy.md,
+  // convergence.md, case (i), 8-member ensembles) -14.5 % on the wall peaks and +0.3 % on the
+  // max base shear, where without the diffusion it gave -24.4 % and +52 % (docs/accuracy.md,
   // section 9); the cheapest point of the violent front within 15 % on both
   if (name == "fast") {
     core::NumericsSpec n = beyond_the_paper(30, 3.0);

@@ -72,18 +72,19 @@ constexpr Measured kMeasured[] = {
 
 // Measured relative error of the ensemble-mean peak elevation at the walls (the larger of the
 // two, at 0.01 m and 0.39 m from the left wall) against the converged reference of
-// docs/convergence.md (120 across), in its case (i): 0.5 sin(2 pi t) m/s^2 for 10 s in the
+// docs/convergence.md (240 across), in its case (i): 0.5 sin(2 pi t) m/s^2 for 10 s in the
 // paper tank, run-up past the depth; 8-member ensembles, the symplectic integrator with the
 // automatic step, Wendland C2 settled 0.5 s. The rows are `bench_speed_vs_accuracy violent`
-// (docs/speed_violent.csv); the reference's own error is below about 3 % (docs/convergence.md).
+// (docs/speed_violent.csv); the reference's own error is its noise floor, 1.4 % on the peaks
+// (docs/convergence.md).
 constexpr Measured kMeasuredViolent[] = {
-    {core::KernelType::kWendlandC2, 3.0, false, 30, 0.2453},
-    {core::KernelType::kWendlandC2, 3.0, true, 30, 0.1383},
-    {core::KernelType::kWendlandC2, 3.0, true, 40, 0.0854},
-    {core::KernelType::kWendlandC2, 3.0, true, 60, 0.0137},
-    {core::KernelType::kWendlandC2, 4.0, true, 30, 0.1585},
-    {core::KernelType::kWendlandC2, 4.0, true, 40, 0.0734},
-    {core::KernelType::kWendlandC2, 4.0, false, 80, 0.0368},
+    {core::KernelType::kWendlandC2, 3.0, false, 30, 0.2445},
+    {core::KernelType::kWendlandC2, 3.0, true, 30, 0.1450},
+    {core::KernelType::kWendlandC2, 3.0, true, 40, 0.0844},
+    {core::KernelType::kWendlandC2, 3.0, true, 60, 0.0316},
+    {core::KernelType::kWendlandC2, 4.0, true, 30, 0.1576},
+    {core::KernelType::kWendlandC2, 4.0, true, 40, 0.0724},
+    {core::KernelType::kWendlandC2, 4.0, false, 80, 0.0179},
 };
 
 // Above this linear peak over the depth the scene is violent (THEORY.md section 5: the limit

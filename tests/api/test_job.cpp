@@ -369,7 +369,7 @@ TEST(JobDocument, ResolutionAutoAccountsForTheRegime) {
   ASSERT_TRUE(job.resolution.has_value());
   const std::string reason = job.resolution->reason;
   EXPECT_NE(reason.find("violent"), std::string::npos) << reason;
-  // the fast family: 13.8 % at 30 and 8.5 % at 40 across in the violent regime, 1.4 % at 60
+  // the fast family: 14.5 % at 30 and 8.4 % at 40 across in the violent regime, 3.2 % at 60
   EXPECT_EQ(job.numerics.particles_x, 60) << reason;
   EXPECT_LE(job.resolution->expected_error, 0.05);
   // the same tank barely shaken is gentle, and the gentle measurements alone decide
@@ -381,7 +381,8 @@ TEST(JobDocument, ResolutionAutoAccountsForTheRegime) {
   doc["excitation"]["record"]["accel"] = accel;
   doc["numerics"] = {{"preset", "accurate"}, {"resolution", "auto"}};
   EXPECT_EQ(parse_job(doc).numerics.particles_x, 80);
-  doc["numerics"]["tolerance"] = 0.02;
+  // 1.8 % measured at 80 across; 1 % is below the reference's own uncertainty (1.4 %)
+  doc["numerics"]["tolerance"] = 0.01;
   expect_error(doc, "numerics.tolerance", "in the violent regime");
   // the paper's spiky kernel has no violent-regime measurements
   doc["numerics"] = {{"kernel", "spiky"}, {"beta", 2}, {"resolution", "auto"}};
