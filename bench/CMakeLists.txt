@@ -42,5 +42,6 @@ slosh_warnings(bench_converge)
 # The potential-flow model's convergence, validation and cost (docs/potential.md).
 add_executable(bench_potential potential.cpp)
 target_link_libraries(bench_potential PRIVATE slosh_bench_support slosh_api)
-target_compile_definitions(bench_potential PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_definitions(bench_potential PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                           SLOSH_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 slosh_warnings(bench_potential)

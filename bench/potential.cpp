@@ -9,6 +9,11 @@
 //                              0.05 ... 0.2457 g, 40 s: status, stop, peaks, cost
 //   bench_potential sph        the potential model as the reference of the SPH presets where it
 //                              stays in range: El Centro at 0.05 g, 0-15 s, the paper tank
+//   bench_potential violent    against the converged SPH reference of case (i) of
+//                              docs/convergence.md (--reference FILE, default
+//                              docs/convergence_sine05.json: its reference level's ensemble-mean
+//                              elevation at 0.01 m) over the time the potential model stays in
+//                              range, grid ladder 40 x 10 ... 120 x 30
 // Output: Markdown tables on stdout.
 
 #include <algorithm>
@@ -17,10 +22,13 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "slosh/api/job.hpp"
 #include "slosh/core/linear_model.hpp"
@@ -263,25 +271,91 @@ int sph(const std::string& record_path) {
   return 0;
 }
 
+// Case (i) of docs/convergence.md: 0.5 sin(2 pi t) m/s^2 for 10 s in the paper tank, as
+// bench_converge samples it (every 5 ms from t = 0), against the reference level's ensemble-mean
+// elevation at 0.01 m. The potential model stops where the near-resonant wave steepens past
+// its limits; the comparison window ends at the earliest stop of the ladder, so that every grid
+// is compared over the same time.
+int violent(const std::string& reference_path) {
+  std::ifstream in(reference_path);
+  if (!in) throw std::runtime_error(reference_path + ": cannot open (give --reference)");
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  const nlohmann::json& c = doc.at("cases").at("sine05");
+  const std::vector<double> ref_t = c.at("reference_series").at("time").get<std::vector<double>>();
+  const std::vector<double> ref_y = c.at("reference_series").at("mean_left").get<std::vector<double>>();
+  if (ref_t.empty() || ref_t.size() != ref_y.size())
+    throw std::runtime_error(reference_path + ": no reference series (run bench_converge again)");
+  const int across = c.at("reference_level").get<int>();
+  int members = 0;
+  for (const auto& l : c.at("levels"))
+    if (l.at("particles_x").get<int>() == across) members = l.at("succeeded").get<int>();
+
+  const core::TankSpec tank;
+  const core::Accelerogram rec = sampled(10.0, 0.005, [](double t) { return 0.5 * std::sin(2.0 * kPi * t); });
+  core::OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}, {"right", 0.39}};
+  struct Row {
+    int nx;
+    core::RunResult r;
+    double cpu;
+  };
+  std::vector<Row> rows;
+  double t1 = 10.0;
+  for (int nx : {40, 60, 80, 120}) {
+    core::PotentialSpec spec;
+    spec.cells_x = nx;
+    spec.cells_y = nx / 4;
+    spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+    const std::clock_t c0 = std::clock();
+    core::RunResult r = core::run_potential(tank, core::FluidSpec{}, spec, rec, out);
+    t1 = std::min(t1, r.end_time);
+    rows.push_back({nx, std::move(r), double(std::clock() - c0) / CLOCKS_PER_SEC});
+  }
+  std::printf("paper tank, 0.5 sin(2 pi t) m/s^2, 0-10 s; reference: %s, SPH %d across, %d-member "
+              "mean at 0.01 m; compared over 0-%.2f s (the earliest stop of the ladder)\n\n",
+              reference_path.c_str(), across, members, t1);
+  std::printf("| potential grid | status | stop (s) | left max to %.2f s (m) | SPH reference max (m) | "
+              "left min to %.2f s (m) | SPH reference min (m) | RMS difference (m) | / RMS reference | CPU (s) |\n",
+              t1, t1);
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& row : rows) {
+    const bench::TraceError e =
+        bench::compare_traces(row.r.time, row.r.probes[0].elevation, ref_t, ref_y, 0.0, t1);
+    std::printf("| %d x %d | %s | %.2f | %.4f | %.4f | %.4f | %.4f | %.4f | %.3f | %.1f |\n", row.nx,
+                row.nx / 4, core::to_string(row.r.status), row.r.end_time, e.max_computed,
+                e.max_reference, e.min_computed, e.min_reference, e.rms, e.rms_relative, row.cpu);
+  }
+  for (const Row& row : rows)
+    if (row.r.status != core::RunStatus::kSucceeded)
+      std::printf("\n%d x %d: %s", row.nx, row.nx / 4, row.r.reason.c_str());
+  std::printf("\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string command = argc > 1 ? argv[1] : "";
   std::string data = std::string(SLOSH_SHARED_DIR) + "/data/validation/faltinsen2000_fig7_digitized.csv";
   std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
+  std::string reference = std::string(SLOSH_DOCS_DIR) + "/convergence_sine05.json";
   for (int k = 2; k + 1 < argc; k += 2) {
     if (std::strcmp(argv[k], "--data") == 0) data = argv[k + 1];
     else if (std::strcmp(argv[k], "--record") == 0) record = argv[k + 1];
+    else if (std::strcmp(argv[k], "--reference") == 0) reference = argv[k + 1];
   }
   try {
     if (command == "converge") return converge();
     if (command == "faltinsen") return faltinsen(data);
     if (command == "paper") return paper(record);
     if (command == "sph") return sph(record);
+    if (command == "violent") return violent(reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_potential: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "usage: bench_potential converge|faltinsen|paper|sph [--data FILE] [--record FILE]\n");
+  std::fprintf(stderr, "usage: bench_potential converge|faltinsen|paper|sph|violent [--data FILE] [--record FILE] "
+               "[--reference FILE]\n");
   return 2;
 }

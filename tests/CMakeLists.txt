@@ -144,6 +144,12 @@ add_test(NAME slosh_ensemble_docs
 # are the file bench_speed_vs_accuracy violent wrote
 add_test(NAME slosh_violent_docs_current
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_violent_docs.py ${CMAKE_SOURCE_DIR})
+# the potential model against the converged SPH reference of case (i), docs/potential.md section 5
+# (about 6 s of CPU)
+add_test(NAME slosh_potential_violent
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_potential_violent.py
+                 $<TARGET_FILE:bench_potential> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slosh_potential_violent PROPERTIES LABELS bench TIMEOUT 300)
 # the convergence tables of docs/convergence.md are the file bench_converge wrote
 add_test(NAME slosh_convergence_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_convergence_docs.py ${CMAKE_SOURCE_DIR})
