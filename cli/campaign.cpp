@@ -71,7 +71,9 @@ void usage(std::FILE* out) {
       "plan     expands the grid of SPEC.json (tank_lengths x fill_heights x freeboards x\n"
       "         records x pga_g or scales, over the job document \"base\") into "
       "DIR/jobs/NNNN.json,\n"
-      "         validating every document; record files are copied into DIR/records.\n"
+      "         validating every document; record files are copied into DIR/records. A base\n"
+      "         without \"model\" gets \"model\": \"auto\" (linear, potential flow or SPH, each\n"
+      "         tank the least model it needs).\n"
       "slurm    writes DIR/campaign.sbatch, one Slurm job array with a task per document, each\n"
       "         running `slosh run` into DIR/results, and submits it with sbatch (--dry-run:\n"
       "         write only). DIR and this program must be on a filesystem the nodes share, or\n"
@@ -267,6 +269,10 @@ int plan(const std::string& spec_path, const std::string& out) {
             for (double freeboard : freeboards) {
               Task t;
               t.document = base;
+              // a campaign screens many tanks: unless the base names a model, each task gets
+              // the automatic choice (linear, potential flow, SPH: docs/physics.md, "Choosing
+              // the model"), which runs SPH only for the tanks that need it
+              if (!t.document.contains("model")) t.document["model"] = "auto";
               json& tank = t.document["tank"];
               if (!tank.is_object()) tank = json::object();
               tank["length"] = length;

@@ -152,6 +152,30 @@ TEST_F(CliTest, CampaignPlansRunsAndCollects) {
   EXPECT_EQ(slosh({"campaign", "plan", write("bad.json", bad), "-o", (dir_ / "bad").string()}).status, 1);
 }
 
+// A campaign's base without "model" plans every task with "model": "auto" (linear, potential
+// flow or SPH as each tank needs); a base that names a model keeps it.
+TEST_F(CliTest, CampaignDefaultsToTheAutomaticModel) {
+  json spec = {
+      {"base", {{"tank", {{"breadth", 1.0}}}, {"output", {{"interval", 0.02}}}}},
+      {"tank_lengths", {0.4}},
+      {"fill_heights", {0.1}},
+      {"freeboards", {0.3}},
+      {"records", json::array({{{"synthetic", {{"duration", 1.0}, {"pga_g", 0.01}, {"seed", 2}}}}})}};
+  const std::string plan = (dir_ / "auto").string();
+  auto r = slosh({"campaign", "plan", write("spec.json", spec), "-o", plan});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read((fs::path(plan) / "jobs" / "0000.json").string()).at("model"), "auto");
+  r = slosh({"campaign", "run", plan});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  // 0.01 g in the paper's tank stays within linear theory: the automatic choice is linear
+  const json table = read((fs::path(plan) / "campaign.json").string());
+  EXPECT_EQ(table.at("tasks").at(0).at("model"), "linear") << table.dump();
+  spec["base"]["model"] = "sph";
+  const std::string kept = (dir_ / "sph").string();
+  ASSERT_EQ(slosh({"campaign", "plan", write("spec_sph.json", spec), "-o", kept}).status, 0);
+  EXPECT_EQ(read((fs::path(kept) / "jobs" / "0000.json").string()).at("model"), "sph");
+}
+
 // --ensemble N runs the job's members (the job's "ensemble" with N members), prints their
 // statistics, writes them into the result; a campaign of ensembles collects their mean and sd.
 TEST_F(CliTest, EnsembleRunsPrintsAndCollectsItsStatistics) {
@@ -169,6 +193,7 @@ TEST_F(CliTest, EnsembleRunsPrintsAndCollectsItsStatistics) {
 
   json base = small_job();
   base.erase("excitation");
+  base["model"] = "sph";  // a campaign's default is "auto", which would not need an ensemble
   base["ensemble"] = {{"members", 2}, {"seed", 3}};
   base["tank"].erase("length");
   base["tank"].erase("height");

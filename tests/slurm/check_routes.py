@@ -79,7 +79,8 @@ def write_inputs(work):
             t = 0.01 * i
             f.write(f"{t:.2f},{0.3 * math.sin(2 * math.pi * 1.2 * t) * min(1.0, t / 0.3):.6f}\n")
     spec = {
-        "base": {"tank": {"breadth": 2.0}, "numerics": {"particles_x": 24},
+        # SPH everywhere (a campaign's default is "auto"): the routes run the engine
+        "base": {"model": "sph", "tank": {"breadth": 2.0}, "numerics": {"particles_x": 24},
                  "output": {"interval": 0.02}},
         "tank_lengths": [0.3, 0.4], "fill_heights": [0.08], "freeboards": [0.02, 0.3],
         "records": [{"format": "csv", "path": "quake.csv"}], "pga_g": [0.25],
