@@ -261,11 +261,21 @@ int main(int argc, char** argv) {
                  "wall; member 0:\n", slosh::core::to_string(result.status),
                  result.ensemble->members, static_cast<unsigned long long>(result.ensemble->seed),
                  result.ensemble->succeeded, d.wall_seconds);
-  else
-    std::fprintf(stderr, "slosh: %s after %lld steps in %.2f s wall (%.1f us/step), max density deviation %.4f\n",
-                 slosh::core::to_string(result.status), static_cast<long long>(d.steps),
-                 d.wall_seconds, d.steps ? 1e6 * d.wall_seconds / double(d.steps) : 0.0,
-                 d.max_density_deviation);
+  else {
+    // what the model that ran can say of its own premises: SPH's compression (the weakly
+    // compressible premise), potential flow's surface speed, nothing for the linear model
+    char tail[96] = "";
+    if (result.model == "sph")
+      std::snprintf(tail, sizeof tail, ", max density deviation %.4f", d.max_density_deviation);
+    else if (result.model == "potential")
+      std::snprintf(tail, sizeof tail, ", max surface speed %.3f m/s", d.max_speed);
+    std::fprintf(stderr, "slosh: %s (%s model) after %lld steps in %.2f s wall (%.1f us/step)%s\n",
+                 slosh::core::to_string(result.status), result.model.c_str(),
+                 static_cast<long long>(d.steps), d.wall_seconds,
+                 d.steps ? 1e6 * d.wall_seconds / double(d.steps) : 0.0, tail);
+  }
+  if (job.model == slosh::api::Model::kAuto && !result.model_choice.empty())
+    std::fprintf(stderr, "  model choice: %s\n", result.model_choice.c_str());
   for (const auto& series : result.probes)
     std::fprintf(stderr, "  probe %-8s x = %.4f m: max %+.4f m at %.3f s, min %+.4f m at %.3f s\n",
                  series.probe.name.c_str(), series.probe.x, series.peak.max, series.peak.t_max,

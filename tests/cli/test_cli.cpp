@@ -73,6 +73,29 @@ TEST_F(CliTest, RunWritesTheResultsAndExitsZero) {
   EXPECT_EQ(header, "t,left,force,kinetic_energy,moment_ebp,moment_ibp,roof_force");
 }
 
+// The summary line names the model that ran and what it can say of its own premises: SPH its
+// density deviation, potential flow its surface speed (not a density deviation it does not
+// have); "model": "auto" adds the choice and its reasons.
+TEST_F(CliTest, SummaryLineSpeaksOfTheModelThatRan) {
+  json job = small_job();
+  job["model"] = "potential";
+  job.erase("numerics");
+  job["potential"] = {{"cells_x", 20}, {"cells_y", 5}};
+  auto r = slosh({"run", write("potential.json", job)});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("succeeded (potential model)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("max surface speed"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("density deviation"), std::string::npos) << r.err;
+  r = slosh({"run", write("sph.json", small_job())});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("succeeded (sph model)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("max density deviation"), std::string::npos) << r.err;
+  job["model"] = "auto";
+  r = slosh({"run", write("auto.json", job)});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("  model choice: "), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, InvalidJobExitsOneNamingTheField) {
   json doc = small_job();
   doc["tank"]["fill_height"] = 0.5;  // above the roof
