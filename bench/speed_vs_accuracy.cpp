@@ -104,7 +104,8 @@ Options local_sound_speed() {
 std::vector<Config> sweep(Mode mode) {
   const Options symplectic_auto = all_of({symplectic(), auto_dt()});
   if (mode == Mode::kSmoke)
-    return {{"paper", 12}, {"nx16", 16}, {"nx12_wendland", 12, 1, wendland(0.1)}};
+    return {{"paper", 12}, {"nx16", 16}, {"nx12_wendland", 12, 1, wendland(0.1)},
+            potential_config("potential_20x5", 20)};
   if (mode == Mode::kQuick)
     return {
         {"nx20", 20},
@@ -117,6 +118,7 @@ std::vector<Config> sweep(Mode mode) {
         {"nx30_symplectic", 30, 1, symplectic()},
         {"nx30_auto", 30, 1, auto_dt()},
         {"nx30_symplectic_auto", 30, 1, symplectic_auto},
+        potential_config("potential_40x10", 40),
     };
   std::vector<Config> c = {
       // resolution at the paper's options
@@ -159,6 +161,12 @@ std::vector<Config> sweep(Mode mode) {
       {"nx30_wendland_beta4_symplectic_auto", 30, 1,
        all_of({wendland(), beta(4), symplectic_auto})},
       {"accurate", 80, 1, all_of({wendland(), beta(4), symplectic_auto})},
+      // the third family: the fully nonlinear potential-flow model (docs/potential.md), its
+      // default grid 60 x 15 and a ladder around it
+      potential_config("potential_20x5", 20),
+      potential_config("potential_40x10", 40),
+      potential_config("potential_60x15", 60),
+      potential_config("potential_80x20", 80),
   };
   return c;
 }
@@ -175,12 +183,12 @@ struct Row {
 // The row of a configuration's run, its error still to be set.
 Row row_of(const Config& c, const Timed& run) {
   return {c.label,
-          describe(run.params),
+          run.description.empty() ? describe(run.params) : run.description,
           core::to_string(run.result.status),
           run.wall,
           run.cpu,
           run.repeats,
-          run.params.particles,
+          run.points > 0 ? run.points : run.params.particles,
           run.result.diagnostics.steps,
           std::numeric_limits<double>::quiet_NaN(),
           {}};
@@ -323,7 +331,8 @@ int run_case(const Args& a, const std::string& name) {
     for (double v : r.extra) csv << "," << v;
     csv << "\n";
     sp.push_back({cost(r), r.error, r.label,
-                  r.label == "paper" || r.label == "fast" || r.label == "accurate"});
+                  r.label == "paper" || r.label == "fast" || r.label == "accurate" ||
+                      r.label == "potential_60x15"});
     xs.push_back(cost(r));
     ys.push_back(r.error);
   }

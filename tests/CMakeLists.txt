@@ -144,6 +144,10 @@ add_test(NAME slosh_ensemble_docs
 # are the file bench_speed_vs_accuracy violent wrote
 add_test(NAME slosh_violent_docs_current
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_violent_docs.py ${CMAKE_SOURCE_DIR})
+# the table of the speed-accuracy sweeps (docs/accuracy.md section 5) is docs/speed_linear.csv and
+# docs/speed_faltinsen.csv, and the potential family's claims hold there
+add_test(NAME slosh_speed_docs
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_speed_docs.py ${CMAKE_SOURCE_DIR})
 # the potential model against the converged SPH reference of case (i), docs/potential.md section 5
 # (about 6 s of CPU)
 add_test(NAME slosh_potential_violent

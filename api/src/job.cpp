@@ -45,7 +45,7 @@ std::optional<core::NumericsSpec> preset_numerics(const std::string& name) {
     n.settle_time = 0.5;
     return n;
   };
-  // beta 4, 80 across: frequency 0.44 %, forced peak 0.67 %, 7.9 s; the most accurate measured
+  // beta 4, 80 across: frequency 0.33 %, forced peak 0.67 %, 3.4 s; the most accurate measured
   if (name == "accurate") return beyond_the_paper(80, 4.0);
   // beta 3, 30 across, with the hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019):
   // in the gentle regime frequency 0.32 %, forced peak 3.1 %; in the violent one (docs/

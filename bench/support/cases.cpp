@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "slosh/core/potential_model.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/run.hpp"
 #include "slosh/io/record_reader.hpp"
@@ -90,7 +91,12 @@ std::string describe(const core::SimParams& p) {
                 p.nx, p.ny, n.beta, core::to_string(n.kernel), core::to_string(n.integrator),
                 core::to_string(n.time_step), n.dt_safety, p.dt, p.c0 * p.dt / p.h,
                 n.density_diffusion, n.artificial_viscosity, n.settle_time);
-  return buf;
+  std::string out = buf;
+  // the reference scheme's options, where set (docs/convergence.md)
+  if (n.density_diffusion > 0.0) out += std::string(" form=") + core::to_string(n.diffusion_form);
+  if (n.hydrostatic_ghosts) out += " hydrostatic_ghosts=1";
+  if (n.local_sound_speed) out += " local_sound_speed=1";
+  return out;
 }
 
 double thread_cpu_seconds() {
@@ -108,6 +114,43 @@ Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
     const auto start = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_seconds();
     core::RunResult result = core::run_sph(params, record, output);
+    cpus.push_back(thread_cpu_seconds() - cpu0);
+    walls.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (r == 0) t.result = std::move(result);
+    if (cpus.front() >= policy.below_seconds) break;
+  }
+  t.wall = median(walls);
+  t.cpu = median(cpus);
+  t.repeats = int(walls.size());
+  return t;
+}
+
+Config potential_config(std::string label, int cells_x) {
+  Config c(std::move(label));
+  c.potential_cells_x = cells_x;
+  return c;
+}
+
+Timed run_config(const Config& config, const core::TankSpec& tank, const core::Accelerogram& record,
+                 const core::OutputSpec& output, const RepeatPolicy& policy) {
+  if (config.potential_cells_x <= 0)
+    return run_timed(make_params(config, tank, record.info().pga), record, output, policy);
+  core::PotentialSpec spec;
+  spec.cells_x = config.potential_cells_x;
+  spec.cells_y = std::max(2, config.potential_cells_x / 4);
+  spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+  Timed t;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "potential cells=%dx%d cfl=%g dt=%.4g zeta=%.4g", spec.cells_x,
+                spec.cells_y, spec.cfl, core::potential_time_step(tank, spec), spec.damping_ratio);
+  t.description = buf;
+  t.points = (spec.cells_x + 1) * (spec.cells_y + 1);
+  std::vector<double> walls, cpus;
+  for (int r = 0; r < std::max(policy.repeats, 1); ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_seconds();
+    core::RunResult result = core::run_potential(tank, core::FluidSpec{}, spec, record, output);
     cpus.push_back(thread_cpu_seconds() - cpu0);
     walls.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -141,7 +184,7 @@ FreeDecayFigures run_free_decay(const Config& config, const FreeDecaySetup& s,
   out.interval = 0.005;
   out.probes = {{"sixth", tank.length / 6.0}};
   FreeDecayFigures f;
-  f.run = run_timed(make_params(config, tank, s.amplitude), rec, out, policy);
+  f.run = run_config(config, tank, rec, out, policy);
   f.f1 = first_frequency(tank);
   const core::RunResult linear =
       core::run_linear(tank, core::FluidSpec{}, {kReferenceDamping, 25}, rec, out);
@@ -224,8 +267,7 @@ TraceFigures run_trace(const Config& config, const TraceCase& trace, const Repea
   out.interval = output_interval;
   out.probes = {{"gauge", trace.gauge}};
   TraceFigures f;
-  f.run = run_timed(make_params(config, trace.tank, trace.record.info().pga), trace.record, out,
-                    policy);
+  f.run = run_config(config, trace.tank, trace.record, out, policy);
   f.t = f.run.result.time;
   f.eta = f.run.result.probes[0].elevation;
   if (f.run.ok())

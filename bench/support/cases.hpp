@@ -27,6 +27,9 @@ struct Config {
   int particles_x = 60;    // particles across the tank length
   double dt_factor = 1.0;  // dt / paper_dt()
   Options options;
+  // > 0: not SPH but the fully nonlinear potential-flow model (docs/potential.md) on
+  // potential_cells_x x potential_cells_x / 4 cells, its default time step and laminar damping
+  int potential_cells_x = 0;
 
   Config(std::string label_, int particles_x_ = 60, double dt_factor_ = 1.0, Options options_ = {})
       : label(std::move(label_)),
@@ -34,6 +37,9 @@ struct Config {
         dt_factor(dt_factor_),
         options(std::move(options_)) {}
 };
+
+/// The potential-flow model on cells_x x cells_x / 4 cells, as a configuration of the sweeps.
+Config potential_config(std::string label, int cells_x);
 
 Options beta(double b);                        // h = b max(dx, dy)
 Options wendland(double settle_time = 0.5);    // Wendland C2, settled at rest for settle_time s
@@ -70,7 +76,9 @@ struct RepeatPolicy {
 /// the other jobs; the CPU time of the calling thread (run_sph runs on it alone) is what the run
 /// would take on an idle core, and varies far less.
 struct Timed {
-  core::SimParams params;
+  core::SimParams params;       // SPH runs
+  std::string description;      // potential-flow runs: their settings in one line
+  int points = 0;               // potential-flow runs: grid nodes
   core::RunResult result;
   double wall = 0.0;  // s, median over the repeats (steady clock around run_sph)
   double cpu = 0.0;   // s, median over the repeats (CPU time of the thread around run_sph)
@@ -79,6 +87,11 @@ struct Timed {
 };
 Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
                 const core::OutputSpec& output, const RepeatPolicy& policy);
+
+/// A configuration in a tank timed as run_timed(): SPH with make_params(), or the potential-flow
+/// model where the configuration says so.
+Timed run_config(const Config& config, const core::TankSpec& tank, const core::Accelerogram& record,
+                 const core::OutputSpec& output, const RepeatPolicy& policy);
 
 /// Calls body(i) for i in [0, count) on `jobs` threads (the caller's included), each index once.
 /// body must be safe to call concurrently; runs are (one SimState each, no shared state).

@@ -19,6 +19,9 @@ def fail(why):
 
 
 def level_row(level):
+    if "left" not in level:  # fewer than two members succeeded: no statistics
+        return (f"| {level['particles_x']} | {level['succeeded']} of {level['members']} | "
+                f"{level['status']} | - | - | - |")
     def cell(q, digits):
         s = level[q]
         return f"{s['mean']:.{digits}f} ± {s['standard_error']:.{digits}f}"
@@ -44,6 +47,11 @@ def main():
                 row = level_row(level)
                 if row not in doc:
                     fail(f"docs/convergence.md lacks the row of {name} ({case}):\n{row}")
+            if c["richardson"] is None:
+                # the three finest levels are not all usable: the document must say so
+                if not all("left" in l for l in levels[-3:]) and "no convergence figures" in doc:
+                    continue
+                fail(f"{case}: no Richardson figures, and docs/convergence.md does not say why")
             a, b, z = levels[-3:]
             r = z["particles_x"] / b["particles_x"]
             for q in ("left", "right", "force"):
