@@ -72,11 +72,24 @@ def main():
                         fail(f"{case} {q}: the order {p:.1f} is not in the document")
                 elif rich["order"] is not None:
                     fail(f"{case} {q}: an order for differences that do not shrink")
-    # the presets against the finest level of the sine05 reference
-    ref = json.load(open(os.path.join(source, "docs", "convergence_sine05.json")))
-    finest = ref["cases"]["sine05"]["levels"][-1]
-    for preset, name in (("paper", "ensemble_spread_sine.json"), ("fast", "preset_sine05_fast.json"),
-                         ("accurate", "preset_sine05_accurate.json")):
+    # the presets against the finest level of each reference: case (i), and case (iii) once its
+    # study is in docs/
+    tables = [("sine05", (("paper", "ensemble_spread_sine.json"), ("fast", "preset_sine05_fast.json"),
+                          ("accurate", "preset_sine05_accurate.json")))]
+    if os.path.exists(os.path.join(source, "docs", "convergence_elcentro.json")):
+        tables.append(("elcentro", (("paper", "ensemble_spread_elcentro.json"),
+                                    ("fast", "preset_elcentro_fast.json"),
+                                    ("accurate", "preset_elcentro_accurate.json"))))
+    for case, presets in tables:
+        check_presets(source, doc, case, presets)
+    print(f"check_convergence_docs: the tables of {', '.join(files)} and of the presets are in "
+          "docs/convergence.md")
+
+
+def check_presets(source, doc, case, presets):
+    ref = json.load(open(os.path.join(source, "docs", f"convergence_{case}.json")))
+    finest = ref["cases"][case]["levels"][-1]
+    for preset, name in presets:
         d = json.load(open(os.path.join(source, "docs", name)))
         e = d["ensembles"][str(d["members"])]
         cells = []
@@ -87,8 +100,6 @@ def main():
                f" | {d['wall_seconds']:.0f} s |")
         if row not in doc:
             fail(f"docs/convergence.md lacks the row of {name}:\n{row}")
-    print(f"check_convergence_docs: the tables of {', '.join(files)} and of the presets are in "
-          "docs/convergence.md")
 
 
 if __name__ == "__main__":
