@@ -105,15 +105,17 @@ double thread_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
-                const core::OutputSpec& output, const RepeatPolicy& policy) {
+namespace {
+
+// Runs `run` once, or policy.repeats times when the first run's CPU time is below
+// policy.below_seconds, and keeps the first result with the median times.
+Timed timed(const RepeatPolicy& policy, const std::function<core::RunResult()>& run) {
   Timed t;
-  t.params = params;
   std::vector<double> walls, cpus;
   for (int r = 0; r < std::max(policy.repeats, 1); ++r) {
     const auto start = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_seconds();
-    core::RunResult result = core::run_sph(params, record, output);
+    core::RunResult result = run();
     cpus.push_back(thread_cpu_seconds() - cpu0);
     walls.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -123,6 +125,15 @@ Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
   t.wall = median(walls);
   t.cpu = median(cpus);
   t.repeats = int(walls.size());
+  return t;
+}
+
+}  // namespace
+
+Timed run_timed(const core::SimParams& params, const core::Accelerogram& record,
+                const core::OutputSpec& output, const RepeatPolicy& policy) {
+  Timed t = timed(policy, [&] { return core::run_sph(params, record, output); });
+  t.params = params;
   return t;
 }
 
@@ -140,26 +151,14 @@ Timed run_config(const Config& config, const core::TankSpec& tank, const core::A
   spec.cells_x = config.potential_cells_x;
   spec.cells_y = std::max(2, config.potential_cells_x / 4);
   spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
-  Timed t;
+  Timed t = timed(policy, [&] {
+    return core::run_potential(tank, core::FluidSpec{}, spec, record, output);
+  });
   char buf[160];
   std::snprintf(buf, sizeof buf, "potential cells=%dx%d cfl=%g dt=%.4g zeta=%.4g", spec.cells_x,
                 spec.cells_y, spec.cfl, core::potential_time_step(tank, spec), spec.damping_ratio);
   t.description = buf;
   t.points = (spec.cells_x + 1) * (spec.cells_y + 1);
-  std::vector<double> walls, cpus;
-  for (int r = 0; r < std::max(policy.repeats, 1); ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    const double cpu0 = thread_cpu_seconds();
-    core::RunResult result = core::run_potential(tank, core::FluidSpec{}, spec, record, output);
-    cpus.push_back(thread_cpu_seconds() - cpu0);
-    walls.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    if (r == 0) t.result = std::move(result);
-    if (cpus.front() >= policy.below_seconds) break;
-  }
-  t.wall = median(walls);
-  t.cpu = median(cpus);
-  t.repeats = int(walls.size());
   return t;
 }
 
