@@ -49,6 +49,15 @@ core::Accelerogram sampled(double duration, double dt, F accel) {
   return core::Accelerogram::uniform(dt, a);
 }
 
+// The grid nx x nx/4 with the laminar damping of the tank (the model's defaults but the grid).
+core::PotentialSpec laminar_grid(const core::TankSpec& tank, int nx) {
+  core::PotentialSpec spec;
+  spec.cells_x = nx;
+  spec.cells_y = nx / 4;
+  spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+  return spec;
+}
+
 double max_abs(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m = std::max(m, std::abs(x));
@@ -235,10 +244,7 @@ int sph(const std::string& record_path) {
   };
   std::vector<Row> rows;
   for (int nx : {80, 60, 40}) {
-    core::PotentialSpec spec;
-    spec.cells_x = nx;
-    spec.cells_y = nx / 4;
-    spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+    const core::PotentialSpec spec = laminar_grid(tank, nx);
     const std::clock_t c0 = std::clock();
     core::RunResult r = core::run_potential(tank, core::FluidSpec{}, spec, rec, out);
     rows.push_back({"potential " + std::to_string(nx) + " x " + std::to_string(nx / 4), std::move(r),
@@ -303,10 +309,7 @@ int violent(const std::string& reference_path) {
   std::vector<Row> rows;
   double t1 = 10.0;
   for (int nx : {40, 60, 80, 120}) {
-    core::PotentialSpec spec;
-    spec.cells_x = nx;
-    spec.cells_y = nx / 4;
-    spec.damping_ratio = core::laminar_damping_ratio(tank, core::FluidSpec{});
+    const core::PotentialSpec spec = laminar_grid(tank, nx);
     const std::clock_t c0 = std::clock();
     core::RunResult r = core::run_potential(tank, core::FluidSpec{}, spec, rec, out);
     t1 = std::min(t1, r.end_time);
