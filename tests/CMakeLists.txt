@@ -185,4 +185,4 @@ set_tests_properties(slosh_web_page PROPERTIES LABELS web TIMEOUT 120 SKIP_RETUR
 add_test(NAME slosh_slurm_routes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:slosh>
                  $<TARGET_FILE:sloshd> ${CMAKE_SOURCE_DIR})
-set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 240 SKIP_RETURN_CODE 77)
+set_tests_properties(slosh_slurm_routes PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -99,25 +99,49 @@ munged --key-file="$tmp/munge/munge.key" --socket="$tmp/run/munge.socket" \
   fail "munged did not start"
 
 # ---- Slurm: two free ports, the configuration, the daemons
-read -r ctld_port slurmd_port < <(python3 -c '
+host="$(hostname -s)"
+cpus="$(nproc)"
+export SLURM_CONF="$tmp/slurm.conf"
+
+# start_slurm: two free ports, the configuration, the daemons; false when the controller did not
+# come up. The ports are free when probed but another process (the suite runs tests in
+# parallel) may take one before slurmctld binds it: then slurmctld logs "Address already in
+# use" and exits, and the caller tries again on new ports.
+start_slurm() {
+  local ctld_pid waited=0
+  read -r ctld_port slurmd_port < <(python3 -c '
 import socket
 socks = [socket.socket() for _ in range(2)]
 for s in socks:
     s.bind(("127.0.0.1", 0))
 print(*[s.getsockname()[1] for s in socks])')
-host="$(hostname -s)"
-cpus="$(nproc)"
-sed -e "s|@HOST@|$host|g" -e "s|@CTLD_PORT@|$ctld_port|g" -e "s|@SLURMD_PORT@|$slurmd_port|g" \
-  -e "s|@MUNGE_SOCKET@|$tmp/run/munge.socket|g" -e "s|@DIR@|$tmp|g" -e "s|@CPUS@|$cpus|g" \
-  -e "s|@MEMORY@|500|g" "$source_dir/tests/slurm/slurm.conf.in" > "$tmp/slurm.conf"
-export SLURM_CONF="$tmp/slurm.conf"
-slurmctld || fail "slurmctld did not start"
+  sed -e "s|@HOST@|$host|g" -e "s|@CTLD_PORT@|$ctld_port|g" -e "s|@SLURMD_PORT@|$slurmd_port|g" \
+    -e "s|@MUNGE_SOCKET@|$tmp/run/munge.socket|g" -e "s|@DIR@|$tmp|g" -e "s|@CPUS@|$cpus|g" \
+    -e "s|@MEMORY@|500|g" "$source_dir/tests/slurm/slurm.conf.in" > "$tmp/slurm.conf"
+  slurmctld || return 1
+  # the controller writes its pid file once it runs; it exits soon after when its port is taken
+  while [ ! -s "$tmp/slurmctld.pid" ] && [ "$waited" -lt 50 ]; do sleep 0.1; waited=$((waited + 1)); done
+  sleep 1
+  ctld_pid="$(cat "$tmp/slurmctld.pid" 2> /dev/null || true)"
+  [ -n "$ctld_pid" ] && kill -0 "$ctld_pid" 2> /dev/null
+}
+
+attempt=1
+until start_slurm; do
+  echo "slurmctld did not come up on port $ctld_port (attempt $attempt): $(tail -n 1 "$tmp/slurmctld.log" 2> /dev/null)"
+  stop_daemon slurmctld "$tmp/slurmctld.pid"
+  rm -f "$tmp/slurmctld.pid"
+  [ "$attempt" -lt 3 ] || fail "slurmctld did not start in 3 attempts"
+  attempt=$((attempt + 1))
+done
 slurmd || fail "slurmd did not start"
-tries=0
-until [ "$(sinfo -h -o %T 2> /dev/null)" = "idle" ]; do
-  [ "$tries" -lt 300 ] || fail "the node did not become idle within 30 s: $(sinfo 2>&1)"
+# bounded by the clock, each sinfo by timeout: an unreachable controller makes sinfo wait for
+# its MessageTimeout (10 s) and more
+deadline=$((SECONDS + 30))
+until [ "$(timeout 5 sinfo -h -o %T 2> /dev/null)" = "idle" ]; do
+  [ "$SECONDS" -lt "$deadline" ] ||
+    fail "the node did not become idle within 30 s: $(timeout 5 sinfo 2>&1)"
   sleep 0.1
-  tries=$((tries + 1))
 done
 echo "Slurm up in $(($(date +%s) - started)) s: node $host, $cpus CPUs, controller port $ctld_port"
 
