@@ -6,14 +6,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=build/core/CMakeFiles/slosh_core.dir/src/sph
-for isa in pair_forces pair_forces_avx2; do
+for isa in pair_forces pair_forces_avx2 pair_forces_avx512; do
   obj="$dir/$isa.cpp.o"
   [ -f "$obj" ] || { echo "pair_loop_mix: $obj not built" >&2; exit 1; }
   objdump -d --no-show-raw-insn "$obj" | awk -v name="$isa" '
-    $2 ~ /^v?(add|sub|mul|div|sqrt|max|min)pd$/ { if ($3 ~ /%ymm/) ymm++; else xmm++ }
+    $2 ~ /^v?(add|sub|mul|div|sqrt|max|min)pd$/ { if ($3 ~ /%zmm/) zmm++; else if ($3 ~ /%ymm/) ymm++; else xmm++ }
     $2 ~ /^v?(add|sub|mul|div|sqrt|max|min)sd$/ { sd++ }
     $2 ~ /^v?sqrtpd$/ { sqrtpd++ }
     $2 ~ /^v?divpd$/ { divpd++ }
-    END { printf "%-17s packed ymm %4d, packed xmm %4d, scalar %4d (of them sqrtpd %d, divpd %d)\n",
-                 name, ymm, xmm, sd, sqrtpd, divpd }'
+    END { printf "%-19s packed zmm %4d, ymm %4d, xmm %4d, scalar %4d (of them sqrtpd %d, divpd %d)\n",
+                 name, zmm, ymm, xmm, sd, sqrtpd, divpd }'
 done

@@ -3,6 +3,7 @@
 // the kernels of kernel.hpp; and the instruction sets against each other, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -141,8 +142,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{KernelType::kSpiky, 0.1, 0.1, Isa::kAvx2},
                       Case{KernelType::kWendlandC2, 0.0, 0.0, Isa::kAvx2},
                       Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kAvx2},
+                      Case{KernelType::kSpiky, 0.0, 0.0, Isa::kAvx512},
+                      Case{KernelType::kSpiky, 0.1, 0.1, Isa::kAvx512},
+                      Case{KernelType::kWendlandC2, 0.0, 0.0, Isa::kAvx512},
+                      Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kAvx512},
                       Case{KernelType::kWendlandC2, 0.1, 0.1, Isa::kBaseline, DiffusionForm::kFourtakas},
-                      Case{KernelType::kSpiky, 0.0, 0.1, Isa::kAvx2, DiffusionForm::kFourtakas}),
+                      Case{KernelType::kSpiky, 0.0, 0.1, Isa::kAvx2, DiffusionForm::kFourtakas},
+                      Case{KernelType::kSpiky, 0.1, 0.1, Isa::kAvx512, DiffusionForm::kFourtakas}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(to_string(info.param.kernel)) +
              (info.param.artificial_viscosity > 0.0 ? "_av_delta_"
@@ -187,10 +193,15 @@ TEST(DensityDiffusion, HydrostaticFormKeepsTheColumnAtRest) {
   EXPECT_LT(fourtakas, 1e-3 * molteni) << "Molteni " << molteni << ", Fourtakas " << fourtakas;
 }
 
-// Both instruction sets do the same operations in the same order: a violent run of each
-// integrator (near-resonant shaking, list rebuilds every few steps) gives the same bits.
+// Every instruction set does the same operations in the same order: a violent run of each
+// integrator (near-resonant shaking, list rebuilds every few steps) gives the same bits on the
+// baseline as on each wider set the machine has (AVX2: a group's rows one after the other on
+// four lanes; AVX-512: side by side on eight).
 TEST(PairForcesIsa, InstructionSetsGiveIdenticalRuns) {
-  if (!isa_supported(Isa::kAvx2)) GTEST_SKIP() << "avx2 is not supported here";
+  std::vector<Isa> wider;
+  for (Isa isa : {Isa::kAvx2, Isa::kAvx512})
+    if (isa_supported(isa)) wider.push_back(isa);
+  if (wider.empty()) GTEST_SKIP() << "only the baseline is supported here";
   const Isa before = current_isa();
   std::vector<double> a(601);
   for (std::size_t k = 0; k < a.size(); ++k) a[k] = 3.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
@@ -212,15 +223,66 @@ TEST(PairForcesIsa, InstructionSetsGiveIdenticalRuns) {
     const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n, 3.0);
     set_isa(Isa::kBaseline);
     const RunResult base = run_sph(p, rec, out);
-    set_isa(Isa::kAvx2);
-    const RunResult wide = run_sph(p, rec, out);
     ASSERT_EQ(base.status, RunStatus::kSucceeded) << base.reason;
     EXPECT_GT(base.diagnostics.steps, 100);
-    EXPECT_EQ(base.probes[0].elevation, wide.probes[0].elevation) << to_string(integrator);
-    EXPECT_EQ(base.force, wide.force) << to_string(integrator);
-    EXPECT_EQ(base.diagnostics.max_density_deviation, wide.diagnostics.max_density_deviation);
+    for (Isa isa : wider) {
+      set_isa(isa);
+      const RunResult wide = run_sph(p, rec, out);
+      EXPECT_EQ(base.probes[0].elevation, wide.probes[0].elevation)
+          << to_string(integrator) << " " << to_string(isa);
+      EXPECT_EQ(base.force, wide.force) << to_string(integrator) << " " << to_string(isa);
+      EXPECT_EQ(base.diagnostics.max_density_deviation, wide.diagnostics.max_density_deviation);
+    }
   }
   set_isa(before);
+}
+
+// The grouped list (sph/pair_forces.hpp): every fluid particle's row once, in sorted order,
+// two rows per group, the padding slot only as the second row of the last group when the
+// count is odd; each row holds exactly the particles and ghosts within h + skin (brute force
+// over the sorted records), in its own lanes, and the padding everywhere else.
+TEST(NeighbourGroups, HoldEveryRowOnceWithExactlyItsNeighbours) {
+  for (int across : {40, 45}) {
+    NumericsSpec n;
+    n.particles_x = across;
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
+    SimState s = jittered_state(p, 7u);
+    refresh_neighbours(p, s);
+    const NeighbourLists& nl = s.neighbours;
+    const int total = p.particles + s.ghosts.count;
+    std::vector<int> fluid_rows;
+    for (int a = 0; a < total; ++a)
+      if (nl.mat[4 * a + 3] == 0.0) fluid_rows.push_back(a);
+    ASSERT_EQ(static_cast<int>(fluid_rows.size()), p.particles);
+    const bool odd = p.particles % 2 == 1;
+    ASSERT_EQ(nl.groups, (p.particles + 1) / 2) << across;
+    for (int r = 0; r < p.particles; ++r) ASSERT_EQ(nl.group_rows[r], fluid_rows[r]) << r;
+    if (odd) {
+      EXPECT_EQ(nl.group_rows[p.particles], nl.pad_index);
+    }
+    const double reach2 = std::pow(p.h + nl.skin, 2);
+    for (int g = 0; g < nl.groups; ++g) {
+      const int k0 = nl.group_start[g], k1 = nl.group_start[g + 1];
+      ASSERT_EQ((k1 - k0) % 8, 0);
+      for (int q = 0; q < 2; ++q) {
+        const int a = nl.group_rows[2 * g + q];
+        std::vector<int> listed, expected;
+        for (int k = k0 + 4 * q; k < k1; k += 8)
+          for (int l = 0; l < 4; ++l)
+            if (nl.entries[k + l] != 4 * nl.pad_index) listed.push_back(nl.entries[k + l] / 4);
+        if (a != nl.pad_index)
+          for (int b = 0; b < total; ++b) {
+            const double rx = nl.kin[4 * a] - nl.kin[4 * b], ry = nl.kin[4 * a + 1] - nl.kin[4 * b + 1];
+            if (b != a && rx * rx + ry * ry < reach2) expected.push_back(b);
+          }
+        std::sort(listed.begin(), listed.end());
+        EXPECT_EQ(listed, expected) << "group " << g << " row " << q;
+      }
+    }
+    if (across == 45) {
+      EXPECT_TRUE(odd) << "45 across should give an odd count: " << p.particles;
+    }
+  }
 }
 
 }  // namespace

@@ -108,7 +108,9 @@ export SLURM_CONF="$tmp/slurm.conf"
 # parallel) may take one before slurmctld binds it: then slurmctld logs "Address already in
 # use" and exits, and the caller tries again on new ports.
 start_slurm() {
-  local ctld_pid waited=0
+  local waited=0
+  # a failed attempt's log is kept beside, so that "fatal" below is this attempt's
+  [ -f "$tmp/slurmctld.log" ] && mv "$tmp/slurmctld.log" "$tmp/slurmctld.log.$attempt"
   read -r ctld_port slurmd_port < <(python3 -c '
 import socket
 socks = [socket.socket() for _ in range(2)]
@@ -119,16 +121,23 @@ print(*[s.getsockname()[1] for s in socks])')
     -e "s|@MUNGE_SOCKET@|$tmp/run/munge.socket|g" -e "s|@DIR@|$tmp|g" -e "s|@CPUS@|$cpus|g" \
     -e "s|@MEMORY@|500|g" "$source_dir/tests/slurm/slurm.conf.in" > "$tmp/slurm.conf"
   slurmctld || return 1
-  # the controller writes its pid file once it runs; it exits soon after when its port is taken
-  while [ ! -s "$tmp/slurmctld.pid" ] && [ "$waited" -lt 50 ]; do sleep 0.1; waited=$((waited + 1)); done
-  sleep 1
-  ctld_pid="$(cat "$tmp/slurmctld.pid" 2> /dev/null || true)"
-  [ -n "$ctld_pid" ] && kill -0 "$ctld_pid" 2> /dev/null
+  # the controller writes its pid file once it runs and exits soon after when its port is taken
+  # (logging "fatal"); a daemon that exited may linger as a zombie that kill -0 still finds, so
+  # the controller counts as up only when it answers a ping
+  while [ "$waited" -lt 100 ]; do
+    grep -q "fatal:" "$tmp/slurmctld.log" 2> /dev/null && return 1
+    if [ -s "$tmp/slurmctld.pid" ] && timeout 3 scontrol ping 2> /dev/null | grep -q "is UP"; then
+      return 0
+    fi
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  return 1
 }
 
 attempt=1
 until start_slurm; do
-  echo "slurmctld did not come up on port $ctld_port (attempt $attempt): $(tail -n 1 "$tmp/slurmctld.log" 2> /dev/null)"
+  echo "slurmctld did not come up on port $ctld_port (attempt $attempt): $(grep -m1 "fatal:" "$tmp/slurmctld.log" 2> /dev/null || tail -n 1 "$tmp/slurmctld.log" 2> /dev/null)"
   stop_daemon slurmctld "$tmp/slurmctld.pid"
   rm -f "$tmp/slurmctld.pid"
   [ "$attempt" -lt 3 ] || fail "slurmctld did not start in 3 attempts"

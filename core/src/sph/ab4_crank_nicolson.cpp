@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
@@ -19,6 +20,88 @@ constexpr double kAB[4][4] = {
     {23.0 / 12.0, -16.0 / 12.0, 5.0 / 12.0, 0.0},
     {55.0 / 24.0, -59.0 / 24.0, 37.0 / 24.0, -9.0 / 24.0},
 };
+
+typedef double v2 __attribute__((vector_size(16)));  // two particles' values: one SSE2 register
+
+// The update reads and writes two particles at once (v2) and the remainder one by one
+// (double), with the same operations lane by lane, so every particle gets the same bits.
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p) {
+  if constexpr (sizeof(T) == sizeof(double)) {
+    return *p;
+  } else {
+    T r;
+    std::memcpy(&r, p, sizeof r);
+    return r;
+  }
+}
+template <class T>
+[[gnu::always_inline]] inline void store(double* p, T a) {
+  if constexpr (sizeof(T) == sizeof(double)) *p = a;
+  else std::memcpy(p, &a, sizeof a);
+}
+// the larger of a and b as std::max, a < b ? b : a, lane by lane
+template <class T>
+[[gnu::always_inline]] inline T larger(T a, T b) {
+  return a < b ? b : a;
+}
+
+// The arrays of one AB4 update and what it reduces.
+struct Ab4Update {
+  const double *du0, *du1, *du2, *du3, *dv0, *dv1, *dv2, *dv3, *dr0, *dr1, *dr2, *dr3;
+  double *x, *y, *u, *v, *rho, *pres, *bounce_du, *bounce_flag;
+  const double *xb, *yb;
+  double c0, c1, c2, c3, dt, L, H, br, e, inv_rho0, rho0, b_tait, gamma;
+};
+template <class T>
+struct Ab4Reduced {
+  T max_dev, disp2, speed2, bounces, bad;  // bad: 1 where a value is non-finite or outside
+};
+
+// Particles i .. i + lanes of T - 1: AB4 for velocity and density (seed eqs. 16-17),
+// bounce-back (eq. 15) on the new velocity, Crank-Nicolson for position (eq. 18), the Tait
+// pressure (eq. 13), and the maxima and flags of the step's checks, without branches.
+template <class T>
+[[gnu::always_inline]] inline void ab4_lanes(const Ab4Update& U, int i, Ab4Reduced<T>& R) {
+  const T zero = T{} + 0.0, one = zero + 1.0;
+  const T u0 = load<T>(U.u + i), v0 = load<T>(U.v + i);
+  T un = u0 + U.c0 * load<T>(U.du0 + i) + U.c1 * load<T>(U.du1 + i) + U.c2 * load<T>(U.du2 + i) +
+         U.c3 * load<T>(U.du3 + i);
+  T vn = v0 + U.c0 * load<T>(U.dv0 + i) + U.c1 * load<T>(U.dv1 + i) + U.c2 * load<T>(U.dv2 + i) +
+         U.c3 * load<T>(U.dv3 + i);
+  const T rn = load<T>(U.rho + i) + U.c0 * load<T>(U.dr0 + i) + U.c1 * load<T>(U.dr1 + i) +
+               U.c2 * load<T>(U.dr2 + i) + U.c3 * load<T>(U.dr3 + i);
+  const T xi = load<T>(U.x + i), yi = load<T>(U.y + i), u_free = un;
+  // MirroredGhosts::bounce_back, lane by lane
+  const auto bx = ((xi < U.br) & (un < 0.0)) | ((xi > U.L - U.br) & (un > 0.0));
+  const auto by = ((yi < U.br) & (vn < 0.0)) | ((yi > U.H - U.br) & (vn > 0.0));
+  un = bx ? -U.e * un : un;
+  vn = by ? -U.e * vn : vn;
+  const T flag = (bx | by) ? one : zero;
+  store(U.bounce_du + i, un - u_free);
+  store(U.bounce_flag + i, flag);
+  R.bounces += flag;
+  const T xn = xi + 0.5 * U.dt * (un + u0);
+  const T yn = yi + 0.5 * U.dt * (vn + v0);
+  store(U.u + i, un);
+  store(U.v + i, vn);
+  store(U.x + i, xn);
+  store(U.y + i, yn);
+  store(U.rho + i, rn);
+  R.speed2 = larger(R.speed2, un * un + vn * vn);
+  // tait_pressure for gamma = 7: B ((rho / rho0)^7 - 1) by products (step_ab4 writes it again
+  // for another exponent)
+  const T r = rn / U.rho0, r2 = r * r, r4 = r2 * r2;
+  store(U.pres + i, U.b_tait * (r4 * r2 * r - 1.0));
+  const T mx = xn - load<T>(U.xb + i), my = yn - load<T>(U.yb + i);
+  R.disp2 = larger(R.disp2, mx * mx + my * my);
+  // divergence checks: a non-finite value makes the sum non-finite, and t - t is then NaN
+  const T dev = rn * U.inv_rho0 - 1.0;
+  R.max_dev = larger(R.max_dev, dev < 0.0 ? -dev : dev);
+  const T sum = xn + yn + un + vn + rn;
+  const auto inside = (xn >= 0.0) & (xn <= U.L) & (yn >= 0.0) & (yn <= U.H);
+  R.bad = ((sum - sum == 0.0) & inside) ? R.bad : one;
+}
 
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
 // (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
@@ -37,72 +120,49 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   const double* c = kAB[h.count - 1];
   const ParticleRates &r0 = h.slot[h.head], &r1 = h.slot[(h.head + 3) & 3],
                       &r2 = h.slot[(h.head + 2) & 3], &r3 = h.slot[(h.head + 1) & 3];
-  // everything the loop reads, as locals: a store through the byte array `bounced` may alias
-  // anything, and would otherwise make the compiler reload each value read through s or p
-  const double* __restrict du0 = r0.du.data();
-  const double* __restrict du1 = r1.du.data();
-  const double* __restrict du2 = r2.du.data();
-  const double* __restrict du3 = r3.du.data();
-  const double* __restrict dv0 = r0.dv.data();
-  const double* __restrict dv1 = r1.dv.data();
-  const double* __restrict dv2 = r2.dv.data();
-  const double* __restrict dv3 = r3.dv.data();
-  const double* __restrict dr0 = r0.drho.data();
-  const double* __restrict dr1 = r1.drho.data();
-  const double* __restrict dr2 = r2.drho.data();
-  const double* __restrict dr3 = r3.drho.data();
+  const double dt = p.dt, L = p.tank.length, H = p.tank.height;
+  const double inv_rho0 = 1.0 / p.fluid.density;
+  const int n = p.particles;
   double* __restrict x = s.particles.x.data();
   double* __restrict y = s.particles.y.data();
   double* __restrict u = s.particles.u.data();
   double* __restrict v = s.particles.v.data();
   double* __restrict rho = s.particles.rho.data();
-  double* __restrict pres = s.particles.p.data();
-  std::uint8_t* __restrict bounced = s.diagnostics.bounced.data();
-  const double* __restrict xb = s.neighbours.x_build.data();
-  const double* __restrict yb = s.neighbours.y_build.data();
-  const double dt = p.dt, L = p.tank.length, H = p.tank.height, br = p.bounce_range;
-  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density;
-  const double rho0 = p.fluid.density, b_tait = p.b_tait, gamma = p.numerics.gamma;
-  const double c0 = dt * c[0], c1 = dt * c[1], c2 = dt * c[2], c3 = dt * c[3];
+  const Ab4Update U{r0.du.data(), r1.du.data(), r2.du.data(), r3.du.data(),
+                    r0.dv.data(), r1.dv.data(), r2.dv.data(), r3.dv.data(),
+                    r0.drho.data(), r1.drho.data(), r2.drho.data(), r3.drho.data(),
+                    x, y, u, v, rho, s.particles.p.data(),
+                    s.diagnostics.bounce_du.data(), s.diagnostics.bounce_flag.data(),
+                    s.neighbours.x_build.data(), s.neighbours.y_build.data(),
+                    dt * c[0], dt * c[1], dt * c[2], dt * c[3], dt, L, H, p.bounce_range,
+                    p.numerics.restitution, inv_rho0, p.fluid.density, p.b_tait,
+                    p.numerics.gamma};
   const double t_new = s.time + dt;
-  const int n = p.particles;
+  // two particles at a time, then the rest one by one; the maxima are exact whatever the order
+  Ab4Reduced<v2> wide{};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) ab4_lanes(U, i, wide);
+  Ab4Reduced<double> R{0.0, s.neighbours.max_displacement2, 0.0, 0.0, 0.0};
+  for (; i < n; ++i) ab4_lanes(U, i, R);
+  for (int l = 0; l < 2; ++l) {
+    R.max_dev = larger(R.max_dev, wide.max_dev[l]);
+    R.disp2 = larger(R.disp2, wide.disp2[l]);
+    R.speed2 = larger(R.speed2, wide.speed2[l]);
+    R.bounces += wide.bounces[l];
+    R.bad = larger(R.bad, wide.bad[l]);
+  }
+  // another Tait exponent than the lanes' 7: the pressure again, from its general form
+  if (p.numerics.gamma != 7.0)
+    for (int k = 0; k < n; ++k) U.pres[k] = tait_pressure(rho[k], U.rho0, U.b_tait, U.gamma);
+  const double max_dev = R.max_dev;
+  const auto bounces = static_cast<std::int64_t>(R.bounces);
   auto outside_tank = [L, H](double xn, double yn) {
     return !(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H);
   };
-  double max_dev = 0.0, disp2 = s.neighbours.max_displacement2, speed2 = 0.0;
-  std::int64_t bounces = 0;
-  double* __restrict bounce_du = s.diagnostics.bounce_du.data();  // m/s, per particle
-  bool nonfinite = false, outside = false;
-  // a straight loop: flags and maxima only; which particle failed is found below, when one did
-  for (int i = 0; i < n; ++i) {
-    double un = u[i] + c0 * du0[i] + c1 * du1[i] + c2 * du2[i] + c3 * du3[i];
-    double vn = v[i] + c0 * dv0[i] + c1 * dv1[i] + c2 * dv2[i] + c3 * dv3[i];
-    const double rn = rho[i] + c0 * dr0[i] + c1 * dr1[i] + c2 * dr2[i] + c3 * dr3[i];
-    const double xi = x[i], yi = y[i], u_free = un;
-    const bool bounce = MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn);
-    bounce_du[i] = un - u_free;
-    bounces += bounce;
-    bounced[i] += static_cast<std::uint8_t>(bounce & (bounced[i] != 255));  // saturating count
-    const double xn = xi + 0.5 * dt * (un + u[i]);
-    const double yn = yi + 0.5 * dt * (vn + v[i]);
-    u[i] = un;
-    v[i] = vn;
-    x[i] = xn;
-    y[i] = yn;
-    rho[i] = rn;
-    speed2 = std::max(speed2, un * un + vn * vn);
-    pres[i] = tait_pressure(rn, rho0, b_tait, gamma);
-    const double mx = xn - xb[i], my = yn - yb[i];
-    disp2 = std::max(disp2, mx * mx + my * my);
-    // divergence checks: a non-finite value makes the sum non-finite
-    max_dev = std::max(max_dev, std::abs(rn * inv_rho0 - 1.0));
-    nonfinite |= !std::isfinite(xn + yn + un + vn + rn);
-    outside |= outside_tank(xn, yn);
-  }
   // the first particle of the largest deviation, the last non-finite one, the first outside
   // the tank among the finite ones
   int worst = -1, bad = -1, first_outside = -1;
-  if (nonfinite || outside || max_dev > p.numerics.max_density_deviation) {
+  if (R.bad != 0.0 || max_dev > p.numerics.max_density_deviation) {
     for (int i = 0; i < n; ++i) {
       if (worst < 0 && std::abs(rho[i] * inv_rho0 - 1.0) == max_dev) worst = i;
       if (!std::isfinite(x[i] + y[i] + u[i] + v[i] + rho[i])) bad = i;
@@ -110,13 +170,18 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     }
   }
   s.diagnostics.bounce_events += bounces;
-  // the reflections' x-force: summed only in a step that had one
+  // the reflections' x-force and the particles' counts: only in a step that had one
   double du = 0.0;
-  if (bounces > 0)
-    for (int i = 0; i < n; ++i) du += bounce_du[i];
+  if (bounces > 0) {
+    std::uint8_t* bounced = s.diagnostics.bounced.data();
+    for (int k = 0; k < n; ++k) {
+      du += U.bounce_du[k];
+      bounced[k] += static_cast<std::uint8_t>(U.bounce_flag[k] != 0.0 && bounced[k] != 255);
+    }
+  }
   s.diagnostics.bounce_force = p.mass * du / dt;
-  s.neighbours.max_displacement2 = disp2;
-  s.diagnostics.max_speed = std::sqrt(speed2);
+  s.neighbours.max_displacement2 = R.disp2;
+  s.diagnostics.max_speed = std::sqrt(R.speed2);
   s.time = t_new;
   ++s.step;
   return finish_step(p, s, {max_dev, worst, bad, first_outside});

@@ -18,30 +18,35 @@ void gather(const SimParams& p, SimState& s) {
   const Particles& fluid = s.particles;
   const WallGhosts& ghosts = s.ghosts;
   NeighbourLists& nl = s.neighbours;
-  const int n = p.particles, total = n + ghosts.count;
+  const int n = p.particles;
   double* __restrict kin = nl.kin.data();
   double* __restrict mat = nl.mat.data();
-  for (int a = 0; a < total; ++a) {
-    const int k = nl.order[a];
+  double* __restrict inv = nl.inv_rho.data();
+  const double* __restrict rho = fluid.rho.data();
+  for (int k = 0; k < n; ++k) inv[k] = 1.0 / rho[k];  // once per particle, on vectors
+  // the fluid rows (group_rows, in sorted order), then the ghosts: no branch on the kind
+  for (int r = 0; r < n; ++r) {
+    const int a = nl.group_rows[r], k = nl.order[a];
     double* q = kin + 4 * a;
     double* m = mat + 4 * a;
-    if (k < n) {
-      q[0] = fluid.x[k];
-      q[1] = fluid.y[k];
-      q[2] = fluid.u[k];
-      q[3] = fluid.v[k];
-      m[0] = fluid.rho[k];
-      m[1] = 1.0 / fluid.rho[k];
-    } else {
-      const int g = k - n, src = ghosts.source[g];
-      const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
-      q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
-      q[1] = ghosts.offset_y[g] + my * fluid.y[src];
-      q[2] = mx * fluid.u[src];
-      q[3] = my * fluid.v[src];
-      m[0] = fluid.rho[src];
-      m[1] = 1.0 / fluid.rho[src];
-    }
+    q[0] = fluid.x[k];
+    q[1] = fluid.y[k];
+    q[2] = fluid.u[k];
+    q[3] = fluid.v[k];
+    m[0] = rho[k];
+    m[1] = inv[k];
+  }
+  for (int j = 0; j < ghosts.count; ++j) {
+    const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
+    const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
+    double* q = kin + 4 * a;
+    double* m = mat + 4 * a;
+    q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
+    q[1] = ghosts.offset_y[g] + my * fluid.y[src];
+    q[2] = mx * fluid.u[src];
+    q[3] = my * fluid.v[src];
+    m[0] = rho[src];
+    m[1] = inv[src];
   }
 }
 
@@ -78,63 +83,103 @@ void rebuild(const SimParams& p, SimState& s) {
   for (int k = 0; k < total; ++k) nl.order[nl.cell_start[nl.cell_of[k]]++] = k;
   for (int c = cells; c > 0; --c) nl.cell_start[c] = nl.cell_start[c - 1];
   nl.cell_start[0] = 0;
-  for (int a = 0; a < total; ++a) nl.mat[4 * a + 3] = nl.order[a] < n ? 0.0 : 1.0;
-  gather(p, s);
+  // the records' positions and kinds first (the list needs the positions; gather() fills the
+  // rest once the rows are known)
+  int ghost_slots = 0;
+  for (int a = 0; a < total; ++a) {
+    const int k = nl.order[a];
+    const bool ghost = k >= n;
+    nl.mat[4 * a + 3] = ghost ? 1.0 : 0.0;
+    if (ghost) {
+      const int g = k - n, src = ghosts.source[g];
+      nl.sorted_x[a] = ghosts.offset_x[g] + ghosts.sign_x[g] * fluid.x[src];
+      nl.sorted_y[a] = ghosts.offset_y[g] + ghosts.sign_y[g] * fluid.y[src];
+      nl.ghost_slots[ghost_slots++] = a;
+    } else {
+      nl.sorted_x[a] = fluid.x[k];
+      nl.sorted_y[a] = fluid.y[k];
+    }
+  }
 
   // full list, gather only: for each fluid particle, every particle closer than h + skin in
   // its own and the eight cells around it, in cell order, padded with the far-away slot to a
-  // multiple of the SIMD lanes; ghosts have empty rows
+  // multiple of the SIMD lanes; first row by row into row_scratch (list_candidates: the
+  // candidates of a range of sorted positions, eight at a time on AVX-512, without a branch on
+  // the distance), then interleaved in groups of two rows (sph/pair_forces.hpp)
   const double reach2 = reach * reach;
   const int* cs = nl.cell_start.data();
   const int pad = nl.pad_index;
-  int count = 0;
-  auto push = [&nl, &count](int b) {
-    // the list outgrows its reserve only under extreme clustering; it then doubles
-    if (count == static_cast<int>(nl.entries.size())) {
-      nl.entries.resize(2 * count + 64);
-      nl.kept_fac.resize(nl.entries.size());
-      nl.kept_w.resize(nl.entries.size());
-    }
-    nl.entries[count++] = b;
-  };
+  int count = 0, rows = 0;
   for (int cy = 0; cy < nl.ncy; ++cy) {
     for (int cx = 0; cx < nl.ncx; ++cx) {
       const int c = cy * nl.ncx + cx;
+      if (cs[c] == cs[c + 1]) continue;
       // the three rows of cells around c: each a contiguous range of sorted positions
-      int lo[3], hi[3], ranges = 0;
+      int lo[3], hi[3], ranges = 0, candidates = 0;
       for (int dy = -1; dy <= 1; ++dy) {
         const int y = cy + dy;
         if (y < 0 || y >= nl.ncy) continue;
         const int row = y * nl.ncx;
         lo[ranges] = cs[row + std::max(cx - 1, 0)];
         hi[ranges] = cs[row + std::min(cx + 1, nl.ncx - 1) + 1];
+        candidates += hi[ranges] - lo[ranges];
         ++ranges;
       }
       for (int a = cs[c]; a < cs[c + 1]; ++a) {
-        nl.row_start[a] = count;
         if (nl.mat[4 * a + 3] != 0.0) continue;
-        const double xa = nl.kin[4 * a], ya = nl.kin[4 * a + 1];
-        for (int r = 0; r < ranges; ++r) {
-          for (int b = lo[r]; b < hi[r]; ++b) {
-            const double rx = xa - nl.kin[4 * b], ry = ya - nl.kin[4 * b + 1];
-            if (b != a && rx * rx + ry * ry < reach2) push(4 * b);
-          }
-        }
-        while ((count - nl.row_start[a]) % sph::kLanes != 0) push(4 * pad);
+        // room for every candidate, the filter's overrun and the padding; the scratch grows
+        // only under extreme clustering
+        const std::size_t need = static_cast<std::size_t>(count + candidates + 8 + sph::kLanes);
+        if (need > nl.row_scratch.size()) nl.row_scratch.resize(2 * need);
+        int* __restrict out = nl.row_scratch.data();
+        nl.row_begin[rows] = count;
+        nl.group_rows[rows++] = a;
+        const double xa = nl.sorted_x[a], ya = nl.sorted_y[a];
+        for (int r = 0; r < ranges; ++r)
+          count += list_candidates(nl.sorted_x.data(), nl.sorted_y.data(), lo[r], hi[r], a, xa,
+                                   ya, reach2, out + count);
+        while ((count - nl.row_begin[rows - 1]) % sph::kLanes != 0) out[count++] = 4 * pad;
       }
     }
   }
-  nl.row_start[total] = count;
+  // an odd row count: the last group's second row is the padding slot's, empty
+  if (rows % sph::kGroupRows != 0) {
+    nl.row_begin[rows] = count;
+    nl.group_rows[rows++] = pad;
+  }
+  nl.row_begin[rows] = count;
+  nl.groups = rows / sph::kGroupRows;
+  // interleave: four entries of the first row, four of the second, ...; the shorter row padded
+  const std::size_t longest = static_cast<std::size_t>(count) * 2 + 64;  // both rows' maximum
+  if (nl.entries.size() < longest) {
+    nl.entries.resize(longest);
+    nl.kept_fac.resize(longest);
+    nl.kept_w.resize(longest);
+  }
+  const int* scratch = nl.row_scratch.data();
+  int* __restrict entries = nl.entries.data();
+  int k = 0;
+  for (int g = 0; g < nl.groups; ++g) {
+    nl.group_start[g] = k;
+    const int b0 = nl.row_begin[2 * g], l0 = nl.row_begin[2 * g + 1] - b0;
+    const int b1 = nl.row_begin[2 * g + 1], l1 = nl.row_begin[2 * g + 2] - b1;
+    for (int j = 0; j < std::max(l0, l1); j += sph::kLanes) {
+      for (int l = j; l < j + sph::kLanes; ++l) entries[k++] = l < l0 ? scratch[b0 + l] : 4 * pad;
+      for (int l = j; l < j + sph::kLanes; ++l) entries[k++] = l < l1 ? scratch[b1 + l] : 4 * pad;
+    }
+  }
+  nl.group_start[nl.groups] = k;
   // chunk boundaries at equal shares of the list entries
   nl.chunk_start[0] = 0;
   constexpr int chunks = NeighbourLists::kChunks;
   for (int c = 1; c < chunks; ++c) {
-    const int target = static_cast<int>(static_cast<std::int64_t>(count) * c / chunks);
+    const int target = static_cast<int>(static_cast<std::int64_t>(k) * c / chunks);
     nl.chunk_start[c] = static_cast<int>(
-        std::lower_bound(nl.row_start.begin(), nl.row_start.begin() + total, target) -
-        nl.row_start.begin());
+        std::lower_bound(nl.group_start.begin(), nl.group_start.begin() + nl.groups, target) -
+        nl.group_start.begin());
   }
-  nl.chunk_start[chunks] = total;
+  nl.chunk_start[chunks] = nl.groups;
+  gather(p, s);
   for (int i = 0; i < n; ++i) {
     nl.x_build[i] = fluid.x[i];
     nl.y_build[i] = fluid.y[i];
@@ -158,13 +203,14 @@ void refresh_neighbours(const SimParams& p, SimState& s) { sph::rebuild(p, s); }
 
 std::int64_t pairs_within_support(const SimParams& p, const SimState& s) {
   const NeighbourLists& nl = s.neighbours;
-  const int total = p.particles + s.ghosts.count;
   const double h2 = p.h * p.h;
   std::int64_t pairs = 0;
-  for (int a = 0; a < total; ++a) {
-    const double xa = nl.kin[4 * a], ya = nl.kin[4 * a + 1];
-    for (int k = nl.row_start[a]; k < nl.row_start[a + 1]; ++k) {
-      const double rx = xa - nl.kin[nl.entries[k]], ry = ya - nl.kin[nl.entries[k] + 1];
+  for (int g = 0; g < nl.groups; ++g) {
+    for (int k = nl.group_start[g]; k < nl.group_start[g + 1]; ++k) {
+      // lanes 0-3 of each eight belong to the group's first row, 4-7 to its second
+      const int a = nl.group_rows[2 * g + ((k - nl.group_start[g]) % sph::kGroupLanes) / sph::kLanes];
+      const double rx = nl.kin[4 * a] - nl.kin[nl.entries[k]];
+      const double ry = nl.kin[4 * a + 1] - nl.kin[nl.entries[k] + 1];
       pairs += rx * rx + ry * ry < h2;
     }
   }

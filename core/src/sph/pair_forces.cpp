@@ -12,6 +12,8 @@ namespace {
 Isa best_isa() {
   const char* forced = std::getenv("SLOSH_ISA");
   if (forced && std::strcmp(forced, "baseline") == 0) return Isa::kBaseline;
+  if (forced && std::strcmp(forced, "avx2") == 0 && isa_supported(Isa::kAvx2)) return Isa::kAvx2;
+  if (isa_supported(Isa::kAvx512)) return Isa::kAvx512;
   return isa_supported(Isa::kAvx2) ? Isa::kAvx2 : Isa::kBaseline;
 }
 
@@ -31,6 +33,13 @@ bool isa_supported(Isa isa) {
 #else
       return false;
 #endif
+    case Isa::kAvx512:
+#if defined(SLOSH_HAVE_AVX512)
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl");
+#else
+      return false;
+#endif
   }
   return false;
 }
@@ -46,17 +55,32 @@ const char* to_string(Isa isa) {
   switch (isa) {
     case Isa::kBaseline: return "baseline";
     case Isa::kAvx2: return "avx2";
+    case Isa::kAvx512: return "avx512";
   }
   return "?";
 }
 
 namespace sph {
 
-double pair_rows(const PairJob& job, Pass pass, int row_begin, int row_end) {
-#if defined(SLOSH_HAVE_AVX2)
-  if (current_isa() == Isa::kAvx2) return avx2::pair_rows(job, pass, row_begin, row_end);
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end) {
+  switch (current_isa()) {
+#if defined(SLOSH_HAVE_AVX512)
+    case Isa::kAvx512: return avx512::pair_groups(job, pass, group_begin, group_end);
 #endif
-  return baseline::pair_rows(job, pass, row_begin, row_end);
+#if defined(SLOSH_HAVE_AVX2)
+    case Isa::kAvx2: return avx2::pair_groups(job, pass, group_begin, group_end);
+#endif
+    default: return baseline::pair_groups(job, pass, group_begin, group_end);
+  }
+}
+
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out) {
+#if defined(SLOSH_HAVE_AVX512)
+  if (current_isa() == Isa::kAvx512)
+    return avx512::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
+#endif
+  return baseline::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
 }
 
 }  // namespace sph

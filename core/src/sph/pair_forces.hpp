@@ -1,8 +1,9 @@
 #pragma once
 // The pair loop of the SPH engine (internal to slosh_core): seed eqs. 9, 10 and 12 over a
-// gather-only neighbour list, on SIMD vectors of four doubles. Compiled twice, for the x86-64
-// baseline and for AVX2; both paths do the same IEEE operations in the same order (no fused
-// multiply-add, the same four lanes), so they give bit-identical results.
+// gather-only neighbour list, two rows at a time on SIMD vectors of eight doubles. Compiled
+// three times, for the x86-64 baseline, AVX2 and AVX-512; every path does the same IEEE
+// operations in the same order (no fused multiply-add, the same lanes), so they give
+// bit-identical results.
 
 #include "slosh/core/isa.hpp"
 #include "slosh/core/params.hpp"
@@ -16,18 +17,28 @@ namespace slosh::core::sph {
 /// the wall force from the kept gradients (for new densities at the same positions).
 enum class Pass { kFused, kGradient, kContinuity, kForce };
 
-/// Lanes of the SIMD vectors: every row of the neighbour list is padded to a multiple of it.
+/// Lanes of one row's share of a SIMD vector: a row's entries are summed in kLanes partial sums.
 inline constexpr int kLanes = 4;
+/// Rows of a group: the pair loop runs the rows of a group side by side, each in its kLanes
+/// lanes of a vector of kGroupLanes doubles (one AVX-512 register, two AVX2, four SSE2).
+inline constexpr int kGroupRows = 2;
+inline constexpr int kGroupLanes = kGroupRows * kLanes;
 
 /// The inputs and outputs of the pair loop, in the sorted order of the neighbour structure.
-/// Row a of the list (entries start[a] .. start[a + 1], a multiple of kLanes, padded with the
-/// index of a particle far outside every support) holds every neighbour b of fluid particle a;
-/// ghost rows are empty. Each row writes only its own outputs, so rows may run on any thread.
+/// The list is gather only: the row of fluid particle a holds every neighbour b of a (the
+/// pair's sums go to a alone). Rows come in groups of two consecutive fluid rows (the second
+/// may be the padding slot, whose outputs nobody reads); group g holds entries start[g] ..
+/// start[g + 1], interleaved by kLanes: entries 8j..8j+3 of the group are entries 4j..4j+3 of
+/// its first row, 8j+4..8j+7 those of its second. The shorter row and a row's last entries are
+/// padded with the index of a particle far outside every support, which adds exactly zero, so
+/// each row's sums are those of its own entries in their order whatever its partner. Each group
+/// writes only its rows' outputs, so groups may run on any thread.
 struct PairJob {
   const double* kin;      // per particle x, y (m), u, v (m/s)
   const double* mat;      // per particle rho (kg/m^3), 1/rho, p/rho^2 (ghosts: the ghost
                           // pressure, seed eq. 14), 1 for a ghost and 0 for a fluid particle
-  const int* start;       // row offsets into nb
+  const int* start;       // group offsets into nb (multiples of kGroupLanes)
+  const int* rows;        // per group: the sorted positions of its two rows
   const int* nb;          // neighbour offsets into kin and mat: 4 times the index
   double* kept_fac;       // per entry: (dW/dr)/r, 0 beyond h (kGradient writes, others read)
   double* kept_w;         // per entry: (dW/dr) r / (r^2 + eta^2)
@@ -51,15 +62,32 @@ struct PairJob {
   double c0 = 0.0;          // m/s, reference sound speed
 };
 
-/// Runs pass `pass` over rows [row_begin, row_end); returns the x-force of the ghosts on the
-/// fluid particles of those rows (N per m of breadth; 0 for passes without forces).
-double pair_rows(const PairJob& job, Pass pass, int row_begin, int row_end);
+/// Runs pass `pass` over groups [group_begin, group_end); returns the x-force of the ghosts on
+/// the fluid particles of those groups' rows (N per m of breadth; 0 for passes without forces).
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end);
+
+/// The neighbour list's filter: writes 4 b, in increasing b, for every b in [lo, hi) other than
+/// `self` with (x - sx[b])^2 + (y - sy[b])^2 < reach2 to out, and returns how many. It may write
+/// up to 8 slots beyond those it keeps (the caller leaves that room). The same list on every
+/// instruction set: a scalar loop on the baseline and AVX2, eight candidates per compare and
+/// compress on AVX-512.
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out);
 
 namespace baseline {
-double pair_rows(const PairJob& job, Pass pass, int row_begin, int row_end);
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end);
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out);
 }
 namespace avx2 {
-double pair_rows(const PairJob& job, Pass pass, int row_begin, int row_end);
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end);
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out);
+}
+namespace avx512 {
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end);
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out);
 }
 
 }  // namespace slosh::core::sph

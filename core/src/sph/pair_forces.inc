@@ -1,10 +1,15 @@
 // The pair loop, compiled once per instruction set: pair_forces.cpp includes this file for the
-// x86-64 baseline and pair_forces_avx2.cpp with -mavx2. SLOSH_ISA_NS names the namespace.
-// Everything here is plain C++ on GCC vector types of four doubles; the compiler maps them onto
-// two SSE2 registers or one AVX register, lane by lane the same operations.
+// x86-64 baseline, pair_forces_avx2.cpp with -mavx2 and pair_forces_avx512.cpp with -mavx512f
+// (SLOSH_WIDE). SLOSH_ISA_NS names the namespace. Everything here is plain C++ on GCC vector
+// types of doubles, lane by lane the same operations on every instruction set: with AVX-512 a
+// group's two rows run side by side in vectors of eight (one register), otherwise one after
+// the other in vectors of four (two SSE2 registers or one AVX register).
 
 #include <cmath>
 #include <cstring>
+#if defined(SLOSH_WIDE)
+#include <immintrin.h>
+#endif
 
 #include "slosh/core/kernel.hpp"
 #include "sph/pair_forces.hpp"
@@ -12,141 +17,239 @@
 namespace slosh::core::sph::SLOSH_ISA_NS {
 namespace {
 
-typedef double v4 __attribute__((vector_size(32)));     // four doubles
-typedef long long m4 __attribute__((vector_size(32)));  // four lane masks
+typedef double v4 __attribute__((vector_size(32)));     // four doubles: one row's lanes
+typedef double v8 __attribute__((vector_size(64)));     // eight doubles: two rows' lanes
+typedef long long m4 __attribute__((vector_size(32)));  // lane masks
+typedef long long m8 __attribute__((vector_size(64)));
 
-[[gnu::always_inline]] inline v4 load(const double* p) {
-  v4 r;
+template <class V>
+struct Lanes;
+template <>
+struct Lanes<v4> {
+  using Mask = m4;
+  static constexpr int kCount = 4;
+};
+template <>
+struct Lanes<v8> {
+  using Mask = m8;
+  static constexpr int kCount = 8;
+};
+
+template <class V>
+[[gnu::always_inline]] inline V load(const double* p) {
+  V r;
   std::memcpy(&r, p, sizeof r);
   return r;
 }
-[[gnu::always_inline]] inline void store(double* p, v4 a) { std::memcpy(p, &a, sizeof a); }
-// The four values of four particles in records of four (kin or mat), at offsets b0..b3 (4 times
-// the particle's index), transposed into four vectors of one field each.
-struct Fields {
-  v4 f0, f1, f2, f3;
-};
-[[gnu::always_inline]] inline Fields gather(const double* rec, int b0, int b1, int b2, int b3) {
-  const v4 r0 = load(rec + b0), r1 = load(rec + b1), r2 = load(rec + b2), r3 = load(rec + b3);
-  // the same two-input lane selection, spelled by each compiler
-#if defined(__clang__)
-#define SLOSH_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
-#else
-  typedef long long i4 __attribute__((vector_size(32)));
-#define SLOSH_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, i4{i0, i1, i2, i3})
-#endif
-  const v4 t0 = SLOSH_SHUFFLE(r0, r1, 0, 4, 2, 6);  // f0 f0 f2 f2 of b0 b1 b0 b1
-  const v4 t1 = SLOSH_SHUFFLE(r0, r1, 1, 5, 3, 7);  // f1 f1 f3 f3
-  const v4 t2 = SLOSH_SHUFFLE(r2, r3, 0, 4, 2, 6);
-  const v4 t3 = SLOSH_SHUFFLE(r2, r3, 1, 5, 3, 7);
-  return {SLOSH_SHUFFLE(t0, t2, 0, 1, 4, 5), SLOSH_SHUFFLE(t1, t3, 0, 1, 4, 5),
-          SLOSH_SHUFFLE(t0, t2, 2, 3, 6, 7), SLOSH_SHUFFLE(t1, t3, 2, 3, 6, 7)};
-#undef SLOSH_SHUFFLE
+template <class V>
+[[gnu::always_inline]] inline void store(double* p, V a) {
+  std::memcpy(p, &a, sizeof a);
 }
-[[gnu::always_inline]] inline v4 vsqrt(v4 a) { return v4{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])}; }
-// the lanes added in a fixed order, the same on every instruction set
-[[gnu::always_inline]] inline double lane_sum(v4 a) { return (a[0] + a[1]) + (a[2] + a[3]); }
+[[gnu::always_inline]] inline v8 concat(v4 lo, v4 hi) {
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+// A per-row value in a row's lanes: for vectors of eight, the group's first row's in the first
+// four lanes and its second row's in the last four.
+[[gnu::always_inline]] inline v4 row_value(v4*, const double* first, const double*) {
+  return v4{} + *first;
+}
+[[gnu::always_inline]] inline v8 row_value(v8*, const double* first, const double* second) {
+  return v8{*first, *first, *first, *first, *second, *second, *second, *second};
+}
 
-// Rows [a0, a1) of the pair interaction of seed eqs. 9, 10 and 12 (the kernel's grad_factor
-// for eq. 4 or Wendland C2), with the optional delta-SPH density diffusion of Molteni &
-// Colagrossi (2009) and Monaghan's (1992) artificial viscosity. Each fluid particle a sums the
-// contributions of all its neighbours b (gather only, no scatter), four entries at a time;
-// entries beyond h (the Verlet skin and the padding) and coincident pairs (r < 1e-12 h, whose
-// gradient has no direction) contribute exactly zero through masks, without branches.
-template <class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
-double rows(const PairJob& J, const Kernel& kernel, int a0, int a1) {
+// The four values of four or eight particles in records of four (kin or mat), at offsets b[l]
+// (4 times the particle's index), transposed into four vectors of one field each, lane l
+// holding particle b[l].
+template <class V>
+struct Fields {
+  V f0, f1, f2, f3;
+};
+[[gnu::always_inline]] inline Fields<v4> gather(v4*, const double* rec, const int* b) {
+  const v4 r0 = load<v4>(rec + b[0]), r1 = load<v4>(rec + b[1]), r2 = load<v4>(rec + b[2]),
+           r3 = load<v4>(rec + b[3]);
+  const v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);  // f0 f0 f2 f2 of b0 b1 b0 b1
+  const v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);  // f1 f1 f3 f3
+  const v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);
+  const v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+  return {__builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t1, t3, 0, 1, 4, 5),
+          __builtin_shufflevector(t0, t2, 2, 3, 6, 7), __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
+}
+// Two records per register, then two rounds of two-input permutes across all eight lanes.
+[[gnu::always_inline]] inline Fields<v8> gather(v8*, const double* rec, const int* b) {
+  const v8 z01 = concat(load<v4>(rec + b[0]), load<v4>(rec + b[1]));
+  const v8 z23 = concat(load<v4>(rec + b[2]), load<v4>(rec + b[3]));
+  const v8 z45 = concat(load<v4>(rec + b[4]), load<v4>(rec + b[5]));
+  const v8 z67 = concat(load<v4>(rec + b[6]), load<v4>(rec + b[7]));
+  const v8 t0 = __builtin_shufflevector(z01, z23, 0, 4, 8, 12, 2, 6, 10, 14);  // f0 x4, f2 x4
+  const v8 t1 = __builtin_shufflevector(z01, z23, 1, 5, 9, 13, 3, 7, 11, 15);  // f1 x4, f3 x4
+  const v8 t2 = __builtin_shufflevector(z45, z67, 0, 4, 8, 12, 2, 6, 10, 14);
+  const v8 t3 = __builtin_shufflevector(z45, z67, 1, 5, 9, 13, 3, 7, 11, 15);
+  return {__builtin_shufflevector(t0, t2, 0, 1, 2, 3, 8, 9, 10, 11),
+          __builtin_shufflevector(t1, t3, 0, 1, 2, 3, 8, 9, 10, 11),
+          __builtin_shufflevector(t0, t2, 4, 5, 6, 7, 12, 13, 14, 15),
+          __builtin_shufflevector(t1, t3, 4, 5, 6, 7, 12, 13, 14, 15)};
+}
+template <class V>
+[[gnu::always_inline]] inline V vsqrt(V a) {
+  V r;
+  for (int l = 0; l < Lanes<V>::kCount; ++l) r[l] = std::sqrt(a[l]);
+  return r;
+}
+// a row's four lanes, from lane l0 on, added in a fixed order, the same on every instruction set
+template <class V>
+[[gnu::always_inline]] inline double row_sum(V a, int l0) {
+  return (a[l0] + a[l0 + 1]) + (a[l0 + 2] + a[l0 + 3]);
+}
+
+// What a row's pair loop reads of its own particle a, in a row's lanes.
+template <class V>
+struct Own {
+  V x, y, u, v, rho, inv, p;  // p is p_a / rho_a^2
+};
+template <class V>
+struct Sums {
+  V x, y, r, wall;  // acceleration, density rate, and the ghosts' share of the x-force
+};
+
+// The pair interaction of seed eqs. 9, 10 and 12 (the kernel's grad_factor for eq. 4 or
+// Wendland C2), with the optional delta-SPH density diffusion of Molteni & Colagrossi (2009)
+// and Monaghan's (1992) artificial viscosity, summed over the entries k0 + kGroupLanes j (the
+// lanes of V from there) for j = 0, 1, ... while below k1: the entries of one row for vectors
+// of four, of both rows of a group for vectors of eight. Gather only: each particle sums the
+// contributions of all its neighbours b, no scatter. Entries beyond h (the Verlet skin and the
+// padding) and coincident pairs (r < 1e-12 h, whose gradient has no direction) contribute
+// exactly zero through masks, without branches.
+template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
+[[gnu::always_inline]] inline Sums<V> sums(const PairJob& J, const Kernel& kernel,
+                                           const Own<V>& A, int k0, int k1) {
+  using Mask = typename Lanes<V>::Mask;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
   const double h2 = J.h * J.h, eta2 = 0.01 * h2, tiny2 = 1e-24 * h2;
-  // every particle has the same mass m_b = mass, so it multiplies the sums once, at the end
-  const double mass = J.mass;
   const double visc = 2.0 * J.viscosity;  // seed eq. 12: 2 mu (times m_b / (rho_a rho_b))
   const double diffusion = 2.0 * J.diffusion * J.h * J.c0;
   const double artificial = J.artificial * J.h * J.c0;
-  const v4 zero = {0.0, 0.0, 0.0, 0.0};
-  double wall_force = 0.0;
-  for (int a = a0; a < a1; ++a) {
-    const int k0 = J.start[a], k1 = J.start[a + 1];
-    const double xa = J.kin[4 * a], ya = J.kin[4 * a + 1], ua = J.kin[4 * a + 2], va = J.kin[4 * a + 3];
-    const double rho_a = J.mat[4 * a], inv_a = J.mat[4 * a + 1], pa = J.mat[4 * a + 2];
-    const double visc_a = visc * inv_a;
-    // The hydrostatic density rho^H(y) = rho0 (1 + rho0 g (h_l - y) / B)^(1/gamma) (the
-    // initial state's) about a to second order: rho^H_b - rho^H_a = k_a r_y + q_a r_y^2 (r_y =
-    // y_a - y_b), with k_a = -d rho^H / dy = rho0 rho_a g / (gamma (p_a + B)) and q_a =
-    // (1 - gamma) k_a^2 / (2 rho_a), both in a's own density and pressure; times 1 or 0
-    // (PairJob::hydrostatic_diffusion). pa is p_a / rho_a^2. Only the diffusion reads them.
-    [[maybe_unused]] double k_a = 0.0, q_a = 0.0;
-    if constexpr (kDiffusion) {
-      k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * inv_a /
-            (pa + J.b_tait * inv_a * inv_a);
-      q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * inv_a;
+  const V zero = {};
+  const V visc_a = visc * A.inv;
+  // The hydrostatic density rho^H(y) = rho0 (1 + rho0 g (h_l - y) / B)^(1/gamma) (the initial
+  // state's) about a to second order: rho^H_b - rho^H_a = k_a r_y + q_a r_y^2 (r_y = y_a -
+  // y_b), with k_a = -d rho^H / dy = rho0 rho_a g / (gamma (p_a + B)) and q_a = (1 - gamma)
+  // k_a^2 / (2 rho_a), both in a's own density and pressure; times 1 or 0
+  // (PairJob::hydrostatic_diffusion). Only the diffusion reads them.
+  [[maybe_unused]] V k_a = zero, q_a = zero;
+  if constexpr (kDiffusion) {
+    k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * A.inv /
+          (A.p + J.b_tait * A.inv * A.inv);
+    q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * A.inv;
+  }
+  Sums<V> acc{zero, zero, zero, zero};
+  for (int k = k0; k < k1; k += kGroupLanes) {
+    // the list holds offsets into the records of four: 4 b
+    const Fields<V> kin = gather(static_cast<V*>(nullptr), J.kin, J.nb + k);  // x, y, u, v
+    const Fields<V> mat = gather(static_cast<V*>(nullptr), J.mat, J.nb + k);  // rho, 1/rho,
+                                                                              // p/rho^2, ghost
+    const V rx = A.x - kin.f0, ry = A.y - kin.f1;
+    V fac, w;        // (dW/dr)/r and (dW/dr) r / (r^2 + eta^2)
+    V inv_e = zero;  // 1 / (r^2 + eta^2)
+    if constexpr (kKept) {
+      fac = load<V>(J.kept_fac + k);
+      w = load<V>(J.kept_w + k);
+      if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + eta2);
+    } else {
+      const V r2 = rx * rx + ry * ry;
+      const Mask inside = (r2 < h2) & (r2 >= tiny2);
+      // one division, d = 1 / (r^2 (r^2 + eta^2)), gives 1/(r^2 + eta^2) = d r^2 and 1/r = r d
+      // (r^2 + eta^2); it runs beside the square root, not after it
+      const V e = r2 + eta2;
+      const V d = 1.0 / (r2 * e);
+      const V r = vsqrt(r2);
+      fac = inside ? kernel.grad_factor(r, r * (d * e)) : zero;
+      inv_e = inside ? d * r2 : zero;
+      w = fac * r2 * inv_e;
+      if constexpr (kPass == Pass::kGradient) {
+        store(J.kept_fac + k, fac);
+        store(J.kept_w + k, w);
+      }
     }
-    v4 acc_x = zero, acc_y = zero, acc_r = zero, wall = zero;
-    for (int k = k0; k < k1; k += kLanes) {
-      // the list holds offsets into the records of four: 4 b
-      const int b0 = J.nb[k], b1 = J.nb[k + 1], b2 = J.nb[k + 2], b3 = J.nb[k + 3];
-      const Fields kin = gather(J.kin, b0, b1, b2, b3);  // x, y, u, v
-      const Fields mat = gather(J.mat, b0, b1, b2, b3);  // rho, 1/rho, p/rho^2, ghost
-      const v4 rx = xa - kin.f0, ry = ya - kin.f1;
-      v4 fac, w;       // (dW/dr)/r and (dW/dr) r / (r^2 + eta^2)
-      v4 inv_e = zero; // 1 / (r^2 + eta^2)
-      if constexpr (kKept) {
-        fac = load(J.kept_fac + k);
-        w = load(J.kept_w + k);
-        if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + eta2);
-      } else {
-        const v4 r2 = rx * rx + ry * ry;
-        const m4 inside = (r2 < h2) & (r2 >= tiny2);
-        // one division, d = 1 / (r^2 (r^2 + eta^2)), gives 1/(r^2 + eta^2) = d r^2 and
-        // 1/r = r d (r^2 + eta^2); it runs beside the square root, not after it
-        const v4 e = r2 + eta2;
-        const v4 d = 1.0 / (r2 * e);
-        const v4 r = vsqrt(r2);
-        fac = inside ? kernel.grad_factor(r, r * (d * e)) : zero;
-        inv_e = inside ? d * r2 : zero;
-        w = fac * r2 * inv_e;
-        if constexpr (kPass == Pass::kGradient) {
-          store(J.kept_fac + k, fac);
-          store(J.kept_w + k, w);
-        }
+    const V gx = fac * rx, gy = fac * ry;  // grad_a W_ab
+    const V du = A.u - kin.f2, dv = A.v - kin.f3;
+    if constexpr (kDensity) {
+      // continuity, seed eq. 9
+      V dr = du * gx + dv * gy;
+      if constexpr (kDiffusion) {
+        // Molteni & Colagrossi (2009); with the hydrostatic form, Fourtakas et al. (2019) eq.
+        // 16: the dynamic density difference, fluid pairs only (k_a = 0 and the mask 1
+        // otherwise, which leaves the first form's values exactly as they are)
+        const V fluid = 1.0 - J.hydrostatic_diffusion * mat.f3;
+        dr += diffusion * ((mat.f0 - A.rho) - ry * (k_a + q_a * ry)) * (zero - w) * mat.f1 * fluid;
       }
-      const v4 gx = fac * rx, gy = fac * ry;  // grad_a W_ab
-      const v4 du = ua - kin.f2, dv = va - kin.f3;
-      if constexpr (kDensity) {
-        // continuity, seed eq. 9
-        v4 dr = du * gx + dv * gy;
-        if constexpr (kDiffusion) {
-          // Molteni & Colagrossi (2009); with the hydrostatic form, Fourtakas et al. (2019)
-          // eq. 16: the dynamic density difference, fluid pairs only (k_a = 0 and the mask 1
-          // otherwise, which leaves the first form's values exactly as they are)
-          const v4 fluid = 1.0 - J.hydrostatic_diffusion * mat.f3;
-          dr += diffusion * ((mat.f0 - rho_a) - ry * (k_a + q_a * ry)) * (zero - w) * mat.f1 * fluid;
-        }
-        acc_r += dr;
-      }
-      if constexpr (kMomentum) {
-        // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
-        v4 pp = pa + mat.f2;
-        if constexpr (kArtificial) {
-          // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
-          const v4 ur = du * rx + dv * ry;
-          const v4 rho_ab = 0.5 * (rho_a + mat.f0);
-          pp -= ur < 0.0 ? artificial * ur * inv_e / rho_ab : zero;
-        }
-        const v4 vis = visc_a * mat.f1 * w;
-        const v4 fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
-        acc_x += fx;
-        acc_y += fy;
-        wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
-      }
+      acc.r += dr;
     }
     if constexpr (kMomentum) {
-      J.ax[a] = mass * lane_sum(acc_x);
-      J.ay[a] = mass * lane_sum(acc_y);
-      wall_force += mass * (mass * lane_sum(wall));  // m_a times the acceleration from ghosts
+      // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
+      V pp = A.p + mat.f2;
+      if constexpr (kArtificial) {
+        // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
+        const V ur = du * rx + dv * ry;
+        const V rho_ab = 0.5 * (A.rho + mat.f0);
+        pp -= ur < 0.0 ? artificial * ur * inv_e / rho_ab : zero;
+      }
+      const V vis = visc_a * mat.f1 * w;
+      const V fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
+      acc.x += fx;
+      acc.y += fy;
+      acc.wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
     }
-    if constexpr (kDensity) J.ar[a] = mass * lane_sum(acc_r);
+  }
+  return acc;
+}
+
+// Groups [g0, g1): with AVX-512 both rows of a group at once in vectors of eight, which halves
+// the instructions per entry and gives the processor two independent chains of a row's short
+// loop (about twelve entries at beta = 2) to overlap; otherwise row by row in vectors of four.
+// Every particle has the same mass m_b = mass, so it multiplies the sums once, at the end.
+template <class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
+double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
+  constexpr bool kDensity = kPass != Pass::kForce;
+  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
+#if defined(SLOSH_WIDE)
+  using V = v8;
+  constexpr int kPasses = 1;  // both rows in one loop
+#else
+  using V = v4;
+  constexpr int kPasses = kGroupRows;  // one loop per row
+#endif
+  const double mass = J.mass;
+  double wall_force = 0.0;
+  for (int g = g0; g < g1; ++g) {
+    const int k0 = J.start[g], k1 = J.start[g + 1];
+    const int* rows = J.rows + kGroupRows * g;
+    for (int q = 0; q < kPasses; ++q) {
+      const double* k_first = J.kin + 4 * rows[q];
+      const double* k_second = J.kin + 4 * rows[kGroupRows - 1];
+      const double* m_first = J.mat + 4 * rows[q];
+      const double* m_second = J.mat + 4 * rows[kGroupRows - 1];
+      V* const tag = nullptr;
+      const Own<V> A{row_value(tag, k_first, k_second),         row_value(tag, k_first + 1, k_second + 1),
+                     row_value(tag, k_first + 2, k_second + 2), row_value(tag, k_first + 3, k_second + 3),
+                     row_value(tag, m_first, m_second),         row_value(tag, m_first + 1, m_second + 1),
+                     row_value(tag, m_first + 2, m_second + 2)};
+      const Sums<V> S =
+          sums<V, Kernel, kDiffusion, kArtificial, kPass>(J, kernel, A, k0 + kLanes * q, k1);
+      // the rows of these lanes: lanes 4r..4r+3 hold row q + r
+      for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
+        const int a = rows[q + r], l0 = kLanes * r;
+        if constexpr (kMomentum) {
+          J.ax[a] = mass * row_sum(S.x, l0);
+          J.ay[a] = mass * row_sum(S.y, l0);
+          // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
+          // zero)
+          wall_force += mass * (mass * row_sum(S.wall, l0));
+        }
+        if constexpr (kDensity) J.ar[a] = mass * row_sum(S.r, l0);
+      }
+    }
   }
   return wall_force;
 }
@@ -155,10 +258,10 @@ template <class Kernel, Pass kPass>
 double rows_for(const PairJob& J, int a0, int a1) {
   const Kernel kernel(J.h);
   const bool diffusion = J.diffusion > 0.0, artificial = J.artificial > 0.0;
-  if (diffusion && artificial) return rows<Kernel, true, true, kPass>(J, kernel, a0, a1);
-  if (diffusion) return rows<Kernel, true, false, kPass>(J, kernel, a0, a1);
-  if (artificial) return rows<Kernel, false, true, kPass>(J, kernel, a0, a1);
-  return rows<Kernel, false, false, kPass>(J, kernel, a0, a1);
+  if (diffusion && artificial) return groups<Kernel, true, true, kPass>(J, kernel, a0, a1);
+  if (diffusion) return groups<Kernel, true, false, kPass>(J, kernel, a0, a1);
+  if (artificial) return groups<Kernel, false, true, kPass>(J, kernel, a0, a1);
+  return groups<Kernel, false, false, kPass>(J, kernel, a0, a1);
 }
 
 template <Pass kPass>
@@ -169,14 +272,46 @@ double rows_pass(const PairJob& J, int a0, int a1) {
 
 }  // namespace
 
-double pair_rows(const PairJob& job, Pass pass, int row_begin, int row_end) {
+double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end) {
   switch (pass) {
-    case Pass::kFused: return rows_pass<Pass::kFused>(job, row_begin, row_end);
-    case Pass::kGradient: return rows_pass<Pass::kGradient>(job, row_begin, row_end);
-    case Pass::kContinuity: return rows_pass<Pass::kContinuity>(job, row_begin, row_end);
-    case Pass::kForce: return rows_pass<Pass::kForce>(job, row_begin, row_end);
+    case Pass::kFused: return rows_pass<Pass::kFused>(job, group_begin, group_end);
+    case Pass::kGradient: return rows_pass<Pass::kGradient>(job, group_begin, group_end);
+    case Pass::kContinuity: return rows_pass<Pass::kContinuity>(job, group_begin, group_end);
+    case Pass::kForce: return rows_pass<Pass::kForce>(job, group_begin, group_end);
   }
   return 0.0;
+}
+
+int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
+                    double y, double reach2, int* out) {
+  int count = 0, b = lo;
+#if defined(SLOSH_WIDE)
+  // eight candidates at a time: one compare gives the mask of those kept, which the compress
+  // packs to the front of a vector of their offsets, stored whole (the rest is overwritten)
+  const __m512d vx = _mm512_set1_pd(x), vy = _mm512_set1_pd(y), vr = _mm512_set1_pd(reach2);
+  const __m256i step = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28);
+  for (; b < hi; b += 8) {
+    const int left = hi - b;
+    const __mmask8 valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
+    const __m512d dx = _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(valid, sx + b));
+    const __m512d dy = _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(valid, sy + b));
+    const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, r2, vr, _CMP_LT_OQ);
+    if (self >= b && self < b + 8) keep = __mmask8(keep & ~(1u << (self - b)));
+    const __m256i offsets = _mm256_add_epi32(_mm256_set1_epi32(4 * b), step);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + count),
+                        _mm256_maskz_compress_epi32(keep, offsets));
+    count += __builtin_popcount(keep);
+  }
+#else
+  // every candidate written, kept by advancing the count: no branch on the distance
+  for (; b < hi; ++b) {
+    const double rx = x - sx[b], ry = y - sy[b];
+    out[count] = 4 * b;
+    count += (b != self) & (rx * rx + ry * ry < reach2);
+  }
+#endif
+  return count;
 }
 
 }  // namespace slosh::core::sph::SLOSH_ISA_NS

@@ -14,13 +14,14 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
               double* drho_out) {
   static_assert(NeighbourLists::kChunks == 2);
   NeighbourLists& nl = s.neighbours;
-  const int n = p.particles, total = n + s.ghosts.count;
+  const int n = p.particles;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   if constexpr (kMomentum) MirroredGhosts::gather_pressure(p, s, a_g);
-  sph::PairJob job{nl.kin.data(),      nl.mat.data(),    nl.row_start.data(),
-                   nl.entries.data(),  nl.kept_fac.data(), nl.kept_w.data(),
-                   nl.sax.data(),      nl.say.data(),    nl.sdrho.data()};
+  sph::PairJob job{nl.kin.data(),      nl.mat.data(),      nl.group_start.data(),
+                   nl.group_rows.data(), nl.entries.data(), nl.kept_fac.data(),
+                   nl.kept_w.data(),   nl.sax.data(),      nl.say.data(),
+                   nl.sdrho.data()};
   job.kernel = p.numerics.kernel;
   job.h = p.h;
   job.mass = p.mass;
@@ -33,8 +34,8 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   job.b_tait = p.b_tait;
   job.artificial = p.numerics.artificial_viscosity;
   job.c0 = p.c0;
-  // the rows in two fixed chunks (split at the rebuild), the second on the helper thread when
-  // there is one; each row writes only its own sums, and the two wall forces are added in
+  // the groups in two fixed chunks (split at the rebuild), the second on the helper thread when
+  // there is one; each group writes only its own rows' sums, and the two wall forces are added in
   // chunk order, so the result does not depend on the number of threads
   struct Chunk1 {
     const sph::PairJob& job;
@@ -43,20 +44,19 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   } chunk1{job, nl.chunk_start[1], nl.chunk_start[2]};
   auto run_chunk1 = [](void* c) {
     auto* part = static_cast<Chunk1*>(c);
-    part->wall = sph::pair_rows(part->job, kPass, part->begin, part->end);
+    part->wall = sph::pair_groups(part->job, kPass, part->begin, part->end);
   };
   PairWorker* const worker = s.worker.get();
   if (worker) worker->start(run_chunk1, &chunk1);
-  const double wall0 = sph::pair_rows(job, kPass, nl.chunk_start[0], nl.chunk_start[1]);
+  const double wall0 = sph::pair_groups(job, kPass, nl.chunk_start[0], nl.chunk_start[1]);
   if (worker) worker->wait();
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
   if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
   // from sorted into fluid order, with the body force per unit mass in the tank frame
   // (inertial -a_g along x, gravity and the inertial -a_v along -y: -(g + a_v))
-  for (int a = 0; a < total; ++a) {
-    const int k = nl.order[a];
-    if (k >= n) continue;
+  for (int r = 0; r < n; ++r) {
+    const int a = nl.group_rows[r], k = nl.order[a];
     if constexpr (kMomentum) {
       du_out[k] = nl.sax[a] - a_g.x;
       dv_out[k] = nl.say[a] - (kGravity + a_g.y);

@@ -78,12 +78,20 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   const int total = n + gcap;
   nl.cell_of.assign(total, 0);
   nl.order.assign(total, 0);
-  nl.row_start.assign(total + 1, 0);
+  nl.group_start.assign(n / sph::kGroupRows + 2, 0);
+  nl.group_rows.assign(n + sph::kGroupRows, 0);
+  nl.row_begin.assign(n + sph::kGroupRows + 1, 0);
+  nl.ghost_slots.assign(gcap, 0);
+  nl.sorted_x.assign(total + 8, 0.0);
+  nl.sorted_y.assign(total + 8, 0.0);
+  nl.inv_rho.assign(n, 0.0);
+  nl.p_rho2.assign(n, 0.0);
   // reserve: a lattice has about pi (1.1 beta)^2 = 15 neighbours per particle within h + skin
   // at beta = 2, plus up to three padding entries; 2x that margin covers any weakly
   // compressible state
   const double per_particle = 2.0 * std::numbers::pi * std::pow(nl.cell_size, 2) / (p.dx * p.dy);
-  nl.entries.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
+  nl.row_scratch.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
+  nl.entries.assign(2 * nl.row_scratch.size(), 0);
   nl.kept_fac.assign(nl.entries.size(), 0.0);
   nl.kept_w.assign(nl.entries.size(), 0.0);
   // the sorted arrays have one slot more, far outside every support: the padding of the rows
@@ -98,6 +106,7 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   nl.y_build.assign(n, 0.0);
   s.diagnostics.bounced.assign(n, 0);
   s.diagnostics.bounce_du.assign(n, 0.0);
+  s.diagnostics.bounce_flag.assign(n, 0.0);
   // lattice of the still liquid with hydrostatic density: p = rho0 g (h_l - y) inverted through
   // the Tait equation (seed eq. 13)
   const double rho0 = p.fluid.density;
@@ -153,9 +162,13 @@ double elastic_energy(const SimParams& p, const double* rho) {
 }
 
 double momentum(const SimParams& p, const double* u) {
-  double sum = 0.0;
-  for (int i = 0; i < p.particles; ++i) sum += u[i];
-  return p.mass * sum;
+  // four partial sums in a fixed order (independent chains of additions, one vector)
+  double part[4] = {0.0, 0.0, 0.0, 0.0};
+  int i = 0;
+  for (; i + 4 <= p.particles; i += 4)
+    for (int l = 0; l < 4; ++l) part[l] += u[i + l];
+  for (; i < p.particles; ++i) part[0] += u[i];
+  return p.mass * ((part[0] + part[1]) + (part[2] + part[3]));
 }
 
 double kinetic_energy(const SimParams& p, const SimState& s) {

@@ -39,21 +39,26 @@ void MirroredGhosts::build(const SimParams& p, const Particles& fluid, WallGhost
 void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAccel a_g) {
   const Particles& fluid = s.particles;
   NeighbourLists& nl = s.neighbours;
-  const int n = p.particles, total = n + s.ghosts.count;
+  const int n = p.particles;
   const bool hydrostatic = p.numerics.hydrostatic_ghosts;
   const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
-  for (int a = 0; a < total; ++a) {
-    const int k = nl.order[a];
-    if (k < n) {
-      nl.mat[4 * a + 2] = fluid.p[k] / (fluid.rho[k] * fluid.rho[k]);
+  const double* __restrict rho = fluid.rho.data();
+  const double* __restrict pres = fluid.p.data();
+  double* __restrict prr = nl.p_rho2.data();
+  for (int k = 0; k < n; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);  // on vectors
+  for (int r = 0; r < n; ++r) {
+    const int a = nl.group_rows[r];
+    nl.mat[4 * a + 2] = prr[nl.order[a]];
+  }
+  for (int j = 0; j < s.ghosts.count; ++j) {
+    const int a = nl.ghost_slots[j], src = s.ghosts.source[nl.order[a] - n];
+    if (!hydrostatic) {
+      nl.mat[4 * a + 2] = prr[src];
       continue;
     }
-    const int g = k - n, src = s.ghosts.source[g];
-    double pg = fluid.p[src];
-    if (hydrostatic)
-      pg += fluid.rho[src] *
-            (fx * (nl.kin[4 * a] - fluid.x[src]) + fy * (nl.kin[4 * a + 1] - fluid.y[src]));
-    nl.mat[4 * a + 2] = pg / (fluid.rho[src] * fluid.rho[src]);
+    const double pg = pres[src] + rho[src] * (fx * (nl.kin[4 * a] - fluid.x[src]) +
+                                              fy * (nl.kin[4 * a + 1] - fluid.y[src]));
+    nl.mat[4 * a + 2] = pg / (rho[src] * rho[src]);
   }
 }
 

@@ -132,8 +132,9 @@ struct NeighbourLists {
   // rebuild, rebuilt when a particle has moved skin/2 since then. Built from a cell-linked list
   // (cell edge h + skin) in cell order; the sorted records hold the particles in that order and
   // are refreshed from the fluid state every step. The list is gather only (each particle sums
-  // its own rates, sph/pair_forces.hpp): row a is padded to a multiple of the SIMD lanes with
-  // pad_index, a slot far outside every support.
+  // its own rates, sph/pair_forces.hpp): the rows of consecutive fluid particles come in groups
+  // of two, interleaved four entries by four and padded with pad_index, a slot far outside
+  // every support, to the longer row's length.
   double skin = 0.0;                    // m
   double cell_size = 0.0;               // m, h + skin
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
@@ -141,9 +142,17 @@ struct NeighbourLists {
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
   std::vector<int> order;               // sorted position -> particle (fluid index, or
                                         // particles + ghost index)
-  std::vector<int> row_start;           // per sorted position: offset of its row in entries
+  int groups = 0;                       // groups of two rows in use
+  std::vector<int> group_start;         // per group: offset of its entries (groups + 1)
+  std::vector<int> group_rows;          // per group: the sorted positions of its two rows
   std::vector<int> entries;             // 4 b for the sorted positions b of the rows (the
                                         // offsets of their records in kin and mat)
+  std::vector<int> ghost_slots;         // the sorted positions of the ghosts, in order
+  std::vector<double> sorted_x, sorted_y;  // m, positions in sorted order at the last rebuild
+                                           // (the list's candidates, read eight at a time)
+  std::vector<int> row_scratch;         // the rows one by one, before they are interleaved
+  std::vector<int> row_begin;           // per fluid row in sorted order: its offset in
+                                        // row_scratch (fluid rows + 1)
   int pad_index = 0;                    // the padding slot of the sorted arrays
   bool rebuild_needed = true;
   double max_displacement2 = 0.0;       // m^2, largest squared move since the last rebuild
@@ -159,12 +168,14 @@ struct NeighbourLists {
   std::vector<double> kept_fac, kept_w;
   bool kept_valid = false;
 
-  // The pair loop runs in kChunks fixed ranges of rows (split at the rebuild so that each
-  // holds about the same number of list entries); rows write only their own sums, so the
-  // result is the same whether the chunks run on one thread or several.
+  // The pair loop runs in kChunks fixed ranges of groups (split at the rebuild so that each
+  // holds about the same number of list entries); groups write only their own rows' sums, so
+  // the result is the same whether the chunks run on one thread or several.
   static constexpr int kChunks = 2;
   std::array<int, kChunks + 1> chunk_start{};
   std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
+  std::vector<double> inv_rho, p_rho2;  // per fluid particle: 1/rho and p/rho^2, scratch of
+                                        // the gathers
 };
 
 /// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
@@ -181,6 +192,8 @@ struct StateDiagnostics {
                                          // last step on the fluid (the change of x-momentum
                                          // they made, over the step), not in wall_force
   std::vector<std::uint8_t> bounced;     // reflections of each particle, saturating at 255
+  std::vector<double> bounce_flag;       // scratch: 1 for a particle the last AB4 step
+                                         // reflected, else 0
   std::vector<double> bounce_du;         // m/s, scratch: each particle's change of u by the
                                          // reflection of the last AB4 step (0 without one), so
                                          // that the update loop has no floating-point sum
