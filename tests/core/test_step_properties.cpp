@@ -59,7 +59,8 @@ TEST(SphStep, AllocatesNothing) {
 }
 
 // The same job gives the same bits: twice on one thread, and on two threads (each pair-loop
-// row writes only its own sums, and the two chunks' wall forces are added in a fixed order).
+// row writes only its own sums, each chunk updates its own particles with the operations of
+// the one-thread update, and the chunks' wall forces and maxima are combined in a fixed order).
 TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   const SimParams p = paper_params();
   std::vector<double> a(301);
@@ -78,6 +79,9 @@ TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   for (const RunResult* r : {&r2, &r3}) {
     EXPECT_EQ(r->probes[0].elevation, r1.probes[0].elevation);
     EXPECT_EQ(r->force, r1.force);
+    EXPECT_EQ(r->diagnostics.max_density_deviation, r1.diagnostics.max_density_deviation);
+    EXPECT_EQ(r->diagnostics.bounce_events, r1.diagnostics.bounce_events);
+    EXPECT_EQ(r->diagnostics.bounce_force_max_abs, r1.diagnostics.bounce_force_max_abs);
     ASSERT_EQ(r->snapshots.size(), 1u);
     for (std::size_t i = 0; i < r1.snapshots[0].position.size(); ++i) {
       ASSERT_EQ(r->snapshots[0].position[i].x, r1.snapshots[0].position[i].x) << i;

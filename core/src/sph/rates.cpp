@@ -9,19 +9,12 @@
 namespace slosh::core {
 namespace sph {
 
-template <Pass kPass>
-void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
-              double* drho_out) {
-  static_assert(NeighbourLists::kChunks == 2);
+PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g) {
   NeighbourLists& nl = s.neighbours;
-  const int n = p.particles;
-  constexpr bool kDensity = kPass != Pass::kForce;
-  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
-  if constexpr (kMomentum) MirroredGhosts::gather_pressure(p, s, a_g);
-  sph::PairJob job{nl.kin.data(),      nl.mat.data(),      nl.group_start.data(),
-                   nl.group_rows.data(), nl.entries.data(), nl.kept_fac.data(),
-                   nl.kept_w.data(),   nl.sax.data(),      nl.say.data(),
-                   nl.sdrho.data()};
+  PairJob job{nl.kin.data(),        nl.mat.data(),      nl.group_start.data(),
+              nl.group_rows.data(), nl.entries.data(),  nl.kept_fac.data(),
+              nl.kept_w.data(),     nl.sax.data(),      nl.say.data(),
+              nl.sdrho.data()};
   job.kernel = p.numerics.kernel;
   job.h = p.h;
   job.mass = p.mass;
@@ -34,6 +27,19 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   job.b_tait = p.b_tait;
   job.artificial = p.numerics.artificial_viscosity;
   job.c0 = p.c0;
+  return job;
+}
+
+template <Pass kPass>
+void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
+              double* drho_out) {
+  static_assert(NeighbourLists::kChunks == 2);
+  NeighbourLists& nl = s.neighbours;
+  const int n = p.particles;
+  constexpr bool kDensity = kPass != Pass::kForce;
+  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
+  if constexpr (kMomentum) MirroredGhosts::gather_pressure(p, s, a_g);
+  const sph::PairJob job = pair_job(p, s, a_g);
   // the groups in two fixed chunks (split at the rebuild), the second on the helper thread when
   // there is one; each group writes only its own rows' sums, and the two wall forces are added in
   // chunk order, so the result does not depend on the number of threads

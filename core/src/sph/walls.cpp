@@ -40,7 +40,6 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAcce
   const Particles& fluid = s.particles;
   NeighbourLists& nl = s.neighbours;
   const int n = p.particles;
-  const bool hydrostatic = p.numerics.hydrostatic_ghosts;
   const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
   const double* __restrict rho = fluid.rho.data();
   const double* __restrict pres = fluid.p.data();
@@ -51,14 +50,8 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAcce
     nl.mat[4 * a + 2] = prr[nl.order[a]];
   }
   for (int j = 0; j < s.ghosts.count; ++j) {
-    const int a = nl.ghost_slots[j], src = s.ghosts.source[nl.order[a] - n];
-    if (!hydrostatic) {
-      nl.mat[4 * a + 2] = prr[src];
-      continue;
-    }
-    const double pg = pres[src] + rho[src] * (fx * (nl.kin[4 * a] - fluid.x[src]) +
-                                              fy * (nl.kin[4 * a + 1] - fluid.y[src]));
-    nl.mat[4 * a + 2] = pg / (rho[src] * rho[src]);
+    const int a = nl.ghost_slots[j];
+    nl.mat[4 * a + 2] = ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);
   }
 }
 

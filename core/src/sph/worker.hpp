@@ -1,8 +1,10 @@
 #pragma once
 // The engine's second thread (internal to slosh_core): a helper that takes the second chunk of
-// the pair rows of every rate pass (rates.cpp). The particle loops stay on the calling thread:
-// handing them over too (five hand-offs a step) lost 1.22 times over the full paper case on
-// this project's 2-core machine (docs/performance.md).
+// the work of a step. For AB4 that is the chunk's whole step (ab4_crank_nicolson.cpp: its
+// records, its pair rows, its particles' update), so that each thread keeps its own chunk's
+// data in its core's cache; for the symplectic integrator the second chunk of the pair rows of
+// every rate pass (rates.cpp), its particle loops staying on the calling thread
+// (docs/performance.md).
 
 #include <atomic>
 #include <chrono>
@@ -12,9 +14,8 @@
 
 namespace slosh::core {
 
-// A helper thread that runs one task at a time for the step (the second chunk of the pair
-// rows): start() hands it a task,
-// wait() returns once it is done. A step takes tens of microseconds, less than a sleep and
+// A helper thread that runs one task at a time for the step: start() hands it a task, wait()
+// returns once it is done. A step takes tens of microseconds, less than a sleep and
 // wake-up, so both sides spin, yielding the core after a while and sleeping once idle long
 // (between output samples, or after the run).
 class PairWorker {
