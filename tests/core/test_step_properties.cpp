@@ -215,5 +215,34 @@ TEST(SphStep, VariableStepIsDeterministicAndSamplesAtOutputTimes) {
   EXPECT_GT(r1.probes[0].peak.max, 0.001);
 }
 
+// A run that goes wrong ends alike on one thread and on two: the chunks' checks name the same
+// particle (the largest deviation at its smallest index, the largest non-finite index, the
+// smallest index outside the tank) at the same step, for each integrator. A shaking of 40 m/s^2
+// at the first mode throws the liquid against the roof within a few tenths of a second.
+TEST(SphStep, DivergenceIsReportedAlikeOnAnyThreadCount) {
+  std::vector<double> a(401);
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 40.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
+  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  OutputSpec out;
+  out.interval = 0.01;
+  out.probes = {{"left", 0.01}};
+  for (Integrator integrator : {Integrator::kAdamsBashforth4, Integrator::kSymplectic}) {
+    NumericsSpec n;
+    n.integrator = integrator;
+    if (integrator == Integrator::kSymplectic) n.time_step = TimeStepMode::kAuto;
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n, 2.0);
+    RunControl one, two;
+    two.threads = 2;
+    const RunResult r1 = run_sph(p, rec, out, one);
+    const RunResult r2 = run_sph(p, rec, out, two);
+    EXPECT_EQ(r1.status, RunStatus::kDiverged) << to_string(integrator) << ": " << r1.reason;
+    EXPECT_EQ(r2.status, r1.status) << to_string(integrator);
+    EXPECT_EQ(r2.reason, r1.reason) << to_string(integrator);
+    EXPECT_EQ(r2.end_time, r1.end_time) << to_string(integrator);
+    EXPECT_EQ(r2.diagnostics.bounce_events, r1.diagnostics.bounce_events);
+    EXPECT_GT(r1.diagnostics.bounce_events, 0) << to_string(integrator);
+  }
+}
+
 }  // namespace
 }  // namespace slosh::core
