@@ -4,14 +4,16 @@
 // one), in the same run: repeats interleaved build by build, medians reported. Prints figures;
 // asserts nothing (timing is not a test).
 //
-//   bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N]
+//   bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N[,N...]]
 //               [--presets paper,fast,accurate] [--baseline PATH/TO/slosh] [--slosh PATH]
 //
-// Per preset and build: steps, median wall time of the run (the result's wall_seconds:
-// settling included, start-up and writing excluded), us per step, kernel evaluations per
-// second (pairs closer than h per step, as this build counts them, times steps per second; the
-// same count is used for the baseline, whose own output does not have it) and the ratio of the
-// baseline's wall time to this build's.
+// Per preset, build and thread count: steps, median wall time of the run (the result's
+// wall_seconds: settling included, start-up and writing excluded), us per step, kernel
+// evaluations per second (pairs closer than h per step, as this build counts them, times steps
+// per second; the same count is used for the baseline, whose own output does not have it),
+// the ratio of the baseline's wall time to this build's at the same thread count (x_faster)
+// and the ratio of the build's own wall time on the first thread count of the list to this one
+// (x_threads). Every build and thread count runs once per repeat, in turn.
 
 #include <algorithm>
 #include <cstdio>
@@ -84,7 +86,8 @@ int main(int argc, char** argv) {
   std::string baseline, slosh = SLOSH_CLI_PATH;
   std::vector<std::string> presets = {"paper", "fast", "accurate"};
   double duration = 40.0;
-  int repeat = 3, threads = 1;
+  int repeat = 3;
+  std::vector<int> thread_counts = {1};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -97,13 +100,17 @@ int main(int argc, char** argv) {
     if (a == "--record") record = value();
     else if (a == "--duration") duration = std::atof(value().c_str());
     else if (a == "--repeat") repeat = std::max(1, std::atoi(value().c_str()));
-    else if (a == "--threads") threads = std::max(1, std::atoi(value().c_str()));
+    else if (a == "--threads") {
+      thread_counts.clear();
+      for (const std::string& t : split(value())) thread_counts.push_back(std::max(1, std::atoi(t.c_str())));
+      if (thread_counts.empty()) thread_counts = {1};
+    }
     else if (a == "--presets") presets = split(value());
     else if (a == "--baseline") baseline = value();
     else if (a == "--slosh") slosh = value();
     else {
       std::fprintf(stderr,
-                   "usage: bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N]\n"
+                   "usage: bench_paper [--record RECORD.AT2] [--duration S] [--repeat N] [--threads N[,N...]]\n"
                    "                   [--presets paper,fast,accurate] [--baseline SLOSH] [--slosh SLOSH]\n");
       return 2;
     }
@@ -144,34 +151,46 @@ int main(int argc, char** argv) {
     jobs[preset] = path;
   }
 
-  std::printf("# paper case, %s scaled to 0.2457 g, %.3g s, %d thread(s), %d interleaved repeat(s)\n",
-              record.c_str(), duration, threads, repeat);
+  std::string counts;
+  for (int t : thread_counts) counts += (counts.empty() ? "" : ",") + std::to_string(t);
+  std::printf("# paper case, %s scaled to 0.2457 g, %.3g s, thread(s) %s, %d interleaved repeat(s)\n",
+              record.c_str(), duration, counts.c_str(), repeat);
   for (const Build& b : builds) std::printf("# %-8s %s\n", b.name.c_str(), b.slosh.c_str());
-  std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;  // build, preset
+  // build, threads, preset
+  std::map<std::string, std::map<int, std::map<std::string, std::vector<Sample>>>> samples;
   const std::string out_path = std::string(dir) + "/result.json";
   for (int r = 0; r < repeat; ++r)
     for (const std::string& preset : presets)
-      for (const Build& b : builds) samples[b.name][preset].push_back(run_once(b.slosh, jobs[preset], out_path, threads));
+      for (int threads : thread_counts)
+        for (const Build& b : builds)
+          samples[b.name][threads][preset].push_back(run_once(b.slosh, jobs[preset], out_path, threads));
 
-  std::printf("%-9s %-9s %9s %9s %10s %9s %16s %9s  %s\n", "preset", "build", "steps", "wall_s",
-              "us/step", "pairs", "kernel_evals/s", "x_faster", "status");
+  std::printf("%-9s %-9s %7s %9s %9s %10s %9s %16s %9s %9s  %s\n", "preset", "build", "threads",
+              "steps", "wall_s", "us/step", "pairs", "kernel_evals/s", "x_faster", "x_threads",
+              "status");
   for (const std::string& preset : presets) {
-    double this_wall = 0.0, pairs = 0.0;
-    for (const Build& b : builds) {
-      const std::vector<Sample>& runs = samples[b.name][preset];
-      std::vector<double> walls;
-      for (const Sample& s : runs) walls.push_back(s.wall);
-      const double wall = median(walls);
-      const Sample& last = runs.back();
-      if (b.name == "this") {
-        this_wall = wall;
-        pairs = last.pairs_per_step;
+    std::map<int, double> this_wall;       // threads -> this build's median
+    std::map<std::string, double> first;   // build -> median on the first thread count
+    double pairs = 0.0;
+    for (int threads : thread_counts)
+      for (const Build& b : builds) {
+        const std::vector<Sample>& runs = samples[b.name][threads][preset];
+        std::vector<double> walls;
+        for (const Sample& s : runs) walls.push_back(s.wall);
+        const double wall = median(walls);
+        const Sample& last = runs.back();
+        if (b.name == "this") {
+          this_wall[threads] = wall;
+          if (pairs == 0.0) pairs = last.pairs_per_step;
+        }
+        if (!first.count(b.name)) first[b.name] = wall;
+        const double per_step = wall / double(last.steps);
+        std::printf("%-9s %-9s %7d %9lld %9.3f %10.2f %9.0f %16.3e %9.2f %9.2f  %s\n",
+                    preset.c_str(), b.name.c_str(), threads, static_cast<long long>(last.steps),
+                    wall, 1e6 * per_step, pairs, pairs / per_step,
+                    b.name == "this" ? 1.0 : wall / this_wall[threads], first[b.name] / wall,
+                    last.status.c_str());
       }
-      const double per_step = wall / double(last.steps);
-      std::printf("%-9s %-9s %9lld %9.3f %10.2f %9.0f %16.3e %9.2f  %s\n", preset.c_str(),
-                  b.name.c_str(), static_cast<long long>(last.steps), wall, 1e6 * per_step, pairs,
-                  pairs / per_step, b.name == "this" ? 1.0 : wall / this_wall, last.status.c_str());
-    }
   }
   std::remove(out_path.c_str());
   for (const auto& [preset, path] : jobs) std::remove(path.c_str());

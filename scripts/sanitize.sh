@@ -115,9 +115,9 @@ for stage in "${stages[@]}"; do
       # second_deadlock_stack: both stacks of a lock-order report
       export TSAN_OPTIONS="log_path=$PWD/$dir/reports/tsan:halt_on_error=1:second_deadlock_stack=1"
       run_gtest "$dir/sanitize-server" "$dir/tests/slosh_server_tests" || status=1
-      # the engine's second thread (pair rows and particle loops handed to a helper)
+      # the engine's second thread (each chunk's share of a step on a thread of its own)
       run_gtest "$dir/sanitize-core-threads" "$dir/tests/slosh_core_tests" \
-        --gtest_filter='SphStep.RunIsDeterministicForAnyThreadCount:SphStep.VariableStep*:SphStep.CopiedState*' || status=1
+        --gtest_filter='SphStep.RunIsDeterministicForAnyThreadCount:SphStep.VariableStep*:SphStep.CopiedState*:SphStep.Divergence*' || status=1
       unset TSAN_OPTIONS
       check_reports $dir || status=1
       echo "sanitize: tsan tests ran in $((SECONDS - run_start)) s"
