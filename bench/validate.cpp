@@ -354,7 +354,15 @@ int run_resolution_case(const Args& a) {
 
 // ------------------------------------------------------------------------- experiments
 
-int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Config>& configs) {
+// An experiment against the SPH configurations. Against an experiment the error need not shrink
+// with resolution: a convergent scheme converges to its model's solution, and where the
+// experiment departs from that (Faltinsen's data lie 25 % below every model from the first
+// half-cycle, docs/potential.md section 4) a finer run may well lie farther from the data. So
+// the convergence claim is made against a converged model where one holds for the whole
+// window (`model`, with `coarser` the next grid down, whose difference from it is the model's
+// own uncertainty), and the errors against the data are reported only.
+int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Config>& configs,
+                   const Config* model = nullptr, const Config* coarser = nullptr) {
   std::printf(
       "# %s: tank L = %g m, H = %g m, h = %g m; %s; gauge %.3f m from the left wall; "
       "compared over %.2f-%.2f s (%zu digitized points)\n",
@@ -387,12 +395,31 @@ int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Conf
   row("linear", "linear modal model, 25 modes, damping 0.00113", 0, 0, 0.0, 0.0, "succeeded",
       lin.vs_data, 0.0);
   panel.series.push_back({"linear modal", lin.t, lin.eta, false, "5,3"});
-  std::vector<double> rms_errors;
+  TraceFigures reference;
+  if (model) {
+    reference = run_trace(*model, trace, {1, 0.0});
+    claim(reference.run.ok(), "the reference model " + model->label + " ran the whole window");
+    if (coarser) {
+      const TraceFigures c = run_trace(*coarser, trace, {1, 0.0});
+      if (reference.run.ok() && c.run.ok()) {
+        const TraceError own = compare_traces(c.t, c.eta, reference.t, reference.eta, trace.t0, trace.t1);
+        std::printf("# reference: %s; its own uncertainty, the RMS difference of %s from it: %.4f of "
+                    "its RMS (%.2f mm)\n",
+                    model->label.c_str(), coarser->label.c_str(), own.rms_relative, 1e3 * own.rms);
+      }
+    }
+  }
+  std::vector<double> model_errors;
   bool all = true;
   for (const Config& c : configs) {
     const TraceFigures f = run_trace(c, trace, {a.repeat, 20.0});
     all = all && f.run.ok();
-    if (f.run.ok()) rms_errors.push_back(f.vs_data.rms_relative);
+    if (f.run.ok() && model && reference.run.ok()) {
+      const TraceError e = compare_traces(f.t, f.eta, reference.t, reference.eta, trace.t0, trace.t1);
+      model_errors.push_back(e.rms_relative);
+      std::printf("# %s against the reference model %s: RMS difference %.4f of its RMS (%.2f mm)\n",
+                  c.label.c_str(), model->label.c_str(), e.rms_relative, 1e3 * e.rms);
+    }
     const core::SimParams& p = f.run.params;
     std::printf("%-10s %6d %6d %9.3g %8.2f %9.2f %9.3f %9.2f %+9.2f %+9.2f  %s%s%s\n",
                 c.label.c_str(), p.nx, p.ny, p.dt, f.run.cpu, 1e3 * f.vs_data.rms,
@@ -409,9 +436,9 @@ int run_experiment(const Args& a, const TraceCase& trace, const std::vector<Conf
       "(elevations in mm; peak_err = max computed - max measured over the window, "
       "trough_er the same for the minimum)\n");
   claim(all, "every run of " + trace.name + " succeeded");
-  // against an experiment the error does not vanish with resolution (the model's own error
-  // remains: docs/accuracy.md), but a consistent scheme does not move away from it
-  claim_converges(a, trace.name + ": RMS error against the experiment", rms_errors);
+  if (model)
+    claim_converges(a, trace.name + ": RMS difference from the reference model " + model->label,
+                    model_errors);
   for (std::size_t i = 0; i < trace.data.x.size(); ++i)
     series_csv << "experiment," << trace.data.x[i] << "," << trace.data.y[i] << "\n";
   std::vector<const std::vector<double>*> ys;
@@ -446,7 +473,12 @@ int run_faltinsen(const Args& a) {
     configs = {{"nx16", 16}};
     duration = 2.0;
   }
-  return run_experiment(a, faltinsen_case(std::move(data), duration), resolutions(a, configs));
+  // the potential-flow model holds over the whole window here (no overturning, docs/potential.md
+  // section 4); on 80 x 20 cells its frequency error is 0.023 % (docs/accuracy.md section 5)
+  const Config model = potential_config("potential80x20", a.mode == Mode::kSmoke ? 20 : 80);
+  const Config coarser = potential_config("potential60x15", a.mode == Mode::kSmoke ? 16 : 60);
+  return run_experiment(a, faltinsen_case(std::move(data), duration), resolutions(a, configs),
+                        &model, &coarser);
 }
 
 int run_bouscasse(const Args& a) {

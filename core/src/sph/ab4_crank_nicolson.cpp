@@ -2,7 +2,6 @@
 // the positions (seed eqs. 16-18), with a fixed step.
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -10,7 +9,6 @@
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
-#include "sph/worker.hpp"
 
 namespace slosh::core::sph {
 namespace {
@@ -105,9 +103,6 @@ template <class T>
   R.bad = ((sum - sum == 0.0) & inside) ? R.bad : one;
 }
 
-// One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
-// (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
-// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History.
 // The arrays and constants of the update of step k (the history's head holds its rates).
 Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
   const double* c = kAB[h.count - 1];
@@ -126,58 +121,12 @@ Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
                    1.0 / p.fluid.density, p.fluid.density, p.b_tait, p.numerics.gamma};
 }
 
-// One chunk's share of a step on two threads (NeighbourLists::kChunks): the records of its own
-// sorted positions, then, once every chunk has written its records (the pair loop reads its
-// neighbours' in the other chunk), the pair loop over its groups, the rates of its rows into
-// the history and the update of its particles. Each thread so writes and reads its own
-// chunk's data step after step, which stay in its core's cache; only the rows at the chunk
-// boundary read the other's. The values are those of the one-thread path, lane by lane.
-struct ChunkStep {
-  const SimParams* p;
-  SimState* s;
-  Ab4History* h;
-  GroundAccel a_g;
-  std::atomic<int>* gathered;  // chunks whose records are written
-  int chunk;
-  double wall = 0.0;
-  Ab4Reduced<double> reduced{};
-};
-
-void run_chunk(void* context) {
-  ChunkStep& cs = *static_cast<ChunkStep*>(context);
-  const SimParams& p = *cs.p;
-  SimState& s = *cs.s;
-  NeighbourLists& nl = s.neighbours;
-  gather_chunk(p, s, cs.a_g, cs.chunk);
-  cs.gathered->fetch_add(1, std::memory_order_acq_rel);
-  while (cs.gathered->load(std::memory_order_acquire) < NeighbourLists::kChunks)
-    __builtin_ia32_pause();
-  const PairJob job = pair_job(p, s, cs.a_g);
-  cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
-  const Ab4Update U = update_of(p, s, *cs.h);
-  ParticleRates& now = cs.h->slot[cs.h->head];
-  double* du = now.du.data();
-  double* dv = now.dv.data();
-  double* drho = now.drho.data();
-  const int r0 = kGroupRows * nl.chunk_start[cs.chunk];
-  const int r1 = std::min(kGroupRows * nl.chunk_start[cs.chunk + 1], p.particles);
-  for (int r = r0; r < r1; ++r) {
-    const int a = nl.group_rows[r], k = nl.order[a];
-    // run_pass's return to fluid order, with the body force in the tank frame
-    du[k] = nl.sax[a] - cs.a_g.x;
-    dv[k] = nl.say[a] - (kGravity + cs.a_g.y);
-    drho[k] = nl.sdrho[a];
-    ab4_lanes(U, k, cs.reduced);
-  }
-}
-
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
 // (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
-// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History. On
-// one thread the passes run over all particles in turn (the update on vectors, in particle
-// order); with the helper thread each runs its chunk's share of every pass (run_chunk).
+// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History. With
+// the helper thread, the second chunk of the pair rows runs on it (run_pass); the particle
+// loops run here.
 StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel a_g) {
-  PairWorker* const worker = s.worker.get();
   h.head = (h.head + 1) & 3;
   h.count = std::min(h.count + 1, 4);
   // (unused history slots have zero coefficients, so the four-term sum holds at every order)
@@ -185,41 +134,21 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   const double dt = p.dt, L = p.tank.length, H = p.tank.height;
   const int n = p.particles;
   Ab4Reduced<double> R{};  // the largest move since the rebuild joins it below
-  if (!worker) {
-    update_neighbours(p, s);
-    // rates F (acceleration) and G (density rate) at step k
-    run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
-                           h.slot[h.head].drho.data());
-    // two particles at a time, then the rest one by one; the maxima are exact whatever the
-    // order
-    Ab4Reduced<v2> wide{};
-    int i = 0;
-    for (; i + 2 <= n; i += 2) ab4_lanes(U, i, wide);
-    for (; i < n; ++i) ab4_lanes(U, i, R);
-    for (int l = 0; l < 2; ++l) {
-      R.max_dev = larger(R.max_dev, wide.max_dev[l]);
-      R.disp2 = larger(R.disp2, wide.disp2[l]);
-      R.speed2 = larger(R.speed2, wide.speed2[l]);
-      R.bounces += wide.bounces[l];
-      R.bad = larger(R.bad, wide.bad[l]);
-    }
-  } else {
-    static_assert(NeighbourLists::kChunks == 2);
-    rebuild_if_needed(p, s);
-    std::atomic<int> gathered{0};
-    ChunkStep second{&p, &s, &h, a_g, &gathered, 1};
-    ChunkStep first{&p, &s, &h, a_g, &gathered, 0};
-    worker->start(run_chunk, &second);
-    run_chunk(&first);
-    worker->wait();
-    s.diagnostics.wall_force = first.wall + second.wall;
-    for (const ChunkStep* cs : {&first, &second}) {
-      R.max_dev = larger(R.max_dev, cs->reduced.max_dev);
-      R.disp2 = larger(R.disp2, cs->reduced.disp2);
-      R.speed2 = larger(R.speed2, cs->reduced.speed2);
-      R.bounces += cs->reduced.bounces;
-      R.bad = larger(R.bad, cs->reduced.bad);
-    }
+  update_neighbours(p, s);
+  // rates F (acceleration) and G (density rate) at step k
+  run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
+                         h.slot[h.head].drho.data());
+  // two particles at a time, then the rest one by one; the maxima are exact whatever the order
+  Ab4Reduced<v2> wide{};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) ab4_lanes(U, i, wide);
+  for (; i < n; ++i) ab4_lanes(U, i, R);
+  for (int l = 0; l < 2; ++l) {
+    R.max_dev = larger(R.max_dev, wide.max_dev[l]);
+    R.disp2 = larger(R.disp2, wide.disp2[l]);
+    R.speed2 = larger(R.speed2, wide.speed2[l]);
+    R.bounces += wide.bounces[l];
+    R.bad = larger(R.bad, wide.bad[l]);
   }
   R.disp2 = larger(R.disp2, s.neighbours.max_displacement2);
   const double t_new = s.time + dt;

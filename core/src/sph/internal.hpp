@@ -29,14 +29,6 @@ void rebuild(const SimParams& p, SimState& s);
 // else refreshes the gathered state of the fixed list.
 void update_neighbours(const SimParams& p, SimState& s);
 
-// The rebuild of update_neighbours alone: whether it rebuilt.
-bool rebuild_if_needed(const SimParams& p, SimState& s);
-
-// The records of chunk c's own sorted positions (its fluid rows and the ghosts among them),
-// with p/rho^2 (the ghosts' under the body force of a_g): what gather() and
-// MirroredGhosts::gather_pressure() write there, for the chunk's thread alone.
-void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c);
-
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
 // one) and scatters its sums from sorted into fluid order: the accelerations, with the body
 // force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into

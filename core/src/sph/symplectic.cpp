@@ -2,14 +2,12 @@
 // positions, fixed or variable step (params.hpp, Integrator::kSymplectic).
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
-#include "sph/worker.hpp"
 
 namespace slosh::core {
 namespace sph {
@@ -29,10 +27,9 @@ SymplecticRates& rates_of(const SimParams& p, SimState& s) {
 namespace sph {
 namespace {
 
-// The arrays and constants of one step's particle updates. Each update is one particle's, so
-// that the one-thread path (particle order) and the chunks of the two-thread path (each its
-// own particles, in row order) do the same operations; what they reduce is reduced by rules
-// that do not depend on the order (maxima, and the smallest or largest index).
+// The arrays and constants of one step's particle updates, each one particle's; what they
+// reduce is reduced by rules that do not depend on the order (maxima, and the smallest or
+// largest index), so that any partition of the particles gives the same result.
 struct Kdk {
   double *x, *y, *u, *v, *rho, *pres, *fu, *fv, *g0, *g1, *bounce_du;
   std::uint8_t* bounced;
@@ -94,90 +91,6 @@ struct KdkReduced {
     c.outside = i;
 }
 
-void join(KdkReduced& into, const KdkReduced& r) {
-  into.bounces += r.bounces;
-  into.disp2 = std::max(into.disp2, r.disp2);
-  into.speed2 = std::max(into.speed2, r.speed2);
-  into.accel2 = std::max(into.accel2, r.accel2);
-  StepCheck& c = into.check;
-  const StepCheck& d = r.check;
-  if (d.max_dev > c.max_dev || (d.max_dev == c.max_dev && d.worst >= 0 && (c.worst < 0 || d.worst < c.worst))) {
-    c.max_dev = d.max_dev;
-    c.worst = d.worst;
-  }
-  c.bad = std::max(c.bad, d.bad);
-  if (d.outside >= 0 && (c.outside < 0 || d.outside < c.outside)) c.outside = d.outside;
-}
-
-// One chunk's share of a step on two threads, in two tasks split by the rebuild (the rebuild
-// needs every chunk's drift). Task 0: half kick, (barrier) the chunk's records, (barrier) the
-// density rate at x_n from the kept gradients, the drift. Task 1: the chunk's records unless
-// just rebuilt, (barrier) the gradients and density rate at x_n+1, the density, (barrier) the
-// records with the new density, (barrier) the accelerations, the second half kick. A barrier
-// stands wherever a chunk next reads what the other wrote (a ghost's source, a neighbour's
-// record). The values are those of the one-thread path.
-struct SymChunk {
-  const SimParams* p;
-  SimState* s;
-  const Kdk* K;
-  GroundAccel a_start, a_end;
-  std::atomic<int>* arrived;  // chunk arrivals at this task's barriers
-  int chunk, task;
-  bool rebuilt = false;
-  double wall = 0.0;
-  KdkReduced reduced{};
-};
-
-void barrier(std::atomic<int>& arrived, int number) {
-  arrived.fetch_add(1, std::memory_order_acq_rel);
-  while (arrived.load(std::memory_order_acquire) < number * NeighbourLists::kChunks)
-    __builtin_ia32_pause();
-}
-
-void run_sym_chunk(void* context) {
-  SymChunk& cs = *static_cast<SymChunk*>(context);
-  const SimParams& p = *cs.p;
-  SimState& s = *cs.s;
-  const Kdk& K = *cs.K;
-  NeighbourLists& nl = s.neighbours;
-  const int c = cs.chunk;
-  const int r0 = kGroupRows * nl.chunk_start[c], r1 = std::min(kGroupRows * nl.chunk_start[c + 1], p.particles);
-  const int g0 = nl.chunk_start[c], g1 = nl.chunk_start[c + 1];
-  auto each = [&](auto&& f) {
-    for (int r = r0; r < r1; ++r) f(r, nl.order[nl.group_rows[r]]);
-  };
-  if (cs.task == 0) {
-    each([&](int, int k) { half_kick(K, k, cs.reduced); });
-    barrier(*cs.arrived, 1);
-    gather_chunk(p, s, cs.a_start, c);
-    barrier(*cs.arrived, 2);
-    pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
-    each([&](int r, int k) {
-      K.g0[k] = nl.sdrho[nl.group_rows[r]];
-      drift(K, k, cs.reduced);
-    });
-    return;
-  }
-  if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c);
-  barrier(*cs.arrived, 1);
-  const PairJob job = pair_job(p, s, cs.a_end);
-  pair_groups(job, Pass::kGradient, g0, g1);
-  each([&](int r, int k) {
-    K.g1[k] = nl.sdrho[nl.group_rows[r]];
-    density(p, K, k);
-  });
-  barrier(*cs.arrived, 2);
-  gather_chunk(p, s, cs.a_end, c);
-  barrier(*cs.arrived, 3);
-  cs.wall = pair_groups(job, Pass::kForce, g0, g1);
-  each([&](int r, int k) {
-    const int a = nl.group_rows[r];
-    K.fu[k] = nl.sax[a] - cs.a_end.x;
-    K.fv[k] = nl.say[a] - (kGravity + cs.a_end.y);
-    second_kick(K, k, cs.reduced);
-  });
-}
-
 }  // namespace
 }  // namespace sph
 
@@ -205,53 +118,25 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
                    0.5 * dt, dt, p.tank.length, p.tank.height, p.bounce_range,
                    p.numerics.restitution, 1.0 / p.fluid.density};
   KdkReduced R;
-  if (PairWorker* const worker = s.worker.get()) {
-    // two tasks on two threads, split by the rebuild (sph::run_sym_chunk)
-    std::atomic<int> arrived{0};
-    sph::SymChunk first{&p, &s, &K, a_g_start, a_g_end, &arrived, 0, 0};
-    sph::SymChunk second{&p, &s, &K, a_g_start, a_g_end, &arrived, 1, 0};
-    worker->start(sph::run_sym_chunk, &second);
-    sph::run_sym_chunk(&first);
-    worker->wait();
-    s.neighbours.max_displacement2 =
-        std::max({s.neighbours.max_displacement2, first.reduced.disp2, second.reduced.disp2});
-    const bool rebuilt = sph::rebuild_if_needed(p, s);
-    arrived.store(0, std::memory_order_relaxed);
-    for (sph::SymChunk* cs : {&first, &second}) {
-      sph::join(R, cs->reduced);
-      cs->reduced = KdkReduced{};
-      cs->task = 1;
-      cs->rebuilt = rebuilt;
-    }
-    worker->start(sph::run_sym_chunk, &second);
-    sph::run_sym_chunk(&first);
-    worker->wait();
-    s.neighbours.kept_valid = true;
-    s.diagnostics.wall_force = first.wall + second.wall;
-    R.check = {};
-    sph::join(R, first.reduced);
-    sph::join(R, second.reduced);
-  } else {
-    for (int i = 0; i < n; ++i) sph::half_kick(K, i, R);
-    // density rate of the half-step velocity at x_n, from the kept gradients
-    sph::gather(p, s);
-    sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
-    for (int i = 0; i < n; ++i) sph::drift(K, i, R);
-    s.neighbours.max_displacement2 = std::max(s.neighbours.max_displacement2, R.disp2);
-    // density rate of the half-step velocity at x_n+1 (and the gradients there), then the
-    // density by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) +
-    // G(x_n+1)). With the density as a function of the positions, as continuity makes it, this
-    // is the drift of a Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters:
-    // the latter is unstable for the undamped acoustic modes (its amplification exceeds 1 on
-    // the imaginary axis).
-    sph::update_neighbours(p, s);
-    sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
-    for (int i = 0; i < n; ++i) sph::density(p, K, i);
-    // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
-    sph::gather(p, s);
-    sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
-    for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
-  }
+  for (int i = 0; i < n; ++i) sph::half_kick(K, i, R);
+  // density rate of the half-step velocity at x_n, from the kept gradients
+  sph::gather(p, s);
+  sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
+  for (int i = 0; i < n; ++i) sph::drift(K, i, R);
+  s.neighbours.max_displacement2 = std::max(s.neighbours.max_displacement2, R.disp2);
+  // density rate of the half-step velocity at x_n+1 (and the gradients there), then the
+  // density by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) +
+  // G(x_n+1)). With the density as a function of the positions, as continuity makes it, this
+  // is the drift of a Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters:
+  // the latter is unstable for the undamped acoustic modes (its amplification exceeds 1 on
+  // the imaginary axis).
+  sph::update_neighbours(p, s);
+  sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
+  for (int i = 0; i < n; ++i) sph::density(p, K, i);
+  // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
+  sph::gather(p, s);
+  sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
+  for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
   // the reflections' x-force: their changes of u summed in particle order, in a step that had
   // one
   double bounce_du = 0.0;  // m/s

@@ -1,10 +1,9 @@
 #pragma once
 // The engine's second thread (internal to slosh_core): a helper that takes the second chunk of
-// the work of a step. For AB4 that is the chunk's whole step (ab4_crank_nicolson.cpp: its
-// records, its pair rows, its particles' update), so that each thread keeps its own chunk's
-// data in its core's cache; for the symplectic integrator the second chunk of the pair rows of
-// every rate pass (rates.cpp), its particle loops staying on the calling thread
-// (docs/performance.md).
+// the pair rows of every rate pass (rates.cpp). The particle loops stay on the calling thread:
+// handing them over too lost on this project's 2-core machine, by particle order (1.22 times
+// over the full paper case) and by chunk (twice as slow once the liquid mixes the particles of
+// the two chunks within every cache line of the particle arrays; docs/performance.md).
 
 #include <atomic>
 #include <chrono>
