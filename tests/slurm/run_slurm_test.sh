@@ -103,20 +103,30 @@ host="$(hostname -s)"
 cpus="$(nproc)"
 export SLURM_CONF="$tmp/slurm.conf"
 
-# start_slurm: two free ports, the configuration, the daemons; false when the controller did not
-# come up. The ports are free when probed but another process (the suite runs tests in
-# parallel) may take one before slurmctld binds it: then slurmctld logs "Address already in
-# use" and exits, and the caller tries again on new ports.
+# start_slurm: two free ports, the configuration, the controller; false when it did not come up.
+# The ports are free when probed but another process may take one before slurmctld binds it:
+# then slurmctld logs "Address already in use" and exits, and the caller tries again on new
+# ports.
 start_slurm() {
   local waited=0
   # a failed attempt's log is kept beside, so that "fatal" below is this attempt's
   [ -f "$tmp/slurmctld.log" ] && mv "$tmp/slurmctld.log" "$tmp/slurmctld.log.$attempt"
+  # below the kernel's ephemeral range, which the parallel tests' port-0 servers and every
+  # client connection (scontrol's among them) draw from, so that none of them takes these
   read -r ctld_port slurmd_port < <(python3 -c '
-import socket
-socks = [socket.socket() for _ in range(2)]
-for s in socks:
-    s.bind(("127.0.0.1", 0))
-print(*[s.getsockname()[1] for s in socks])')
+import random, socket
+low = int(open("/proc/sys/net/ipv4/ip_local_port_range").read().split()[0])
+ports = []
+while len(ports) < 2:
+    port = random.randrange(10000, max(low, 20000))
+    with socket.socket() as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            continue
+    if port not in ports:
+        ports.append(port)
+print(*ports)')
   sed -e "s|@HOST@|$host|g" -e "s|@CTLD_PORT@|$ctld_port|g" -e "s|@SLURMD_PORT@|$slurmd_port|g" \
     -e "s|@MUNGE_SOCKET@|$tmp/run/munge.socket|g" -e "s|@DIR@|$tmp|g" -e "s|@CPUS@|$cpus|g" \
     -e "s|@MEMORY@|500|g" "$source_dir/tests/slurm/slurm.conf.in" > "$tmp/slurm.conf"

@@ -76,11 +76,15 @@ double pair_groups(const PairJob& job, Pass pass, int group_begin, int group_end
 
 int list_candidates(const double* sx, const double* sy, int lo, int hi, int self, double x,
                     double y, double reach2, int* out) {
+  switch (current_isa()) {
 #if defined(SLOSH_HAVE_AVX512)
-  if (current_isa() == Isa::kAvx512)
-    return avx512::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
+    case Isa::kAvx512: return avx512::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
 #endif
-  return baseline::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
+#if defined(SLOSH_HAVE_AVX2)
+    case Isa::kAvx2: return avx2::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
+#endif
+    default: return baseline::list_candidates(sx, sy, lo, hi, self, x, y, reach2, out);
+  }
 }
 
 }  // namespace sph
