@@ -26,7 +26,8 @@ target_include_directories(slosh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_include_directories(slosh_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The pair loop is built for the x86-64 baseline and, on x86-64, again for AVX2 and AVX-512,
 # chosen at run time (slosh/core/isa.hpp). No FMA and no reassociation: every path gives the
-# same results.
+# same results. (AVX-512F includes FMA for clang, so -mno-fma would switch it off there; its
+# file relies on -ffp-contract=off alone, and scripts/pair_loop_mix.sh counts any FMA.)
 # -fno-math-errno lets sqrt be one instruction (it changes no value); the vector helpers are
 # internal and inlined, so the ABI note of -Wpsabi does not apply.
 set_source_files_properties(src/sph/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
@@ -38,7 +39,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
   target_sources(slosh_core PRIVATE src/sph/pair_forces_avx512.cpp)
   set_source_files_properties(src/sph/pair_forces_avx512.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
+    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
   target_compile_definitions(slosh_core PRIVATE SLOSH_HAVE_AVX2=1 SLOSH_HAVE_AVX512=1)
 endif()
 target_link_libraries(slosh_core PUBLIC Eigen3::Eigen Threads::Threads)

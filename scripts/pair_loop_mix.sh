@@ -14,6 +14,7 @@ for isa in pair_forces pair_forces_avx2 pair_forces_avx512; do
     $2 ~ /^v?(add|sub|mul|div|sqrt|max|min)sd$/ { sd++ }
     $2 ~ /^v?sqrtpd$/ { sqrtpd++ }
     $2 ~ /^v?divpd$/ { divpd++ }
-    END { printf "%-19s packed zmm %4d, ymm %4d, xmm %4d, scalar %4d (of them sqrtpd %d, divpd %d)\n",
-                 name, zmm, ymm, xmm, sd, sqrtpd, divpd }'
+    $2 ~ /^vf(n)?m(add|sub)/ { fma++ }
+    END { printf "%-19s packed zmm %4d, ymm %4d, xmm %4d, scalar %4d (of them sqrtpd %d, divpd %d), fma %d\n",
+                 name, zmm, ymm, xmm, sd, sqrtpd, divpd, fma }'
 done
