@@ -14,6 +14,7 @@
 #include "slosh/core/run.hpp"
 #include "slosh/core/sph.hpp"
 
+#include "first_mode_shaking.hpp"
 #include "jittered_state.hpp"
 
 namespace slosh::core {
@@ -203,9 +204,7 @@ TEST(PairForcesIsa, InstructionSetsGiveIdenticalRuns) {
     if (isa_supported(isa)) wider.push_back(isa);
   if (wider.empty()) GTEST_SKIP() << "only the baseline is supported here";
   const Isa before = current_isa();
-  std::vector<double> a(601);
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 3.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
-  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  const Accelerogram rec = first_mode_shaking(3.0, 601);
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.01}};

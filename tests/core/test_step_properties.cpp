@@ -11,6 +11,8 @@
 #include "slosh/core/run.hpp"
 #include "slosh/core/sph.hpp"
 
+#include "first_mode_shaking.hpp"
+
 namespace {
 // Counts heap allocations made by this thread while counting is on.
 thread_local bool g_counting = false;
@@ -63,9 +65,7 @@ TEST(SphStep, AllocatesNothing) {
 // the one-thread update, and the chunks' wall forces and maxima are combined in a fixed order).
 TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
   const SimParams p = paper_params();
-  std::vector<double> a(301);
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 2.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
-  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  const Accelerogram rec = first_mode_shaking(2.0, 301);
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.01}, {"right", 0.39}};
@@ -189,9 +189,7 @@ TEST(SphStep, VariableStepIsDeterministicAndSamplesAtOutputTimes) {
   NumericsSpec numerics;
   numerics.integrator = Integrator::kSymplectic;
   numerics.time_step = TimeStepMode::kAuto;
-  std::vector<double> a(501);
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 2.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
-  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  const Accelerogram rec = first_mode_shaking(2.0, 501);
   const SimParams p = derive_params(tank, fluid, numerics, 2.0);
   OutputSpec out;
   out.interval = 0.01;
@@ -220,9 +218,7 @@ TEST(SphStep, VariableStepIsDeterministicAndSamplesAtOutputTimes) {
 // smallest index outside the tank) at the same step, for each integrator. A shaking of 40 m/s^2
 // at the first mode throws the liquid against the roof within a few tenths of a second.
 TEST(SphStep, DivergenceIsReportedAlikeOnAnyThreadCount) {
-  std::vector<double> a(401);
-  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 40.0 * std::sin(2.0 * M_PI * 1.13 * 0.001 * double(k));
-  const Accelerogram rec = Accelerogram::uniform(0.001, a);
+  const Accelerogram rec = first_mode_shaking(40.0, 401);
   OutputSpec out;
   out.interval = 0.01;
   out.probes = {{"left", 0.01}};

@@ -72,12 +72,7 @@ template <class T>
   const T rn = load<T>(U.rho + i) + U.c0 * load<T>(U.dr0 + i) + U.c1 * load<T>(U.dr1 + i) +
                U.c2 * load<T>(U.dr2 + i) + U.c3 * load<T>(U.dr3 + i);
   const T xi = load<T>(U.x + i), yi = load<T>(U.y + i), u_free = un;
-  // MirroredGhosts::bounce_back, lane by lane
-  const auto bx = ((xi < U.br) & (un < 0.0)) | ((xi > U.L - U.br) & (un > 0.0));
-  const auto by = ((yi < U.br) & (vn < 0.0)) | ((yi > U.H - U.br) & (vn > 0.0));
-  un = bx ? -U.e * un : un;
-  vn = by ? -U.e * vn : vn;
-  const T flag = (bx | by) ? one : zero;
+  const T flag = MirroredGhosts::bounce_back(U.br, U.e, U.L, U.H, xi, yi, un, vn) ? one : zero;
   store(U.bounce_du + i, un - u_free);
   store(U.bounce_flag + i, flag);
   R.bounces += flag;
@@ -89,10 +84,8 @@ template <class T>
   store(U.y + i, yn);
   store(U.rho + i, rn);
   R.speed2 = larger(R.speed2, un * un + vn * vn);
-  // tait_pressure for gamma = 7: B ((rho / rho0)^7 - 1) by products (step_ab4 writes it again
-  // for another exponent)
-  const T r = rn / U.rho0, r2 = r * r, r4 = r2 * r2;
-  store(U.pres + i, U.b_tait * (r4 * r2 * r - 1.0));
+  // the Tait pressure for gamma = 7 (step_ab4 writes it again for another exponent)
+  store(U.pres + i, tait_pressure7(rn, U.rho0, U.b_tait));
   const T mx = xn - load<T>(U.xb + i), my = yn - load<T>(U.yb + i);
   R.disp2 = larger(R.disp2, mx * mx + my * my);
   // divergence checks: a non-finite value makes the sum non-finite, and t - t is then NaN

@@ -34,10 +34,6 @@ void update_neighbours(const SimParams& p, SimState& s);
 // force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into
 // du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
 // rate into drho_out when it has one.
-// The pair loop's inputs and outputs for the state's neighbour structure under ground
-// acceleration a_g.
-PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g);
-
 template <Pass kPass>
 void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
               double* drho_out);

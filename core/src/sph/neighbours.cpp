@@ -3,7 +3,6 @@
 
 #include <algorithm>
 
-#include "slosh/core/accelerogram.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
 

@@ -287,13 +287,15 @@ std::int64_t pairs_within_support(const SimParams& params, const SimState& state
 /// Tait equation of state (seed eq. 13): p = B ((rho/rho0)^gamma - 1), in Pa, from its
 /// constants (kg/m^3, Pa, -). Inline: the integrators evaluate it for every particle at every
 /// step, with the constants as locals.
+/// The same for gamma = 7, by products; T is double or a GCC vector of doubles.
+template <class T>
+inline T tait_pressure7(T rho, double rho0, double b_tait) {
+  const T r = rho / rho0, r2 = r * r, r4 = r2 * r2;
+  return b_tait * (r4 * r2 * r - 1.0);
+}
 inline double tait_pressure(double rho, double rho0, double b_tait, double gamma) {
-  const double r = rho / rho0;
-  if (gamma == 7.0) {
-    const double r2 = r * r, r4 = r2 * r2;
-    return b_tait * (r4 * r2 * r - 1.0);
-  }
-  return b_tait * (std::pow(r, gamma) - 1.0);
+  if (gamma == 7.0) return tait_pressure7(rho, rho0, b_tait);
+  return b_tait * (std::pow(rho / rho0, gamma) - 1.0);
 }
 
 /// The same with the run's constants.
