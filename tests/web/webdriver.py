@@ -2,8 +2,10 @@
 library: enough to drive chromium through chromedriver from a test. No selenium, no pip."""
 
 import base64
+import errno
 import json
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -37,10 +39,26 @@ class WebDriverError(RuntimeError):
 
 
 def free_port():
-    """A TCP port on 127.0.0.1 that nothing listens on right now."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    """A TCP port that nothing holds right now on 127.0.0.1 nor on ::1 (chromedriver binds
+    both), drawn below the kernel's ephemeral range, which the parallel tests' port-0 servers
+    and every client connection draw from."""
+    with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+        low = int(f.read().split()[0])
+    while True:
+        port = random.randrange(10000, max(low, 20000))
+        try:
+            with socket.socket() as s:
+                s.bind(("127.0.0.1", port))
+            if socket.has_ipv6:
+                try:
+                    with socket.socket(socket.AF_INET6) as s:
+                        s.bind(("::1", port))
+                except OSError as e:
+                    if e.errno == errno.EADDRINUSE:
+                        continue
+            return port
+        except OSError:
+            continue
 
 
 def request(method, url, body=None, timeout=60):
