@@ -35,15 +35,11 @@ struct StateView {
   const double* p = nullptr;    // Pa
 };
 
-StateView view_of(const SimState& s) {
-  const Particles& f = s.particles;
-  return {s.time, f.x.data(), f.y.data(), f.u.data(), f.v.data(), f.rho.data(), f.p.data()};
-}
-
-// Reads the state at output instants without touching it. With a variable step the steps do
-// not land on the output times, so keep() copies the state before a step in which an output
-// falls, and at() interpolates linearly between the two ends of the step: second-order
-// accurate in the step, like the integrators, and exact at both ends.
+// Reads the state at output instants without touching it, in the order of the particles' ids
+// (the engine keeps them in cell order, Particles). With a variable step the steps do not land
+// on the output times, so keep() copies the state before a step in which an output falls, and
+// at() interpolates linearly between the two ends of the step: second-order accurate in the
+// step, like the integrators, and exact at both ends.
 class Sampler {
  public:
   explicit Sampler(int n) {
@@ -53,31 +49,52 @@ class Sampler {
   void keep(const SimState& s) {
     t_before_ = s.time;
     const Particles& f = s.particles;
-    std::copy(f.x.begin(), f.x.end(), bx_.begin());
-    std::copy(f.y.begin(), f.y.end(), by_.begin());
-    std::copy(f.u.begin(), f.u.end(), bu_.begin());
-    std::copy(f.v.begin(), f.v.end(), bv_.begin());
-    std::copy(f.rho.begin(), f.rho.end(), brho_.begin());
+    for (std::size_t i = 0; i < f.id.size(); ++i) {
+      const int j = f.id[i];
+      bx_[j] = f.x[i];
+      by_[j] = f.y[i];
+      bu_[j] = f.u[i];
+      bv_[j] = f.v[i];
+      brho_[j] = f.rho[i];
+    }
     kept_ = true;
+  }
+  // The stepped state itself.
+  StateView current(const SimState& s) {
+    const Particles& f = s.particles;
+    for (std::size_t i = 0; i < f.id.size(); ++i) {
+      const int j = f.id[i];
+      ix_[j] = f.x[i];
+      iy_[j] = f.y[i];
+      iu_[j] = f.u[i];
+      iv_[j] = f.v[i];
+      irho_[j] = f.rho[i];
+      ip_[j] = f.p[i];
+    }
+    return view(s.time);
   }
   // The state at t, with t_before <= t <= s.time for a kept step; the stepped state itself
   // when t is within eps (s) of its time, or nothing was kept.
   StateView at(const SimParams& p, const SimState& s, double t, double eps) {
-    if (!kept_ || t >= s.time - eps || s.time <= t_before_) return view_of(s);
+    if (!kept_ || t >= s.time - eps || s.time <= t_before_) return current(s);
     const double w = std::clamp((t - t_before_) / (s.time - t_before_), 0.0, 1.0), w0 = 1.0 - w;
     const Particles& f = s.particles;
     for (int i = 0; i < p.particles; ++i) {
-      ix_[i] = w0 * bx_[i] + w * f.x[i];
-      iy_[i] = w0 * by_[i] + w * f.y[i];
-      iu_[i] = w0 * bu_[i] + w * f.u[i];
-      iv_[i] = w0 * bv_[i] + w * f.v[i];
-      irho_[i] = w0 * brho_[i] + w * f.rho[i];
-      ip_[i] = tait_pressure(p, irho_[i]);
+      const int j = f.id[i];
+      ix_[j] = w0 * bx_[j] + w * f.x[i];
+      iy_[j] = w0 * by_[j] + w * f.y[i];
+      iu_[j] = w0 * bu_[j] + w * f.u[i];
+      iv_[j] = w0 * bv_[j] + w * f.v[i];
+      irho_[j] = w0 * brho_[j] + w * f.rho[i];
+      ip_[j] = tait_pressure(p, irho_[j]);
     }
-    return {t, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data()};
+    return view(t);
   }
 
  private:
+  StateView view(double t) const {
+    return {t, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data()};
+  }
   bool kept_ = false;
   double t_before_ = 0.0;
   std::vector<double> bx_, by_, bu_, bv_, brho_;    // the state before the step
@@ -321,8 +338,8 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
     load_integral[c].start(t0, load_value[c], output.force_window, p.dt);
     load_peak[c] = c == gauges || c == gauges + 1 ? std::abs(load_value[c]) : load_value[c];
   }
-  sample(view_of(s));
-  while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(view_of(s));
+  sample(sampler.current(s));
+  while (next_snap < snap_times.size() && snap_times[next_snap] <= t0 + eps) snapshot(sampler.current(s));
 
   // the first report comes at the first check (step 256), so that an estimate exists at once
   Clock::time_point last_report =

@@ -284,5 +284,55 @@ TEST(NeighbourGroups, HoldEveryRowOnceWithExactlyItsNeighbours) {
   }
 }
 
+// The particles' slots (Particles): each rebuild moves every particle to the slot of its row,
+// with its integrator data, and the cell sort and the ghosts take the particles in the order
+// of their ids, so where a particle is stored changes nothing. A state whose slots are shuffled
+// before the first step steps to the same bits, particle by particle, as the state itself,
+// for both integrators over several rebuilds; slot r holds the particle of row r.
+TEST(ParticleSlots, WhereAParticleIsStoredChangesNoBit) {
+  for (Integrator integrator : {Integrator::kAdamsBashforth4, Integrator::kSymplectic}) {
+    NumericsSpec n;
+    n.particles_x = 40;
+    n.integrator = integrator;
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
+    SimState s = jittered_state(p, 11u);
+    SimState shuffled = s;
+    // a fixed permutation of the slots: reversed, then every third pair swapped
+    std::vector<int> from(p.particles);
+    for (int i = 0; i < p.particles; ++i) from[i] = p.particles - 1 - i;
+    for (int i = 0; i + 1 < p.particles; i += 3) std::swap(from[i], from[i + 1]);
+    Particles& f = shuffled.particles;
+    const Particles original = f;
+    for (int i = 0; i < p.particles; ++i) {
+      f.x[i] = original.x[from[i]];
+      f.y[i] = original.y[from[i]];
+      f.u[i] = original.u[from[i]];
+      f.v[i] = original.v[from[i]];
+      f.rho[i] = original.rho[from[i]];
+      f.p[i] = original.p[from[i]];
+      f.id[i] = original.id[from[i]];
+    }
+    for (int k = 0; k < 400; ++k) {
+      const GroundAccel a_g{1.5 * std::sin(40.0 * s.time), 0.0};
+      ASSERT_TRUE(step(p, s, a_g).ok) << k;
+      ASSERT_TRUE(step(p, shuffled, a_g).ok) << k;
+      const NeighbourLists& nl = s.neighbours;  // row r's particle in slot r
+      for (int r = 0; r < p.particles; ++r) ASSERT_EQ(nl.order[nl.group_rows[r]], r) << r;
+    }
+    EXPECT_GE(s.neighbours.rebuilds, 3) << to_string(integrator);
+    const std::vector<int> a = slots_by_id(s.particles), b = slots_by_id(shuffled.particles);
+    int differ = 0;
+    for (int j = 0; j < p.particles; ++j) {
+      const Particles &ps = s.particles, &qs = shuffled.particles;
+      differ += ps.x[a[j]] != qs.x[b[j]] || ps.y[a[j]] != qs.y[b[j]] ||
+                ps.u[a[j]] != qs.u[b[j]] || ps.v[a[j]] != qs.v[b[j]] ||
+                ps.rho[a[j]] != qs.rho[b[j]];
+    }
+    EXPECT_EQ(differ, 0) << to_string(integrator);
+    // and the stored order is the same in both: the rows', whatever the start
+    EXPECT_EQ(s.particles.id, shuffled.particles.id) << to_string(integrator);
+  }
+}
+
 }  // namespace
 }  // namespace slosh::core

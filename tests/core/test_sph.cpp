@@ -223,9 +223,10 @@ TEST_P(SphSymmetry, MirrorSymmetricStateStaysSymmetric) {
     ASSERT_TRUE(st.ok) << st.reason;
   }
   double dx_sym = 0.0, dy_sym = 0.0, du_sym = 0.0, moved = 0.0;
+  const std::vector<int> slot = slots_by_id(f);  // the particles by their lattice index
   for (int j = 0; j < p.ny; ++j) {
     for (int i = 0; i < p.nx; ++i) {
-      const int k = j * p.nx + i, m = j * p.nx + (p.nx - 1 - i);
+      const int k = slot[j * p.nx + i], m = slot[j * p.nx + (p.nx - 1 - i)];
       dx_sym = std::max(dx_sym, std::abs(f.x[k] + f.x[m] - L));
       dy_sym = std::max(dy_sym, std::abs(f.y[k] - f.y[m]));
       du_sym = std::max(du_sym, std::abs(f.u[k] + f.u[m]) + std::abs(f.v[k] - f.v[m]));

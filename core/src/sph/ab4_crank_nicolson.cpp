@@ -120,6 +120,7 @@ Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
 // the helper thread, the second chunk of the pair rows runs on it (run_pass); the particle
 // loops run here.
 StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel a_g) {
+  update_neighbours(p, s);  // (a rebuild moves the particles and their history: Particles)
   h.head = (h.head + 1) & 3;
   h.count = std::min(h.count + 1, 4);
   // (unused history slots have zero coefficients, so the four-term sum holds at every order)
@@ -127,7 +128,6 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   const double dt = p.dt, L = p.tank.length, H = p.tank.height;
   const int n = p.particles;
   Ab4Reduced<double> R{};  // the largest move since the rebuild joins it below
-  update_neighbours(p, s);
   // rates F (acceleration) and G (density rate) at step k
   run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
                          h.slot[h.head].drho.data());

@@ -21,8 +21,9 @@ int ghost_capacity(const SimParams& p, double band);
 // kin and mat).
 void gather(const SimParams& p, SimState& s);
 
-// Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather into cell order, and
-// the gather-only neighbour list of each fluid particle (pairs closer than h + skin).
+// Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather-only neighbour list
+// of each fluid particle (pairs closer than h + skin), the move of the particles into the slots
+// of their rows (Particles) and the gather into cell order.
 void rebuild(const SimParams& p, SimState& s);
 
 // Rebuilds the neighbour list when a particle has moved half the skin since the last rebuild,
@@ -30,7 +31,8 @@ void rebuild(const SimParams& p, SimState& s);
 void update_neighbours(const SimParams& p, SimState& s);
 
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
-// one) and scatters its sums from sorted into fluid order: the accelerations, with the body
+// one) and copies its sums from the rows into the particles' slots (row r's particle is in slot
+// r, Particles): the accelerations, with the body
 // force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into
 // du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
 // rate into drho_out when it has one.

@@ -25,16 +25,15 @@ void gather(const SimParams& p, SimState& s) {
   const double* __restrict rho = fluid.rho.data();
   for (int k = 0; k < n; ++k) inv[k] = 1.0 / rho[k];  // once per particle, on vectors
   // the fluid rows (group_rows, in sorted order), then the ghosts: no branch on the kind
-  for (int r = 0; r < n; ++r) {
-    const int a = nl.group_rows[r], k = nl.order[a];
-    double* q = kin + 4 * a;
-    double* m = mat + 4 * a;
-    q[0] = fluid.x[k];
-    q[1] = fluid.y[k];
-    q[2] = fluid.u[k];
-    q[3] = fluid.v[k];
-    m[0] = rho[k];
-    m[1] = inv[k];
+  for (int r = 0; r < n; ++r) {  // the particle of row r is in slot r (Particles)
+    double* q = kin + 4 * nl.group_rows[r];
+    double* m = mat + 4 * nl.group_rows[r];
+    q[0] = fluid.x[r];
+    q[1] = fluid.y[r];
+    q[2] = fluid.u[r];
+    q[3] = fluid.v[r];
+    m[0] = rho[r];
+    m[1] = inv[r];
   }
   for (int j = 0; j < ghosts.count; ++j) {
     const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
@@ -50,13 +49,62 @@ void gather(const SimParams& p, SimState& s) {
   }
 }
 
+namespace {
+
+// Slot r of `field` takes the value of slot from[r], r < n, through `scratch` (of n at least),
+// in place, so that pointers into the field stay valid.
+template <class T, class S>
+void move_field(std::vector<T>& field, const int* from, int n, std::vector<S>& scratch) {
+  S* __restrict tmp = scratch.data();
+  T* __restrict f = field.data();
+  for (int r = 0; r < n; ++r) tmp[r] = static_cast<S>(f[from[r]]);
+  for (int r = 0; r < n; ++r) f[r] = static_cast<T>(tmp[r]);
+}
+
+// Moves every particle to the slot of its row (Particles): its fields, id and bounce count,
+// and the integrator's data of it (the valid slots of the AB4 history, or the symplectic
+// rates), and points the records and the ghosts at the new slots. Nothing is
+// computed, so the trajectory is the same bits as without the move.
+void move_to_row_order(const SimParams& p, SimState& s) {
+  NeighbourLists& nl = s.neighbours;
+  Particles& fluid = s.particles;
+  const int n = p.particles;
+  int* __restrict from = nl.came_from.data();
+  int* __restrict to = nl.moved_to.data();
+  for (int r = 0; r < n; ++r) {
+    const int a = nl.group_rows[r];
+    from[r] = nl.order[a];
+    to[from[r]] = r;
+    nl.order[a] = r;
+  }
+  for (int g = 0; g < s.ghosts.count; ++g) s.ghosts.source[g] = to[s.ghosts.source[g]];
+  std::vector<double>& tmp = nl.move_scratch;
+  for (auto* f : {&fluid.x, &fluid.y, &fluid.u, &fluid.v, &fluid.rho, &fluid.p})
+    move_field(*f, from, n, tmp);
+  move_field(fluid.id, from, n, nl.move_scratch_int);
+  move_field(s.diagnostics.bounced, from, n, nl.move_scratch_int);
+  if (Ab4History* h = std::get_if<Ab4History>(&s.integrator)) {
+    for (int k = 0; k < h->count; ++k) {  // the valid slots, newest first
+      ParticleRates& r = h->slot[(h->head + 4 - k) & 3];
+      for (auto* f : {&r.du, &r.dv, &r.drho}) move_field(*f, from, n, tmp);
+    }
+  } else if (SymplecticRates* r = std::get_if<SymplecticRates>(&s.integrator)) {
+    for (auto* f : {&r->du, &r->dv, &r->drho_start, &r->drho_end}) move_field(*f, from, n, tmp);
+  }
+}
+
+}  // namespace
+
 void rebuild(const SimParams& p, SimState& s) {
   const Particles& fluid = s.particles;
   const WallGhosts& ghosts = s.ghosts;
   NeighbourLists& nl = s.neighbours;
   const double reach = p.h + nl.skin;
-  MirroredGhosts::build(p, fluid, s.ghosts, reach);
-  const int n = p.particles, total = n + ghosts.count, cells = nl.ncx * nl.ncy;
+  const int n = p.particles;
+  int* __restrict slot_of_id = nl.slot_of_id.data();
+  for (int i = 0; i < n; ++i) slot_of_id[fluid.id[i]] = i;
+  MirroredGhosts::build(p, fluid, slot_of_id, s.ghosts, reach);
+  const int total = n + ghosts.count, cells = nl.ncx * nl.ncy;
   const double inv = 1.0 / nl.cell_size;
   auto cell_index = [&](double x, double y) {
     const int cx = std::clamp(static_cast<int>((x + nl.cell_size) * inv), 0, nl.ncx - 1);
@@ -79,8 +127,13 @@ void rebuild(const SimParams& p, SimState& s) {
     ++nl.cell_start[c + 1];
   }
   for (int c = 0; c < cells; ++c) nl.cell_start[c + 1] += nl.cell_start[c];
-  // cell_start[c] serves as a fill cursor, then is restored by one shift
-  for (int k = 0; k < total; ++k) nl.order[nl.cell_start[nl.cell_of[k]]++] = k;
+  // cell_start[c] serves as a fill cursor, then is restored by one shift; within a cell the
+  // fluid particles in the order of their ids, then the ghosts
+  for (int j = 0; j < n; ++j) {
+    const int k = slot_of_id[j];
+    nl.order[nl.cell_start[nl.cell_of[k]]++] = k;
+  }
+  for (int k = n; k < total; ++k) nl.order[nl.cell_start[nl.cell_of[k]]++] = k;
   for (int c = cells; c > 0; --c) nl.cell_start[c] = nl.cell_start[c - 1];
   nl.cell_start[0] = 0;
   // the records' positions and kinds first (the list needs the positions; gather() fills the
@@ -179,6 +232,7 @@ void rebuild(const SimParams& p, SimState& s) {
         nl.group_start.begin());
   }
   nl.chunk_start[chunks] = nl.groups;
+  move_to_row_order(p, s);
   gather(p, s);
   for (int i = 0; i < n; ++i) {
     nl.x_build[i] = fluid.x[i];

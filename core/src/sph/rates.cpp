@@ -65,15 +65,15 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
   if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
-  // from sorted into fluid order, with the body force per unit mass in the tank frame
+  // from the rows into the slots, with the body force per unit mass in the tank frame
   // (inertial -a_g along x, gravity and the inertial -a_v along -y: -(g + a_v))
-  for (int r = 0; r < n; ++r) {
-    const int a = nl.group_rows[r], k = nl.order[a];
+  for (int r = 0; r < n; ++r) {  // row r's particle is in slot r (Particles)
+    const int a = nl.group_rows[r];
     if constexpr (kMomentum) {
-      du_out[k] = nl.sax[a] - a_g.x;
-      dv_out[k] = nl.say[a] - (kGravity + a_g.y);
+      du_out[r] = nl.sax[a] - a_g.x;
+      dv_out[r] = nl.say[a] - (kGravity + a_g.y);
     }
-    if constexpr (kDensity) drho_out[k] = nl.sdrho[a];
+    if constexpr (kDensity) drho_out[r] = nl.sdrho[a];
   }
 }
 

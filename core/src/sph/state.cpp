@@ -18,7 +18,7 @@ namespace {
 std::string describe(const char* what, double t, int i, const SimState& s) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s at t = %.5f s (particle %d at x = %.5g m, y = %.5g m)", what,
-                t, i, s.particles.x[i], s.particles.y[i]);
+                t, s.particles.id[i], s.particles.x[i], s.particles.y[i]);
   return buf;
 }
 
@@ -65,6 +65,8 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   NeighbourLists& nl = s.neighbours;
   const int n = p.particles;
   for (auto* f : {&fluid.x, &fluid.y, &fluid.u, &fluid.v, &fluid.rho, &fluid.p}) f->assign(n, 0.0);
+  fluid.id.resize(n);
+  for (int i = 0; i < n; ++i) fluid.id[i] = i;
   integrator_for(p.numerics.integrator).prepare(p, s);
   nl.skin = sph::kSkinFraction * p.h;
   nl.cell_size = p.h + nl.skin;
@@ -86,6 +88,9 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   nl.sorted_y.assign(total + 8, 0.0);
   nl.inv_rho.assign(n, 0.0);
   nl.p_rho2.assign(n, 0.0);
+  for (auto* f : {&nl.slot_of_id, &nl.came_from, &nl.moved_to, &nl.move_scratch_int})
+    f->assign(n, 0);
+  nl.move_scratch.assign(n, 0.0);
   // reserve: a lattice has about pi (1.1 beta)^2 = 15 neighbours per particle within h + skin
   // at beta = 2, plus up to three padding entries; 2x that margin covers any weakly
   // compressible state
@@ -137,6 +142,12 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
     }
   }
   return s;
+}
+
+std::vector<int> slots_by_id(const Particles& fluid) {
+  std::vector<int> slot(fluid.id.size());
+  for (std::size_t i = 0; i < slot.size(); ++i) slot[fluid.id[i]] = static_cast<int>(i);
+  return slot;
 }
 
 double kinetic_energy(const SimParams& p, const double* u, const double* v) {

@@ -6,8 +6,8 @@
 
 namespace slosh::core::sph {
 
-void MirroredGhosts::build(const SimParams& p, const Particles& fluid, WallGhosts& ghosts,
-                           double band) {
+void MirroredGhosts::build(const SimParams& p, const Particles& fluid, const int* slot_of_id,
+                           WallGhosts& ghosts, double band) {
   const double L = p.tank.length, H = p.tank.height;
   const bool corners = p.numerics.corner_ghosts;
   ghosts.count = 0;
@@ -20,7 +20,8 @@ void MirroredGhosts::build(const SimParams& p, const Particles& fluid, WallGhost
     ghosts.sign_y[g] = sy;
     ghosts.offset_y[g] = oy;
   };
-  for (int i = 0; i < p.particles; ++i) {
+  for (int j = 0; j < p.particles; ++j) {
+    const int i = slot_of_id[j];
     const double x = fluid.x[i], y = fluid.y[i];
     const bool left = x < band, right = x > L - band, bottom = y < band, top = y > H - band;
     // (sign_x, offset_x, sign_y, offset_y) of the mirror across each wall, then each corner
@@ -60,10 +61,7 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAcce
   const double* __restrict pres = fluid.p.data();
   double* __restrict prr = nl.p_rho2.data();
   for (int k = 0; k < n; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);  // on vectors
-  for (int r = 0; r < n; ++r) {
-    const int a = nl.group_rows[r];
-    nl.mat[4 * a + 2] = prr[nl.order[a]];
-  }
+  for (int r = 0; r < n; ++r) nl.mat[4 * nl.group_rows[r] + 2] = prr[r];  // row r in slot r
   for (int j = 0; j < s.ghosts.count; ++j) {
     const int a = nl.ghost_slots[j];
     nl.mat[4 * a + 2] = ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);

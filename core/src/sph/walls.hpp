@@ -12,8 +12,11 @@ struct MirroredGhosts {
   // 14): same density and pressure, normal velocity reversed, tangential velocity kept (free
   // slip). Corner ghosts are point mirrors with both components reversed, so that a particle
   // in a corner sees a full kernel support. Fills `ghosts` (sized for the most a state can
-  // have, ghost_capacity()).
-  static void build(const SimParams& p, const Particles& fluid, WallGhosts& ghosts, double band);
+  // have, ghost_capacity()), taking the particles in the order of their ids (slot_of_id: the
+  // slot of each), so that the ghosts and their order do not depend on where the particles
+  // are stored.
+  static void build(const SimParams& p, const Particles& fluid, const int* slot_of_id,
+                    WallGhosts& ghosts, double band);
 
   // p / rho^2 of fluid and ghosts into the sorted records (mat[4 a + 2]). Ghosts take the
   // pressure of their source (seed eq. 14) or, with hydrostatic_ghosts, that pressure plus

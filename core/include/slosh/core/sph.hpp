@@ -60,7 +60,8 @@ class PairThread {
   std::unique_ptr<PairWorker> worker_;
 };
 
-/// The rates of the fluid particles, in particle order: one evaluation of the SPH equations.
+/// The rates of the fluid particles, in the order of their slots (Particles): one evaluation
+/// of the SPH equations.
 struct ParticleRates {
   std::vector<double> du, dv;  // m/s^2, acceleration F (seed eqs. 10, 12 and the body force)
   std::vector<double> drho;    // kg/m^3/s, density rate G (seed eq. 9)
@@ -103,13 +104,21 @@ struct NoIntegratorData {
 /// and touches.
 using IntegratorData = std::variant<NoIntegratorData, Ab4History, SymplecticRates>;
 
-/// The fluid particles, one array per field, indices [0, particles) (SimParams::particles).
+/// The fluid particles, one array per field, slots [0, particles) (SimParams::particles). The
+/// engine keeps them in the order of its neighbour list's rows (cell order): each rebuild moves
+/// every particle, its integrator data and its counters to the slot of its row, so that the
+/// particle loops stream and the slots of one chunk of rows are contiguous. id names the
+/// particle in each slot: its index in the initial lattice, which outputs go by.
 struct Particles {
   std::vector<double> x, y;  // m, position
   std::vector<double> u, v;  // m/s, velocity relative to the tank
   std::vector<double> rho;   // kg/m^3, density (integrated by continuity, seed eq. 9)
   std::vector<double> p;     // Pa, pressure from the Tait equation (seed eq. 13)
+  std::vector<int> id;       // the particle in each slot (a permutation of 0 .. particles-1)
 };
+
+/// The slot of each particle, the inverse of Particles::id: particle j is in slot [j].
+std::vector<int> slots_by_id(const Particles& fluid);
 
 /// The ghost particles of the wall treatment (seed eq. 14, core/src/sph/walls.hpp): mirror
 /// images of the fluid particles near a wall. The set is fixed between neighbour-list
@@ -140,8 +149,9 @@ struct NeighbourLists {
   int ncx = 0, ncy = 0;                 // cells along x and y, covering [-h, L+h] x [-h, H+h]
   std::vector<int> cell_start;          // ncx*ncy + 1 offsets into the sorted order
   std::vector<int> cell_of;             // cell of each particle (fluid then ghosts)
-  std::vector<int> order;               // sorted position -> particle (fluid index, or
-                                        // particles + ghost index)
+  std::vector<int> order;               // sorted position -> particle (fluid slot, or
+                                        // particles + ghost index); the fluid slot of row r
+                                        // is r once the rebuild has moved the particles
   int groups = 0;                       // groups of two rows in use
   std::vector<int> group_start;         // per group: offset of its entries (groups + 1)
   std::vector<int> group_rows;          // per group: the sorted positions of its two rows
@@ -176,6 +186,12 @@ struct NeighbourLists {
   std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
   std::vector<double> inv_rho, p_rho2;  // per fluid particle: 1/rho and p/rho^2, scratch of
                                         // the gathers
+  // the move of the particles into row order at a rebuild: slot_of_id (the slot of each
+  // particle, so that the cell sort and the ghosts take the particles in the order of their
+  // ids, as without the move), came_from (new slot -> old slot), moved_to (old slot -> new)
+  // and scratch arrays of one field
+  std::vector<int> slot_of_id, came_from, moved_to, move_scratch_int;
+  std::vector<double> move_scratch;
 };
 
 /// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
