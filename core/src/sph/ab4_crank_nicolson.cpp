@@ -2,6 +2,7 @@
 // the positions (seed eqs. 16-18), with a fixed step.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
+#include "sph/worker.hpp"
 
 namespace slosh::core::sph {
 namespace {
@@ -114,13 +116,74 @@ Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
                    1.0 / p.fluid.density, p.fluid.density, p.b_tait, p.numerics.gamma};
 }
 
+// Slots [first, last) of the update: two particles at a time, then the last one alone; the
+// maxima and the flag counts are exact whatever the split.
+void ab4_slots(const Ab4Update& U, int first, int last, Ab4Reduced<double>& R) {
+  Ab4Reduced<v2> wide{};
+  int i = first;
+  for (; i + 2 <= last; i += 2) ab4_lanes(U, i, wide);
+  for (; i < last; ++i) ab4_lanes(U, i, R);
+  for (int l = 0; l < 2; ++l) {
+    R.max_dev = larger(R.max_dev, wide.max_dev[l]);
+    R.disp2 = larger(R.disp2, wide.disp2[l]);
+    R.speed2 = larger(R.speed2, wide.speed2[l]);
+    R.bounces += wide.bounces[l];
+    R.bad = larger(R.bad, wide.bad[l]);
+  }
+}
+
+// One chunk's share of a step on two threads (NeighbourLists::kChunks): the records of its own
+// sorted positions; then, once every chunk has written its records (its rows read neighbours'
+// in the other chunk), the pair loop over its groups, its rows' rates into the history and
+// the update of its particles, whose slots are contiguous (Particles). Each thread so keeps
+// its chunk's data in its core's cache from step to step; only the rows at the boundary read
+// the other's. The values are those of the one-thread path, particle by particle.
+struct ChunkStep {
+  const SimParams* p;
+  SimState* s;
+  Ab4History* h;
+  GroundAccel a_g;
+  std::atomic<int>* gathered;  // chunks whose records are written
+  int chunk;
+  double wall = 0.0;
+  Ab4Reduced<double> reduced{};
+};
+
+void run_chunk(void* context) {
+  ChunkStep& cs = *static_cast<ChunkStep*>(context);
+  const SimParams& p = *cs.p;
+  SimState& s = *cs.s;
+  NeighbourLists& nl = s.neighbours;
+  gather_chunk(p, s, cs.a_g, cs.chunk);
+  cs.gathered->fetch_add(1, std::memory_order_acq_rel);
+  while (cs.gathered->load(std::memory_order_acquire) < NeighbourLists::kChunks)
+    __builtin_ia32_pause();
+  const PairJob job = pair_job(p, s, cs.a_g);
+  cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
+  ParticleRates& now = cs.h->slot[cs.h->head];
+  double* __restrict du = now.du.data();
+  double* __restrict dv = now.dv.data();
+  double* __restrict drho = now.drho.data();
+  const SlotRange own = chunk_slots(p, nl, cs.chunk);
+  for (int r = own.first; r < own.last; ++r) {  // run_pass's copy into the slots
+    const int a = nl.group_rows[r];
+    du[r] = nl.sax[a] - cs.a_g.x;
+    dv[r] = nl.say[a] - (kGravity + cs.a_g.y);
+    drho[r] = nl.sdrho[a];
+  }
+  ab4_slots(update_of(p, s, *cs.h), own.first, own.last, cs.reduced);
+}
+
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
 // (seed eqs. 16-17; AB1-AB3 while the history fills), bounce-back (eq. 15) on the new velocity,
-// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History. With
-// the helper thread, the second chunk of the pair rows runs on it (run_pass); the particle
-// loops run here.
+// Crank-Nicolson for the positions (eq. 18). The history ring is the state's Ab4History. On
+// one thread the passes run over all particles in turn; with the helper thread each thread
+// runs its chunk's share of the whole step (run_chunk), the rebuild staying on this one.
 StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel a_g) {
-  update_neighbours(p, s);  // (a rebuild moves the particles and their history: Particles)
+  PairWorker* const worker = s.worker.get();
+  // (a rebuild moves the particles and their history: Particles)
+  if (worker) rebuild_if_needed(p, s);
+  else update_neighbours(p, s);
   h.head = (h.head + 1) & 3;
   h.count = std::min(h.count + 1, 4);
   // (unused history slots have zero coefficients, so the four-term sum holds at every order)
@@ -128,20 +191,27 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   const double dt = p.dt, L = p.tank.length, H = p.tank.height;
   const int n = p.particles;
   Ab4Reduced<double> R{};  // the largest move since the rebuild joins it below
-  // rates F (acceleration) and G (density rate) at step k
-  run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
-                         h.slot[h.head].drho.data());
-  // two particles at a time, then the rest one by one; the maxima are exact whatever the order
-  Ab4Reduced<v2> wide{};
-  int i = 0;
-  for (; i + 2 <= n; i += 2) ab4_lanes(U, i, wide);
-  for (; i < n; ++i) ab4_lanes(U, i, R);
-  for (int l = 0; l < 2; ++l) {
-    R.max_dev = larger(R.max_dev, wide.max_dev[l]);
-    R.disp2 = larger(R.disp2, wide.disp2[l]);
-    R.speed2 = larger(R.speed2, wide.speed2[l]);
-    R.bounces += wide.bounces[l];
-    R.bad = larger(R.bad, wide.bad[l]);
+  if (!worker) {
+    // rates F (acceleration) and G (density rate) at step k
+    run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
+                           h.slot[h.head].drho.data());
+    ab4_slots(U, 0, n, R);
+  } else {
+    static_assert(NeighbourLists::kChunks == 2);
+    std::atomic<int> gathered{0};
+    ChunkStep second{&p, &s, &h, a_g, &gathered, 1};
+    ChunkStep first{&p, &s, &h, a_g, &gathered, 0};
+    worker->start(run_chunk, &second);
+    run_chunk(&first);
+    worker->wait();
+    s.diagnostics.wall_force = first.wall + second.wall;
+    for (const ChunkStep* cs : {&first, &second}) {
+      R.max_dev = larger(R.max_dev, cs->reduced.max_dev);
+      R.disp2 = larger(R.disp2, cs->reduced.disp2);
+      R.speed2 = larger(R.speed2, cs->reduced.speed2);
+      R.bounces += cs->reduced.bounces;
+      R.bad = larger(R.bad, cs->reduced.bad);
+    }
   }
   R.disp2 = larger(R.disp2, s.neighbours.max_displacement2);
   const double t_new = s.time + dt;

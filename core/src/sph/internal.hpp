@@ -30,6 +30,24 @@ void rebuild(const SimParams& p, SimState& s);
 // else refreshes the gathered state of the fixed list.
 void update_neighbours(const SimParams& p, SimState& s);
 
+// The rebuild of update_neighbours alone: whether it rebuilt.
+bool rebuild_if_needed(const SimParams& p, SimState& s);
+
+// The slots [first, last) of the particles of chunk c's rows (NeighbourLists::chunk_start).
+struct SlotRange {
+  int first = 0, last = 0;
+};
+SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c);
+
+// The records of chunk c's own sorted positions (its fluid rows and the ghosts among them),
+// with p/rho^2 (the ghosts' under the body force of a_g): the same values gather() and
+// MirroredGhosts::gather_pressure() write there, for the chunk's thread alone.
+void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c);
+
+// The pair loop's inputs and outputs for the state's neighbour structure under ground
+// acceleration a_g.
+PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g);
+
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
 // one) and copies its sums from the rows into the particles' slots (row r's particle is in slot
 // r, Particles): the accelerations, with the body

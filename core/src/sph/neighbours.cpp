@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "slosh/core/accelerogram.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
 
@@ -232,6 +233,17 @@ void rebuild(const SimParams& p, SimState& s) {
         nl.group_start.begin());
   }
   nl.chunk_start[chunks] = nl.groups;
+  // a chunk's sorted positions run from its first row on
+  nl.chunk_ghosts[0] = 0;
+  for (int c = 1; c < chunks; ++c) {
+    const int first = nl.chunk_start[c] < nl.groups
+                          ? nl.group_rows[sph::kGroupRows * nl.chunk_start[c]]
+                          : total;
+    nl.chunk_ghosts[c] = static_cast<int>(
+        std::lower_bound(nl.ghost_slots.begin(), nl.ghost_slots.begin() + ghosts.count, first) -
+        nl.ghost_slots.begin());
+  }
+  nl.chunk_ghosts[chunks] = ghosts.count;
   move_to_row_order(p, s);
   gather(p, s);
   for (int i = 0; i < n; ++i) {
@@ -242,6 +254,55 @@ void rebuild(const SimParams& p, SimState& s) {
   nl.rebuild_needed = false;
   nl.kept_valid = false;
   ++nl.rebuilds;
+}
+
+SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c) {
+  return {std::min(kGroupRows * nl.chunk_start[c], p.particles),
+          std::min(kGroupRows * nl.chunk_start[c + 1], p.particles)};
+}
+
+void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c) {
+  const Particles& fluid = s.particles;
+  const WallGhosts& ghosts = s.ghosts;
+  NeighbourLists& nl = s.neighbours;
+  const int n = p.particles;
+  double* __restrict kin = nl.kin.data();
+  double* __restrict mat = nl.mat.data();
+  const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
+  const SlotRange own = chunk_slots(p, nl, c);
+  for (int r = own.first; r < own.last; ++r) {  // row r's particle in slot r
+    double* q = kin + 4 * nl.group_rows[r];
+    double* m = mat + 4 * nl.group_rows[r];
+    const double rho = fluid.rho[r];
+    q[0] = fluid.x[r];
+    q[1] = fluid.y[r];
+    q[2] = fluid.u[r];
+    q[3] = fluid.v[r];
+    m[0] = rho;
+    m[1] = 1.0 / rho;
+    m[2] = fluid.p[r] / (rho * rho);
+  }
+  for (int j = nl.chunk_ghosts[c]; j < nl.chunk_ghosts[c + 1]; ++j) {
+    const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
+    const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
+    double* q = kin + 4 * a;
+    double* m = mat + 4 * a;
+    const double rho = fluid.rho[src];
+    q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
+    q[1] = ghosts.offset_y[g] + my * fluid.y[src];
+    q[2] = mx * fluid.u[src];
+    q[3] = my * fluid.v[src];
+    m[0] = rho;
+    m[1] = 1.0 / rho;
+    m[2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, src);
+  }
+}
+
+bool rebuild_if_needed(const SimParams& p, SimState& s) {
+  const NeighbourLists& nl = s.neighbours;
+  if (!nl.rebuild_needed && 4.0 * nl.max_displacement2 <= nl.skin * nl.skin) return false;
+  rebuild(p, s);
+  return true;
 }
 
 void update_neighbours(const SimParams& p, SimState& s) {

@@ -9,10 +9,6 @@
 namespace slosh::core {
 namespace sph {
 
-namespace {
-
-// The pair loop's inputs and outputs for the state's neighbour structure under ground
-// acceleration a_g.
 PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g) {
   NeighbourLists& nl = s.neighbours;
   PairJob job{nl.kin.data(),        nl.mat.data(),      nl.group_start.data(),
@@ -33,8 +29,6 @@ PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g) {
   job.c0 = p.c0;
   return job;
 }
-
-}  // namespace
 
 template <Pass kPass>
 void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,

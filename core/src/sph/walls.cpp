@@ -37,21 +37,6 @@ void MirroredGhosts::build(const SimParams& p, const Particles& fluid, const int
   }
 }
 
-namespace {
-
-// p / rho^2 of the ghost at sorted position a, whose source is fluid particle src, under the
-// body force (fx, fy) in m/s^2 (MirroredGhosts::gather_pressure).
-double ghost_p_rho2(const SimParams& p, const SimState& s, double fx, double fy, int a, int src) {
-  const double rho = s.particles.rho[src], pres = s.particles.p[src];
-  if (!p.numerics.hydrostatic_ghosts) return pres / (rho * rho);
-  const double* q = s.neighbours.kin.data() + 4 * a;
-  const double pg =
-      pres + rho * (fx * (q[0] - s.particles.x[src]) + fy * (q[1] - s.particles.y[src]));
-  return pg / (rho * rho);
-}
-
-}  // namespace
-
 void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAccel a_g) {
   const Particles& fluid = s.particles;
   NeighbourLists& nl = s.neighbours;
@@ -64,7 +49,7 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAcce
   for (int r = 0; r < n; ++r) nl.mat[4 * nl.group_rows[r] + 2] = prr[r];  // row r in slot r
   for (int j = 0; j < s.ghosts.count; ++j) {
     const int a = nl.ghost_slots[j];
-    nl.mat[4 * a + 2] = ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);
+    nl.mat[4 * a + 2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);
   }
 }
 

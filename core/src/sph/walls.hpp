@@ -24,6 +24,18 @@ struct MirroredGhosts {
   // hydrostatic equilibrium sees the same pressure gradient across the wall as inside it.
   static void gather_pressure(const SimParams& p, SimState& s, GroundAccel a_g);
 
+  // The same for the ghost at sorted position a, whose source is fluid slot src, under the body
+  // force (fx, fy) in m/s^2; its position already gathered.
+  static double ghost_p_rho2(const SimParams& p, const SimState& s, double fx, double fy, int a,
+                             int src) {
+    const double rho = s.particles.rho[src], pres = s.particles.p[src];
+    if (!p.numerics.hydrostatic_ghosts) return pres / (rho * rho);
+    const double* q = s.neighbours.kin.data() + 4 * a;
+    const double pg =
+        pres + rho * (fx * (q[0] - s.particles.x[src]) + fy * (q[1] - s.particles.y[src]));
+    return pg / (rho * rho);
+  }
+
   // Bounce-back (seed eq. 15): within br of a wall of the L x H tank, a velocity component
   // toward it is reversed and scaled by the restitution e. Returns whether any component was.
   // The constants come as values, hoisted out of the particle loop by the caller.
