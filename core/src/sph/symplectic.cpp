@@ -2,11 +2,14 @@
 // positions, fixed or variable step (params.hpp, Integrator::kSymplectic).
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
+#include "sph/worker.hpp"
 
 namespace slosh::core {
 namespace sph {
@@ -23,16 +26,168 @@ SymplecticRates& rates_of(const SimParams& p, SimState& s) {
 }  // namespace
 }  // namespace sph
 
+namespace sph {
+namespace {
+
+// The arrays and constants of one step's particle updates. Each update is one particle's, so
+// that the one-thread path (all slots in turn) and the chunks of the two-thread path (each its
+// own slots) do the same operations; what they reduce is reduced by rules that do not depend on
+// the order (maxima, and the smallest or largest slot).
+struct Kdk {
+  double *x, *y, *u, *v, *rho, *pres, *fu, *fv, *g0, *g1, *bounce_du;
+  std::uint8_t* bounced;
+  const double *xb, *yb;
+  double half, dt, L, H, br, e, inv_rho0;
+};
+
+// What the particle updates of a chunk (or of all particles) found.
+struct KdkReduced {
+  std::int64_t bounces = 0;
+  double disp2 = 0.0, speed2 = 0.0, accel2 = 0.0;
+  StepCheck check;
+};
+
+// Half kick; bounce-back (seed eq. 15) on the half-step velocity. The change of u by the
+// reflection is kept per slot (0 without one) and summed in slot order afterwards.
+[[gnu::always_inline]] inline void half_kick(const Kdk& K, int i, KdkReduced& R) {
+  double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i];
+  const double u_free = un;
+  const bool bounce = MirroredGhosts::bounce_back(K.br, K.e, K.L, K.H, K.x[i], K.y[i], un, vn);
+  K.bounce_du[i] = un - u_free;
+  R.bounces += bounce;
+  K.bounced[i] += static_cast<std::uint8_t>(bounce & (K.bounced[i] != 255));  // saturating
+  K.u[i] = un;
+  K.v[i] = vn;
+}
+
+// Drift with the half-step velocity; the move since the last rebuild.
+[[gnu::always_inline]] inline void drift(const Kdk& K, int i, KdkReduced& R) {
+  K.x[i] += K.dt * K.u[i];
+  K.y[i] += K.dt * K.v[i];
+  const double mx = K.x[i] - K.xb[i], my = K.y[i] - K.yb[i];
+  R.disp2 = std::max(R.disp2, mx * mx + my * my);
+}
+
+// The density by the trapezoidal rule over the drift, and its pressure.
+[[gnu::always_inline]] inline void density(const SimParams& p, const Kdk& K, int i) {
+  K.rho[i] += K.half * (K.g0[i] + K.g1[i]);
+  K.pres[i] = tait_pressure(p, K.rho[i]);
+}
+
+// Second half kick, and the end-of-step checks: the largest deviation at its smallest slot,
+// the largest non-finite slot, the smallest slot of a finite particle outside the tank.
+[[gnu::always_inline]] inline void second_kick(const Kdk& K, int i, KdkReduced& R) {
+  const double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i], rn = K.rho[i];
+  K.u[i] = un;
+  K.v[i] = vn;
+  R.speed2 = std::max(R.speed2, un * un + vn * vn);
+  R.accel2 = std::max(R.accel2, K.fu[i] * K.fu[i] + K.fv[i] * K.fv[i]);
+  StepCheck& c = R.check;
+  const double dev = std::abs(rn * K.inv_rho0 - 1.0);
+  if (dev > c.max_dev || (dev == c.max_dev && c.worst >= 0 && i < c.worst)) {
+    c.max_dev = dev;
+    c.worst = i;
+  }
+  const double xn = K.x[i], yn = K.y[i];
+  if (!std::isfinite(xn + yn + un + vn + rn)) c.bad = std::max(c.bad, i);
+  else if (!(xn >= 0.0 && xn <= K.L && yn >= 0.0 && yn <= K.H) && (c.outside < 0 || i < c.outside))
+    c.outside = i;
+}
+
+void join(KdkReduced& into, const KdkReduced& r) {
+  into.bounces += r.bounces;
+  into.disp2 = std::max(into.disp2, r.disp2);
+  into.speed2 = std::max(into.speed2, r.speed2);
+  into.accel2 = std::max(into.accel2, r.accel2);
+  StepCheck& c = into.check;
+  const StepCheck& d = r.check;
+  if (d.max_dev > c.max_dev || (d.max_dev == c.max_dev && d.worst >= 0 && (c.worst < 0 || d.worst < c.worst))) {
+    c.max_dev = d.max_dev;
+    c.worst = d.worst;
+  }
+  c.bad = std::max(c.bad, d.bad);
+  if (d.outside >= 0 && (c.outside < 0 || d.outside < c.outside)) c.outside = d.outside;
+}
+
+// One chunk's share of a step on two threads, in two tasks split by the rebuild (the rebuild
+// needs every chunk's drift). Task 0: half kick, (barrier) the chunk's records, (barrier) the
+// density rate at x_n from the kept gradients, the drift. Task 1: the chunk's records unless
+// just rebuilt, (barrier) the gradients and density rate at x_n+1, the density, (barrier) the
+// records with the new density, (barrier) the accelerations, the second half kick. A barrier
+// stands wherever a chunk next reads what the other wrote (a ghost's source, a neighbour's
+// record). The values are those of the one-thread path.
+struct SymChunk {
+  const SimParams* p;
+  SimState* s;
+  const Kdk* K;
+  GroundAccel a_start, a_end;
+  std::atomic<int>* arrived;  // chunk arrivals at this task's barriers
+  int chunk, task;
+  bool rebuilt = false;
+  double wall = 0.0;
+  KdkReduced reduced{};
+};
+
+void barrier(std::atomic<int>& arrived, int number) {
+  arrived.fetch_add(1, std::memory_order_acq_rel);
+  while (arrived.load(std::memory_order_acquire) < number * NeighbourLists::kChunks)
+    __builtin_ia32_pause();
+}
+
+void run_sym_chunk(void* context) {
+  SymChunk& cs = *static_cast<SymChunk*>(context);
+  const SimParams& p = *cs.p;
+  SimState& s = *cs.s;
+  const Kdk& K = *cs.K;
+  NeighbourLists& nl = s.neighbours;
+  const int c = cs.chunk;
+  const int g0 = nl.chunk_start[c], g1 = nl.chunk_start[c + 1];
+  // the chunk's particles, row r's in slot r (Particles); the slots change at the rebuild
+  // between the tasks
+  auto each = [&](auto&& f) {
+    const SlotRange own = chunk_slots(p, nl, c);
+    for (int r = own.first; r < own.last; ++r) f(r);
+  };
+  if (cs.task == 0) {
+    each([&](int r) { half_kick(K, r, cs.reduced); });
+    barrier(*cs.arrived, 1);
+    gather_chunk(p, s, cs.a_start, c);
+    barrier(*cs.arrived, 2);
+    pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
+    each([&](int r) {
+      K.g0[r] = nl.sdrho[nl.group_rows[r]];
+      drift(K, r, cs.reduced);
+    });
+    return;
+  }
+  if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c);
+  barrier(*cs.arrived, 1);
+  const PairJob job = pair_job(p, s, cs.a_end);
+  pair_groups(job, Pass::kGradient, g0, g1);
+  each([&](int r) {
+    K.g1[r] = nl.sdrho[nl.group_rows[r]];
+    density(p, K, r);
+  });
+  barrier(*cs.arrived, 2);
+  gather_chunk(p, s, cs.a_end, c);
+  barrier(*cs.arrived, 3);
+  cs.wall = pair_groups(job, Pass::kForce, g0, g1);
+  each([&](int r) {
+    const int a = nl.group_rows[r];
+    K.fu[r] = nl.sax[a] - cs.a_end.x;
+    K.fv[r] = nl.say[a] - (kGravity + cs.a_end.y);
+    second_kick(K, r, cs.reduced);
+  });
+}
+
+}  // namespace
+}  // namespace sph
+
 StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAccel a_g_start,
                            GroundAccel a_g_end) {
+  using sph::KdkReduced;
   SymplecticRates& rates = sph::rates_of(p, s);
   const int n = p.particles;
-  double* __restrict x = s.particles.x.data();
-  double* __restrict y = s.particles.y.data();
-  double* __restrict u = s.particles.u.data();
-  double* __restrict v = s.particles.v.data();
-  double* __restrict rho = s.particles.rho.data();
-  double* __restrict pres = s.particles.p.data();
   double* __restrict fu = rates.du.data();  // acceleration of the current state
   double* __restrict fv = rates.dv.data();
   double* __restrict g0 = rates.drho_start.data();  // density rates at x_n and at x_n+1
@@ -45,76 +200,72 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
   } else if (!s.neighbours.kept_valid) {  // the lists were rebuilt since the last step
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
   }
-  const double L = p.tank.length, H = p.tank.height, br = p.bounce_range;
-  const double e = p.numerics.restitution, inv_rho0 = 1.0 / p.fluid.density, half = 0.5 * dt;
-  const double* __restrict xb = s.neighbours.x_build.data();
-  const double* __restrict yb = s.neighbours.y_build.data();
-
-  // half kick; bounce-back (seed eq. 15) on the half-step velocity
-  double bounce_du = 0.0;  // m/s, the sum of the reflections' changes of u
-  for (int i = 0; i < n; ++i) {
-    double un = u[i] + half * fu[i], vn = v[i] + half * fv[i];
-    const double xi = x[i], yi = y[i], u_free = un;
-    if (sph::MirroredGhosts::bounce_back(br, e, L, H, xi, yi, un, vn)) {
-      bounce_du += un - u_free;
-      ++s.diagnostics.bounce_events;
-      s.diagnostics.bounced[i] += s.diagnostics.bounced[i] != 255;  // saturating count
+  const sph::Kdk K{s.particles.x.data(), s.particles.y.data(), s.particles.u.data(),
+                   s.particles.v.data(), s.particles.rho.data(), s.particles.p.data(),
+                   fu, fv, g0, g1, s.diagnostics.bounce_du.data(), s.diagnostics.bounced.data(),
+                   s.neighbours.x_build.data(), s.neighbours.y_build.data(),
+                   0.5 * dt, dt, p.tank.length, p.tank.height, p.bounce_range,
+                   p.numerics.restitution, 1.0 / p.fluid.density};
+  KdkReduced R;
+  if (PairWorker* const worker = s.worker.get()) {
+    // two tasks on two threads, split by the rebuild (sph::run_sym_chunk)
+    std::atomic<int> arrived{0};
+    sph::SymChunk first{&p, &s, &K, a_g_start, a_g_end, &arrived, 0, 0};
+    sph::SymChunk second{&p, &s, &K, a_g_start, a_g_end, &arrived, 1, 0};
+    worker->start(sph::run_sym_chunk, &second);
+    sph::run_sym_chunk(&first);
+    worker->wait();
+    s.neighbours.max_displacement2 =
+        std::max({s.neighbours.max_displacement2, first.reduced.disp2, second.reduced.disp2});
+    const bool rebuilt = sph::rebuild_if_needed(p, s);
+    arrived.store(0, std::memory_order_relaxed);
+    for (sph::SymChunk* cs : {&first, &second}) {
+      sph::join(R, cs->reduced);
+      cs->reduced = KdkReduced{};
+      cs->task = 1;
+      cs->rebuilt = rebuilt;
     }
-    u[i] = un;
-    v[i] = vn;
+    worker->start(sph::run_sym_chunk, &second);
+    sph::run_sym_chunk(&first);
+    worker->wait();
+    s.neighbours.kept_valid = true;
+    s.diagnostics.wall_force = first.wall + second.wall;
+    R.check = {};
+    sph::join(R, first.reduced);
+    sph::join(R, second.reduced);
+  } else {
+    for (int i = 0; i < n; ++i) sph::half_kick(K, i, R);
+    // density rate of the half-step velocity at x_n, from the kept gradients
+    sph::gather(p, s);
+    sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
+    for (int i = 0; i < n; ++i) sph::drift(K, i, R);
+    s.neighbours.max_displacement2 = std::max(s.neighbours.max_displacement2, R.disp2);
+    // density rate of the half-step velocity at x_n+1 (and the gradients there), then the
+    // density by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) +
+    // G(x_n+1)). With the density as a function of the positions, as continuity makes it, this
+    // is the drift of a Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters:
+    // the latter is unstable for the undamped acoustic modes (its amplification exceeds 1 on
+    // the imaginary axis).
+    sph::update_neighbours(p, s);
+    sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
+    for (int i = 0; i < n; ++i) sph::density(p, K, i);
+    // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
+    sph::gather(p, s);
+    sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
+    for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
   }
-  // density rate of the half-step velocity at x_n, from the kept gradients
-  sph::gather(p, s);
-  sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
-  // drift
-  double disp2 = s.neighbours.max_displacement2;
-  for (int i = 0; i < n; ++i) {
-    x[i] += dt * u[i];
-    y[i] += dt * v[i];
-    const double mx = x[i] - xb[i], my = y[i] - yb[i];
-    disp2 = std::max(disp2, mx * mx + my * my);
-  }
-  s.neighbours.max_displacement2 = disp2;
-  // density rate of the half-step velocity at x_n+1 (and the gradients there), then the density
-  // by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) + G(x_n+1)). With the
-  // density as a function of the positions, as continuity makes it, this is the drift of a
-  // Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters: the latter is
-  // unstable for the undamped acoustic modes (its amplification exceeds 1 on the imaginary axis).
-  sph::update_neighbours(p, s);
-  sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
-  for (int i = 0; i < n; ++i) {
-    rho[i] += half * (g0[i] + g1[i]);
-    pres[i] = tait_pressure(p, rho[i]);
-  }
-  // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
-  sph::gather(p, s);
-  sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
-
-  // second half kick
-  sph::StepCheck check;
-  double speed2 = 0.0, accel2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double un = u[i] + half * fu[i], vn = v[i] + half * fv[i], rn = rho[i];
-    u[i] = un;
-    v[i] = vn;
-    speed2 = std::max(speed2, un * un + vn * vn);
-    accel2 = std::max(accel2, fu[i] * fu[i] + fv[i] * fv[i]);
-    const double dev = std::abs(rn * inv_rho0 - 1.0);
-    if (dev > check.max_dev) {
-      check.max_dev = dev;
-      check.worst = i;
-    }
-    const double xn = x[i], yn = y[i];
-    if (!std::isfinite(xn + yn + un + vn + rn)) check.bad = i;
-    else if (!(xn >= 0.0 && xn <= L && yn >= 0.0 && yn <= H) && check.outside < 0)
-      check.outside = i;
-  }
-  s.diagnostics.max_speed = std::sqrt(speed2);
-  s.diagnostics.max_acceleration = std::sqrt(accel2);
+  // the reflections' x-force: their changes of u summed in slot order, in a step that had
+  // one
+  double bounce_du = 0.0;  // m/s
+  if (R.bounces > 0)
+    for (int i = 0; i < n; ++i) bounce_du += K.bounce_du[i];
+  s.diagnostics.bounce_events += R.bounces;
+  s.diagnostics.max_speed = std::sqrt(R.speed2);
+  s.diagnostics.max_acceleration = std::sqrt(R.accel2);
   s.diagnostics.bounce_force = p.mass * bounce_du / dt;
   s.time += dt;
   ++s.step;
-  return sph::finish_step(p, s, check);
+  return sph::finish_step(p, s, R.check);
 }
 
 namespace sph {
