@@ -10,6 +10,7 @@ add_library(slosh_core
   src/sph/rates.cpp
   src/sph/integrator.cpp
   src/sph/ab4_crank_nicolson.cpp
+  src/sph/ab4_update.cpp
   src/sph/symplectic.cpp
   src/free_surface.cpp
   src/wall_loads.cpp
@@ -31,8 +32,8 @@ target_include_directories(slosh_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # -fno-math-errno lets sqrt be one instruction (it changes no value); the vector helpers are
 # internal and inlined, so the ABI note of -Wpsabi does not apply.
 set_source_files_properties(src/sph/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
-# the AB4 update runs on internal, inlined vectors of four doubles too
-set_source_files_properties(src/sph/ab4_crank_nicolson.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+# the AB4 update likewise, on internal, inlined vectors of two, four and eight doubles
+set_source_files_properties(src/sph/ab4_update.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(slosh_core PRIVATE src/sph/pair_forces_avx2.cpp)
   set_source_files_properties(src/sph/pair_forces_avx2.cpp PROPERTIES
@@ -40,6 +41,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(slosh_core PRIVATE src/sph/pair_forces_avx512.cpp)
   set_source_files_properties(src/sph/pair_forces_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
+  target_sources(slosh_core PRIVATE src/sph/ab4_update_avx2.cpp src/sph/ab4_update_avx512.cpp)
+  set_source_files_properties(src/sph/ab4_update_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
+  set_source_files_properties(src/sph/ab4_update_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-Wno-psabi")
   target_compile_definitions(slosh_core PRIVATE SLOSH_HAVE_AVX2=1 SLOSH_HAVE_AVX512=1)
 endif()
 target_link_libraries(slosh_core PUBLIC Eigen3::Eigen Threads::Threads)

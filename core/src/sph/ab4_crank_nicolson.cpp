@@ -5,9 +5,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #include "slosh/core/integrator.hpp"
+#include "sph/ab4_update.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
 #include "sph/worker.hpp"
@@ -22,81 +22,6 @@ constexpr double kAB[4][4] = {
     {23.0 / 12.0, -16.0 / 12.0, 5.0 / 12.0, 0.0},
     {55.0 / 24.0, -59.0 / 24.0, 37.0 / 24.0, -9.0 / 24.0},
 };
-
-typedef double v2 __attribute__((vector_size(16)));  // two particles' values: one SSE2 register
-
-// The update reads and writes two particles at once (v2) and the remainder one by one
-// (double), with the same operations lane by lane, so every particle gets the same bits.
-template <class T>
-[[gnu::always_inline]] inline T load(const double* p) {
-  if constexpr (sizeof(T) == sizeof(double)) {
-    return *p;
-  } else {
-    T r;
-    std::memcpy(&r, p, sizeof r);
-    return r;
-  }
-}
-template <class T>
-[[gnu::always_inline]] inline void store(double* p, T a) {
-  if constexpr (sizeof(T) == sizeof(double)) *p = a;
-  else std::memcpy(p, &a, sizeof a);
-}
-// the larger of a and b as std::max, a < b ? b : a, lane by lane
-template <class T>
-[[gnu::always_inline]] inline T larger(T a, T b) {
-  return a < b ? b : a;
-}
-
-// The arrays of one AB4 update and what it reduces.
-struct Ab4Update {
-  const double *du0, *du1, *du2, *du3, *dv0, *dv1, *dv2, *dv3, *dr0, *dr1, *dr2, *dr3;
-  double *x, *y, *u, *v, *rho, *pres, *bounce_du, *bounce_flag;
-  const double *xb, *yb;
-  double c0, c1, c2, c3, dt, L, H, br, e, inv_rho0, rho0, b_tait, gamma;
-};
-template <class T>
-struct Ab4Reduced {
-  T max_dev, disp2, speed2, bounces, bad;  // bad: 1 where a value is non-finite or outside
-};
-
-// Particles i .. i + lanes of T - 1: AB4 for velocity and density (seed eqs. 16-17),
-// bounce-back (eq. 15) on the new velocity, Crank-Nicolson for position (eq. 18), the Tait
-// pressure (eq. 13), and the maxima and flags of the step's checks, without branches.
-template <class T>
-[[gnu::always_inline]] inline void ab4_lanes(const Ab4Update& U, int i, Ab4Reduced<T>& R) {
-  const T zero = T{} + 0.0, one = zero + 1.0;
-  const T u0 = load<T>(U.u + i), v0 = load<T>(U.v + i);
-  T un = u0 + U.c0 * load<T>(U.du0 + i) + U.c1 * load<T>(U.du1 + i) + U.c2 * load<T>(U.du2 + i) +
-         U.c3 * load<T>(U.du3 + i);
-  T vn = v0 + U.c0 * load<T>(U.dv0 + i) + U.c1 * load<T>(U.dv1 + i) + U.c2 * load<T>(U.dv2 + i) +
-         U.c3 * load<T>(U.dv3 + i);
-  const T rn = load<T>(U.rho + i) + U.c0 * load<T>(U.dr0 + i) + U.c1 * load<T>(U.dr1 + i) +
-               U.c2 * load<T>(U.dr2 + i) + U.c3 * load<T>(U.dr3 + i);
-  const T xi = load<T>(U.x + i), yi = load<T>(U.y + i), u_free = un;
-  const T flag = MirroredGhosts::bounce_back(U.br, U.e, U.L, U.H, xi, yi, un, vn) ? one : zero;
-  store(U.bounce_du + i, un - u_free);
-  store(U.bounce_flag + i, flag);
-  R.bounces += flag;
-  const T xn = xi + 0.5 * U.dt * (un + u0);
-  const T yn = yi + 0.5 * U.dt * (vn + v0);
-  store(U.u + i, un);
-  store(U.v + i, vn);
-  store(U.x + i, xn);
-  store(U.y + i, yn);
-  store(U.rho + i, rn);
-  R.speed2 = larger(R.speed2, un * un + vn * vn);
-  // the Tait pressure for gamma = 7 (step_ab4 writes it again for another exponent)
-  store(U.pres + i, tait_pressure7(rn, U.rho0, U.b_tait));
-  const T mx = xn - load<T>(U.xb + i), my = yn - load<T>(U.yb + i);
-  R.disp2 = larger(R.disp2, mx * mx + my * my);
-  // divergence checks: a non-finite value makes the sum non-finite, and t - t is then NaN
-  const T dev = rn * U.inv_rho0 - 1.0;
-  R.max_dev = larger(R.max_dev, dev < 0.0 ? -dev : dev);
-  const T sum = xn + yn + un + vn + rn;
-  const auto inside = (xn >= 0.0) & (xn <= U.L) & (yn >= 0.0) & (yn <= U.H);
-  R.bad = ((sum - sum == 0.0) & inside) ? R.bad : one;
-}
 
 // The arrays and constants of the update of step k (the history's head holds its rates).
 Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
@@ -114,22 +39,6 @@ Ab4Update update_of(const SimParams& p, SimState& s, const Ab4History& h) {
                    dt * c[0], dt * c[1], dt * c[2], dt * c[3], dt, p.tank.length,
                    p.tank.height, p.bounce_range, p.numerics.restitution,
                    1.0 / p.fluid.density, p.fluid.density, p.b_tait, p.numerics.gamma};
-}
-
-// Slots [first, last) of the update: two particles at a time, then the last one alone; the
-// maxima and the flag counts are exact whatever the split.
-void ab4_slots(const Ab4Update& U, int first, int last, Ab4Reduced<double>& R) {
-  Ab4Reduced<v2> wide{};
-  int i = first;
-  for (; i + 2 <= last; i += 2) ab4_lanes(U, i, wide);
-  for (; i < last; ++i) ab4_lanes(U, i, R);
-  for (int l = 0; l < 2; ++l) {
-    R.max_dev = larger(R.max_dev, wide.max_dev[l]);
-    R.disp2 = larger(R.disp2, wide.disp2[l]);
-    R.speed2 = larger(R.speed2, wide.speed2[l]);
-    R.bounces += wide.bounces[l];
-    R.bad = larger(R.bad, wide.bad[l]);
-  }
 }
 
 // One chunk's share of a step on two threads (NeighbourLists::kChunks): the records of its own
@@ -206,14 +115,14 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     worker->wait();
     s.diagnostics.wall_force = first.wall + second.wall;
     for (const ChunkStep* cs : {&first, &second}) {
-      R.max_dev = larger(R.max_dev, cs->reduced.max_dev);
-      R.disp2 = larger(R.disp2, cs->reduced.disp2);
-      R.speed2 = larger(R.speed2, cs->reduced.speed2);
+      R.max_dev = std::max(R.max_dev, cs->reduced.max_dev);
+      R.disp2 = std::max(R.disp2, cs->reduced.disp2);
+      R.speed2 = std::max(R.speed2, cs->reduced.speed2);
       R.bounces += cs->reduced.bounces;
-      R.bad = larger(R.bad, cs->reduced.bad);
+      R.bad = std::max(R.bad, cs->reduced.bad);
     }
   }
-  R.disp2 = larger(R.disp2, s.neighbours.max_displacement2);
+  R.disp2 = std::max(R.disp2, s.neighbours.max_displacement2);
   const double t_new = s.time + dt;
   double* __restrict x = s.particles.x.data();
   double* __restrict y = s.particles.y.data();

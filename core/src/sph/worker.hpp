@@ -1,9 +1,11 @@
 #pragma once
 // The engine's second thread (internal to slosh_core): a helper that takes the second chunk of
-// the pair rows of every rate pass (rates.cpp). The particle loops stay on the calling thread:
-// handing them over too lost on this project's 2-core machine, by particle order (1.22 times
-// over the full paper case) and by chunk (twice as slow once the liquid mixes the particles of
-// the two chunks within every cache line of the particle arrays; docs/performance.md).
+// the work of a step, the particles of the chunk's rows, whose slots are contiguous
+// (Particles). For AB4 that is the chunk's whole step (ab4_crank_nicolson.cpp: its records,
+// its pair groups, its particles' update); for the symplectic integrator two tasks split by
+// the rebuild (symplectic.cpp). Each thread so keeps its own chunk's data in its core's cache
+// from step to step (docs/performance.md). The passes that run outside a step (the initial
+// rates) give the helper the second chunk of the pair groups alone (rates.cpp).
 
 #include <atomic>
 #include <chrono>

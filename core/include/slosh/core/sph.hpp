@@ -226,7 +226,7 @@ struct SimState {
   Particles particles;
   WallGhosts ghosts;
   NeighbourLists neighbours;
-  PairThread worker;            // runs chunk 1 of the rows on a second thread; none = one thread
+  PairThread worker;            // runs chunk 1 of each step on a second thread; none = one
   IntegratorData integrator;    // the data of the integrator of params.numerics, prepared by
                                 // make_initial_state()
   StateDiagnostics diagnostics;
@@ -292,9 +292,9 @@ void refresh_neighbours(const SimParams& params, SimState& state);
 void compute_rates(const SimParams& params, SimState& state, GroundAccel a_g,
                    ParticleRates& rates);
 
-/// Runs the pair loop on `threads` threads (1 or 2; more are capped at kChunks): starts a
-/// helper thread owned by the state, which it stops when the state is destroyed. Results do not
-/// depend on the number of threads.
+/// Runs the steps on `threads` threads (1 or 2; more are capped at kChunks), each thread the
+/// pair groups and the particles of its chunk: starts a helper thread owned by the state, which
+/// it stops when the state is destroyed. Results do not depend on the number of threads.
 void set_threads(SimState& state, int threads);
 
 /// The (fluid particle, neighbour) pairs of the neighbour list closer than h at the last
