@@ -66,7 +66,7 @@ void run_chunk(void* context) {
   gather_chunk(p, s, cs.a_g, cs.chunk);
   cs.gathered->fetch_add(1, std::memory_order_acq_rel);
   while (cs.gathered->load(std::memory_order_acquire) < NeighbourLists::kChunks)
-    __builtin_ia32_pause();
+    cpu_relax();
   const PairJob job = pair_job(p, s, cs.a_g);
   cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
   ParticleRates& now = cs.h->slot[cs.h->head];

@@ -131,7 +131,7 @@ struct SymChunk {
 void barrier(std::atomic<int>& arrived, int number) {
   arrived.fetch_add(1, std::memory_order_acq_rel);
   while (arrived.load(std::memory_order_acquire) < number * NeighbourLists::kChunks)
-    __builtin_ia32_pause();
+    cpu_relax();
 }
 
 void run_sym_chunk(void* context) {

@@ -15,6 +15,14 @@
 
 namespace slosh::core {
 
+// One turn of a spin-wait: the processor's pause hint (x86: PAUSE, which lets the sibling
+// thread run and keeps the spin from flooding the memory pipeline), nothing elsewhere.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 // A helper thread that runs one task at a time for the step: start() hands it a task, wait()
 // returns once it is done. A step takes tens of microseconds, less than a sleep and
 // wake-up, so both sides spin, yielding the core after a while and sleeping once idle long
@@ -42,11 +50,16 @@ class PairWorker {
   }
 
  private:
-  // Spins a little (the tasks of one step follow each other closely), then yields the core,
-  // then sleeps once idle long (between output samples, or after the run).
+  // Spins (the tasks of one step follow each other closely, and the calling thread's own work
+  // between two steps, a rebuild or an output sample, takes tens of microseconds), then yields
+  // the core, then sleeps once idle long (after the run). A yield is a system call, which costs
+  // microseconds on a virtual machine, so the spin lasts 2^15 paused turns (about a
+  // millisecond) first: yielding after 2000 bare turns (a few microseconds) spent 16 % of the
+  // full paper case on two threads in yields and the kernel (perf), and was 3 % slower.
   static void pause(unsigned spin) {
-    if (spin > (1u << 20)) std::this_thread::sleep_for(std::chrono::microseconds(50));
-    else if (spin > 2000) std::this_thread::yield();
+    if (spin > (1u << 22)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    else if (spin > (1u << 15)) std::this_thread::yield();
+    else cpu_relax();
   }
   void loop() {
     unsigned seen = 0;
