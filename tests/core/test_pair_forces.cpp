@@ -239,7 +239,8 @@ TEST(PairForcesIsa, InstructionSetsGiveIdenticalRuns) {
 // The grouped list (sph/pair_forces.hpp): every fluid particle's row once, in sorted order,
 // two rows per group, the padding slot only as the second row of the last group when the
 // count is odd; each row holds exactly the particles and ghosts within h + skin (brute force
-// over the sorted records), in its own lanes, and the padding everywhere else.
+// over the sorted records), in its own lanes, and the padding everywhere else; the pairs within
+// h that pairs_within_support() counts are exactly those.
 TEST(NeighbourGroups, HoldEveryRowOnceWithExactlyItsNeighbours) {
   for (int across : {40, 45}) {
     NumericsSpec n;
@@ -281,6 +282,14 @@ TEST(NeighbourGroups, HoldEveryRowOnceWithExactlyItsNeighbours) {
     if (across == 45) {
       EXPECT_TRUE(odd) << "45 across should give an odd count: " << p.particles;
     }
+    // the kernel evaluations a pass makes: every fluid particle's pairs within h, brute force
+    std::int64_t within = 0;
+    for (int a : fluid_rows)
+      for (int b = 0; b < total; ++b) {
+        const double rx = nl.kin[4 * a] - nl.kin[4 * b], ry = nl.kin[4 * a + 1] - nl.kin[4 * b + 1];
+        within += b != a && rx * rx + ry * ry < p.h * p.h;
+      }
+    EXPECT_EQ(pairs_within_support(p, s), within) << across;
   }
 }
 

@@ -324,6 +324,7 @@ std::int64_t pairs_within_support(const SimParams& p, const SimState& s) {
     for (int k = nl.group_start[g]; k < nl.group_start[g + 1]; ++k) {
       // lanes 0-3 of each eight belong to the group's first row, 4-7 to its second
       const int a = nl.group_rows[2 * g + ((k - nl.group_start[g]) % sph::kGroupLanes) / sph::kLanes];
+      if (a == nl.pad_index) continue;  // the padding row: its entries are the padding slot too
       const double rx = nl.kin[4 * a] - nl.kin[nl.entries[k]];
       const double ry = nl.kin[4 * a + 1] - nl.kin[nl.entries[k] + 1];
       pairs += rx * rx + ry * ry < h2;
