@@ -13,15 +13,22 @@
 // per second; the same count is used for the baseline, whose own output does not have it),
 // the ratio of the baseline's wall time to this build's at the same thread count (x_faster)
 // and the ratio of the build's own wall time on the first thread count of the list to this one
-// (x_threads). Every build and thread count runs once per repeat, in turn.
+// (x_threads). Every build and thread count runs once per repeat, in turn. Before and after the
+// runs it prints the round trip of one cache line between two threads (median of five rounds
+// of 200 000 hand-offs): what a two-thread step pays at each of its hand-offs and for each
+// record the other thread wrote, which on this project's virtual machine moved between about
+// 100 and 400 ns from hour to hour.
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <limits.h>
@@ -70,6 +77,35 @@ Sample run_once(const std::string& slosh, const std::string& job_path, const std
   s.pairs_per_step = d.contains("pairs_per_step") ? d.at("pairs_per_step").get<double>() : 0.0;
   s.status = result.at("status").get<std::string>();
   return s;
+}
+
+// The round trip of one cache line between two threads, ns: one thread writes an odd number,
+// the other answers with the next even one; median of five rounds of 200 000.
+double cache_line_round_trip() {
+  alignas(64) static std::atomic<int> flag{0};
+  constexpr int kRounds = 200000;
+  std::vector<double> ns;
+  for (int round = 0; round < 5; ++round) {
+    flag.store(0);
+    std::thread answer([] {
+      for (int i = 0; i < kRounds; ++i) {
+        while (flag.load(std::memory_order_acquire) != 2 * i + 1) {
+        }
+        flag.store(2 * i + 2, std::memory_order_release);
+      }
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kRounds; ++i) {
+      flag.store(2 * i + 1, std::memory_order_release);
+      while (flag.load(std::memory_order_acquire) != 2 * i + 2) {
+      }
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    answer.join();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kRounds);
+  }
+  std::sort(ns.begin(), ns.end());
+  return ns[2];
 }
 
 double median(std::vector<double> v) {
@@ -156,6 +192,9 @@ int main(int argc, char** argv) {
   std::printf("# paper case, %s scaled to 0.2457 g, %.3g s, thread(s) %s, %d interleaved repeat(s)\n",
               record.c_str(), duration, counts.c_str(), repeat);
   for (const Build& b : builds) std::printf("# %-8s %s\n", b.name.c_str(), b.slosh.c_str());
+  std::printf("# cache-line round trip between two threads, before: %.0f ns\n",
+              cache_line_round_trip());
+  std::fflush(stdout);
   // build, threads, preset
   std::map<std::string, std::map<int, std::map<std::string, std::vector<Sample>>>> samples;
   const std::string out_path = std::string(dir) + "/result.json";
@@ -165,6 +204,8 @@ int main(int argc, char** argv) {
         for (const Build& b : builds)
           samples[b.name][threads][preset].push_back(run_once(b.slosh, jobs[preset], out_path, threads));
 
+  std::printf("# cache-line round trip between two threads, after: %.0f ns\n",
+              cache_line_round_trip());
   std::printf("%-9s %-9s %7s %9s %9s %10s %9s %16s %9s %9s  %s\n", "preset", "build", "threads",
               "steps", "wall_s", "us/step", "pairs", "kernel_evals/s", "x_faster", "x_threads",
               "status");

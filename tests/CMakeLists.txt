@@ -114,6 +114,11 @@ add_test(NAME slosh_bench_smoke
                  $<TARGET_FILE:bench_validate> $<TARGET_FILE:bench_speed_vs_accuracy>
                  ${CMAKE_SOURCE_DIR}/../shared --smoke)
 set_tests_properties(slosh_bench_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
+# bench_paper end to end on 0.3 s (its table and the cache-line round trips; no timing asserted)
+add_test(NAME slosh_bench_paper_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_bench_paper.sh
+                 $<TARGET_FILE:bench_paper> ${CMAKE_SOURCE_DIR}/../shared)
+set_tests_properties(slosh_bench_paper_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME slosh_bench_ensemble_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_ensemble_bench.sh
                  $<TARGET_FILE:bench_ensemble>)
