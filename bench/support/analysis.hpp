@@ -14,6 +14,7 @@ namespace slosh::bench {
 /// (slosh/core/series.hpp), shared with the tests.
 using core::analyse_free_oscillation;
 using core::fit_harmonic;
+using core::fit_harmonics;
 using core::FreeOscillation;
 using core::Harmonic;
 

@@ -86,4 +86,41 @@ Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& e
   return {std::hypot(a, b), std::atan2(b, a)};
 }
 
+std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vector<double>& eta,
+                                    const std::vector<double>& f, double t0, double t1) {
+  const std::size_t k = f.size(), n = 2 * k + 1;
+  std::vector<std::vector<double>> m(n, std::vector<double>(n + 1, 0.0));
+  std::vector<double> basis(n);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t0 || t[i] > t1) continue;
+    for (std::size_t j = 0; j < k; ++j) {
+      basis[2 * j] = std::cos(2 * kPi * f[j] * t[i]);
+      basis[2 * j + 1] = std::sin(2 * kPi * f[j] * t[i]);
+    }
+    basis[n - 1] = 1.0;
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t c = 0; c < n; ++c) m[r][c] += basis[r] * basis[c];
+      m[r][n] += basis[r] * eta[i];
+    }
+  }
+  // Gauss-Jordan elimination with partial pivoting on the normal equations
+  for (std::size_t r = 0; r < n; ++r) {
+    std::size_t pivot = r;
+    for (std::size_t q = r + 1; q < n; ++q)
+      if (std::abs(m[q][r]) > std::abs(m[pivot][r])) pivot = q;
+    std::swap(m[r], m[pivot]);
+    for (std::size_t q = 0; q < n; ++q) {
+      if (q == r) continue;
+      const double ratio = m[q][r] / m[r][r];
+      for (std::size_t c = r; c <= n; ++c) m[q][c] -= ratio * m[r][c];
+    }
+  }
+  std::vector<Harmonic> out(k);
+  for (std::size_t j = 0; j < k; ++j) {
+    const double a = m[2 * j][n] / m[2 * j][2 * j], b = m[2 * j + 1][n] / m[2 * j + 1][2 * j + 1];
+    out[j] = {std::hypot(a, b), std::atan2(b, a)};
+  }
+  return out;
+}
+
 }  // namespace slosh::core

@@ -90,6 +90,25 @@ TEST(Analysis, FreeOscillationRecoversFrequencyAndDamping) {
   EXPECT_NEAR(o.damping_ratio, zeta, 1e-3);
 }
 
+// Two components whose frequencies differ by less than one cycle over the window: fitted
+// together, each is recovered; the one-frequency fit of the first takes in part of the second.
+TEST(Analysis, HarmonicsFittedTogetherDoNotLeak) {
+  const double f = 0.79, g = 1.18;  // 5 s window: two cycles of their difference
+  std::vector<double> t, y;
+  for (int i = 0; i <= 1400; ++i) {
+    t.push_back(0.005 * i);
+    y.push_back(0.009 * std::cos(2 * kPi * f * t.back() - 0.4) +
+                0.0025 * std::cos(2 * kPi * g * t.back() + 1.1) + 0.0005);
+  }
+  const std::vector<Harmonic> h = fit_harmonics(t, y, {f, g}, 2.0, 7.0);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_NEAR(h[0].amplitude, 0.009, 1e-12);
+  EXPECT_NEAR(h[0].phase, 0.4, 1e-9);
+  EXPECT_NEAR(h[1].amplitude, 0.0025, 1e-12);
+  EXPECT_NEAR(h[1].phase, -1.1, 1e-9);
+  EXPECT_GT(std::abs(fit_harmonic(t, y, f, 2.0, 7.0).amplitude - 0.009), 1e-5);
+}
+
 TEST(Analysis, HarmonicFitAndTraceComparison) {
   const double f = 0.8;
   std::vector<double> t, y, ref;

@@ -440,24 +440,19 @@ INSTANTIATE_TEST_SUITE_P(
 // 6. Harmonic forcing off resonance
 
 // a_g = A s(t) sin(2 pi f t) with f = 0.7 f1, A = 0.25 m/s^2 and a sin^2 ramp s over the first
-// two periods (to excite little free oscillation), 7 s, paper numerics. Linear theory
-// (run_linear on the same record, damping ratio 1%, about the SPH run's) gives 9.4 mm at the
-// left wall (k eta = 0.07, eta/h = 0.09: linear). Over the last four periods, the component at f
-// of the elevation at x = dx/2 must match in amplitude within 20% and in phase within 0.25 rad.
-// Justification: the SPH first mode is 4.5% stiff at beta = 2 (SphFreeDecay), which lowers the
-// mode-1 amplification 1/(1 - (f/f1)^2) by 7.5%; the gauge smooths over h = 2 dx next to the
-// wall; and the paper numerics stir the liquid by their lattice instability (SphRest), so the
-// response changes with round-off: the same case measured 0.91 at A = 0.15 with one summation
-// order and 0.775 with another (the pair loop's chunked accumulation, identical to 1e-5 mm at
-// t = 0.3 s). At A = 0.25 it measured SPH 7.86 mm against 9.36 mm (ratio 0.84), SPH leading by
-// 0.075 rad; over the last two periods of 5 s, 0.88. The ~15% deficit beyond the frequency bias
-// is a disagreement of the paper numerics with linear theory, reported rather than hidden.
-// The off-resonance harmonic case for given numerics: the SPH and linear components at f.
+// two periods, 7 s. Linear theory (run_linear on the same record, damping ratio 1%) gives 9.07
+// mm at the left wall (k eta = 0.07, eta/h = 0.09: linear). Over the last four periods the
+// components at f and at the free first mode are fitted together (fit_harmonics): the ramp
+// leaves a free oscillation, 2.6 mm in the linear model and 1.1-2.2 mm in SPH, which a fit at f
+// alone takes partly in (it reads the linear model 3.2% high, 9.36 mm, and SPH less so, since
+// SPH damps the free mode more: a bias of about 3% against SPH from the reference itself).
+// The off-resonance harmonic case for given numerics and ensemble member: the SPH and linear
+// forced components at f.
 struct HarmonicResponse {
   Harmonic sph, linear;
   double dx = 0.0;
 };
-HarmonicResponse harmonic_response(const NumericsSpec& numerics) {
+HarmonicResponse harmonic_response(const NumericsSpec& numerics, std::uint64_t member = 0) {
   const double f = 0.7 * f1_paper(), period = 1.0 / f, amp = 0.25, duration = 7.0;
   const double cycles = 4.0;
   const Accelerogram rec = record_of(duration, [&](double t) {
@@ -468,36 +463,84 @@ HarmonicResponse harmonic_response(const NumericsSpec& numerics) {
   OutputSpec out;
   out.interval = 0.005;
   out.probes = {{"left", 0.5 * p.dx}};
-  const RunResult sph = run_sph(p, rec, out);
+  RunControl control;
+  control.perturbation_seed = member;
+  const RunResult sph = run_sph(p, rec, out, control);
   EXPECT_EQ(sph.status, RunStatus::kSucceeded) << sph.reason;
   LinearSpec lin;
   lin.damping_ratio = 0.01;
   const RunResult linear = run_linear(p.tank, p.fluid, lin, rec, out);
-  const double t0 = duration - cycles * period;
+  const double t0 = duration - cycles * period, f1 = f1_paper();
   HarmonicResponse r;
-  r.sph = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration);
-  r.linear = fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration);
+  // the free mode at its own frequency: linear theory's, and SPH's about 4% higher (SphFreeDecay;
+  // a few % either way moves the forced component by less than 0.1%)
+  r.sph = fit_harmonics(sph.time, sph.probes[0].elevation, {f, 1.04 * f1}, t0, duration)[0];
+  r.linear = fit_harmonics(linear.time, linear.probes[0].elevation, {f, f1}, t0, duration)[0];
   r.dx = p.dx;
+  const double sph_alone = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration).amplitude;
+  const double linear_alone =
+      fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration).amplitude;
   std::printf(
-      "[ measured ] harmonic f = %.4f Hz: SPH %.3f mm, linear %.3f mm (ratio %.4f), "
-      "phase difference %+.3f rad\n",
-      f, 1e3 * r.sph.amplitude, 1e3 * r.linear.amplitude, r.sph.amplitude / r.linear.amplitude,
-      wrap_angle(r.sph.phase - r.linear.phase));
+      "[ measured ] harmonic f = %.4f Hz, member %llu: SPH %.3f mm, linear %.3f mm (ratio %.4f), "
+      "phase difference %+.3f rad; by a fit at f alone SPH %.3f mm, linear %.3f mm (ratio "
+      "%.4f)\n",
+      f, static_cast<unsigned long long>(member), 1e3 * r.sph.amplitude, 1e3 * r.linear.amplitude,
+      r.sph.amplitude / r.linear.amplitude, wrap_angle(r.sph.phase - r.linear.phase),
+      1e3 * sph_alone, 1e3 * linear_alone, sph_alone / linear_alone);
   return r;
 }
 
+// The paper's kernel and integrator at 60 across with beta = h/dx = 4, three ensemble members.
+// The bound: at these numerics the SPH first mode is 1.6% stiff (SphFreeDecay nx60_beta4), which
+// lowers the mode-1 amplification 1/(1 - (f/f1)^2) by 2.9%, so the forced amplitude is to lie
+// between linear theory with that stiffness (ratio 0.971) and linear theory itself (1), each end
+// widened by three standard errors of the members' mean (the round-off spread of the method,
+// measured in the test). The phase: below resonance the phase lag of a mode is
+// atan(2 zeta r / (1 - r^2)), 0.028 rad for the linear reference's zeta = 1% at r = 0.7 and less
+// for SPH's smaller damping, so the difference is bounded by 0.028 rad plus three standard
+// errors. Measured: ratios 0.9975, 0.9933 (members 0, 1), phases within 0.03 rad.
+// The paper numerics (beta 2) are not asserted here: over 8 members they measure a ratio of
+// 0.881 (sd 0.030, standard error 0.011), of which the +4.5% first-mode stiffness at beta 2
+// explains 0.925; the remaining 4-5% is a disagreement of the paper numerics with linear theory
+// at 4 standard errors, the same at every gauge from the wall to L/4, so not the gauge's
+// (docs/accuracy.md, section 1).
 TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
-  const HarmonicResponse r = harmonic_response(numerics_at(60));
-  EXPECT_GT(r.linear.amplitude, 0.5 * r.dx);  // resolvable: more than half a particle spacing
-  EXPECT_NEAR(r.sph.amplitude / r.linear.amplitude, 1.0, 0.20);
-  EXPECT_LT(std::abs(wrap_angle(r.sph.phase - r.linear.phase)), 0.25);
+  NumericsSpec n = numerics_at(60);
+  n.beta = 4.0;
+  const double f = 0.7, stiff = 1.016;  // f/f1; the SPH first mode's frequency over f1
+  const double biased = (1.0 - f * f) / (1.0 - f * f / (stiff * stiff));
+  constexpr int kMembers = 3;
+  std::vector<double> ratio, phase;
+  double dx = 0.0, linear_amplitude = 0.0;
+  for (int m = 0; m < kMembers; ++m) {
+    const HarmonicResponse r = harmonic_response(n, static_cast<std::uint64_t>(m));
+    ratio.push_back(r.sph.amplitude / r.linear.amplitude);
+    phase.push_back(wrap_angle(r.sph.phase - r.linear.phase));
+    dx = r.dx;
+    linear_amplitude = r.linear.amplitude;
+  }
+  auto mean_and_error = [](const std::vector<double>& v) {
+    double mean = 0.0, var = 0.0;
+    for (double x : v) mean += x / double(v.size());
+    for (double x : v) var += (x - mean) * (x - mean) / double(v.size() - 1);
+    return std::pair<double, double>{mean, std::sqrt(var / double(v.size()))};
+  };
+  const auto [r_mean, r_error] = mean_and_error(ratio);
+  const auto [p_mean, p_error] = mean_and_error(phase);
+  std::printf("[ measured ] beta 4: ratio %.4f +- %.4f (bounds %.4f .. 1), phase %+.4f +- %.4f rad\n",
+              r_mean, r_error, biased, p_mean, p_error);
+  EXPECT_GT(linear_amplitude, 0.5 * dx);  // resolvable: more than half a particle spacing
+  EXPECT_GT(r_mean, biased - 3.0 * r_error);
+  EXPECT_LT(r_mean, 1.0 + 3.0 * r_error);
+  EXPECT_LT(std::abs(p_mean), std::atan(2.0 * 0.01 * f / (1.0 - f * f)) + 3.0 * p_error);
 }
 
 // The same case with the numerics of the "fast" preset (api/src/job.cpp): Wendland C2 at
 // beta 3, 30 across, settled 0.5 s, the symplectic integrator with the automatic step and the
-// hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019). Measured ratio 0.9724
-// (2.8 %; 0.9668 without the diffusion), phase within 0.02 rad, in 1-3 s of wall time where the
-// paper numerics take 30 s for 16 %. Asserted: the preset's documented 5 %.
+// hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019). Measured ratio 0.9992 with
+// the free mode fitted beside the forced one (0.9724 by a fit at f alone, which reads the
+// linear reference's free oscillation as forced response), phase -0.019 rad, in under a
+// second. Asserted: the preset's documented 5 %.
 TEST(SphHarmonic, FastPresetNumericsWithinFivePercent) {
   NumericsSpec n;
   n.kernel = KernelType::kWendlandC2;

@@ -31,6 +31,14 @@ struct Harmonic {
 Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& eta, double f,
                       double t0, double t1);
 
+/// The components at the distinct frequencies f[0], f[1], ... (Hz) of a series over [t0, t1],
+/// fitted together by least squares on eta = sum_k (a_k cos 2 pi f_k t + b_k sin 2 pi f_k t) + c,
+/// so that one component (a free oscillation beside a forced one) does not leak into another
+/// over a window that holds few periods of their difference. One Harmonic per frequency, as
+/// fit_harmonic().
+std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vector<double>& eta,
+                                    const std::vector<double>& f, double t0, double t1);
+
 /// The least-squares slope of y against x (same sizes, at least two distinct x).
 double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y);
 
