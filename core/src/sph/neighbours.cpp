@@ -15,7 +15,15 @@ int ghost_capacity(const SimParams& p, double band) {
   return (roomy ? 3 : 8) * p.particles;
 }
 
-void gather(const SimParams& p, SimState& s) {
+namespace {
+
+// The records of fluid slots [slots.first, slots.last) and of the ghosts ghost_slots[g0, g1):
+// positions, velocities, densities and their reciprocals; with pressure_under, p/rho^2 too,
+// the ghosts' under the body force of that ground acceleration (the values
+// MirroredGhosts::gather_pressure() writes). The reciprocals and p/rho^2 of the slots are
+// computed once per particle first, on vectors; the records then take no branch on the kind.
+void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int g1,
+                  const GroundAccel* pressure_under) {
   const Particles& fluid = s.particles;
   const WallGhosts& ghosts = s.ghosts;
   NeighbourLists& nl = s.neighbours;
@@ -23,10 +31,14 @@ void gather(const SimParams& p, SimState& s) {
   double* __restrict kin = nl.kin.data();
   double* __restrict mat = nl.mat.data();
   double* __restrict inv = nl.inv_rho.data();
+  double* __restrict prr = nl.p_rho2.data();
   const double* __restrict rho = fluid.rho.data();
-  for (int k = 0; k < n; ++k) inv[k] = 1.0 / rho[k];  // once per particle, on vectors
-  // the fluid rows (group_rows, in sorted order), then the ghosts: no branch on the kind
-  for (int r = 0; r < n; ++r) {  // the particle of row r is in slot r (Particles)
+  const double* __restrict pres = fluid.p.data();
+  const bool every_slot = slots.first == 0 && slots.last == n;
+  for (int k = slots.first; k < slots.last; ++k) inv[k] = 1.0 / rho[k];
+  if (pressure_under)
+    for (int k = slots.first; k < slots.last; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);
+  for (int r = slots.first; r < slots.last; ++r) {  // slot r's record (Particles)
     double* q = kin + 4 * nl.group_rows[r];
     double* m = mat + 4 * nl.group_rows[r];
     q[0] = fluid.x[r];
@@ -35,8 +47,11 @@ void gather(const SimParams& p, SimState& s) {
     q[3] = fluid.v[r];
     m[0] = rho[r];
     m[1] = inv[r];
+    if (pressure_under) m[2] = prr[r];
   }
-  for (int j = 0; j < ghosts.count; ++j) {
+  const double fx = pressure_under ? -pressure_under->x : 0.0;  // m/s^2, the tank frame's
+  const double fy = pressure_under ? -(kGravity + pressure_under->y) : 0.0;  // body force
+  for (int j = g0; j < g1; ++j) {
     const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
     const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
     double* q = kin + 4 * a;
@@ -46,8 +61,15 @@ void gather(const SimParams& p, SimState& s) {
     q[2] = mx * fluid.u[src];
     q[3] = my * fluid.v[src];
     m[0] = rho[src];
-    m[1] = inv[src];
+    m[1] = every_slot ? inv[src] : 1.0 / rho[src];  // (the source may be another chunk's)
+    if (pressure_under) m[2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, src);
   }
+}
+
+}  // namespace
+
+void gather(const SimParams& p, SimState& s) {
+  gather_range(p, s, {0, p.particles}, 0, s.ghosts.count, nullptr);
 }
 
 namespace {
@@ -262,40 +284,8 @@ SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c) {
 }
 
 void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c) {
-  const Particles& fluid = s.particles;
-  const WallGhosts& ghosts = s.ghosts;
-  NeighbourLists& nl = s.neighbours;
-  const int n = p.particles;
-  double* __restrict kin = nl.kin.data();
-  double* __restrict mat = nl.mat.data();
-  const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
-  const SlotRange own = chunk_slots(p, nl, c);
-  for (int r = own.first; r < own.last; ++r) {  // row r's particle in slot r
-    double* q = kin + 4 * nl.group_rows[r];
-    double* m = mat + 4 * nl.group_rows[r];
-    const double rho = fluid.rho[r];
-    q[0] = fluid.x[r];
-    q[1] = fluid.y[r];
-    q[2] = fluid.u[r];
-    q[3] = fluid.v[r];
-    m[0] = rho;
-    m[1] = 1.0 / rho;
-    m[2] = fluid.p[r] / (rho * rho);
-  }
-  for (int j = nl.chunk_ghosts[c]; j < nl.chunk_ghosts[c + 1]; ++j) {
-    const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
-    const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
-    double* q = kin + 4 * a;
-    double* m = mat + 4 * a;
-    const double rho = fluid.rho[src];
-    q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
-    q[1] = ghosts.offset_y[g] + my * fluid.y[src];
-    q[2] = mx * fluid.u[src];
-    q[3] = my * fluid.v[src];
-    m[0] = rho;
-    m[1] = 1.0 / rho;
-    m[2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, src);
-  }
+  const NeighbourLists& nl = s.neighbours;
+  gather_range(p, s, chunk_slots(p, nl, c), nl.chunk_ghosts[c], nl.chunk_ghosts[c + 1], &a_g);
 }
 
 bool rebuild_if_needed(const SimParams& p, SimState& s) {
