@@ -629,6 +629,21 @@ JobSpec parse_job(const json& doc, const ParseContext& ctx) {
     const double ny = job.numerics.particles_y > 0
                           ? double(job.numerics.particles_y)
                           : std::max(1.0, std::round(job.tank.fill_height / dx));
+    // particles of comparable sides: the support h = beta max(dx, dy) (seed section 2.1), the
+    // gauges and the list's reserve assume them; every lattice derived from a fill of half a
+    // spacing or more has dy/dx between 1/2 and 2
+    const double aspect = job.tank.fill_height / ny / dx;
+    if (!(aspect >= 0.5 && aspect <= 2.0)) {
+      if (job.numerics.particles_y > 0)
+        throw ValidationError("numerics.particles_y",
+                              fmt(ny) + " rows make particles " + fmt(job.tank.fill_height / ny) +
+                                  " m high for a spacing of " + fmt(dx) +
+                                  " m along the length: dy/dx must be between 0.5 and 2");
+      throw ValidationError("tank.fill_height",
+                            "must be at least half a particle spacing (" + fmt(0.5 * dx) +
+                                " m with " + std::to_string(job.numerics.particles_x) +
+                                " particles across), got " + fmt(job.tank.fill_height));
+    }
     const double count = double(job.numerics.particles_x) * ny;
     if (count > double(ctx.limits.max_particles))
       throw ValidationError("numerics.particles_x",

@@ -196,6 +196,14 @@ TEST(JobDocument, ErrorsNameTheField) {
   json doc = base_job();
   doc["tank"]["fill_height"] = 0.45;
   expect_error(doc, "tank.fill_height", "must be below tank.height (0.4 m), got 0.45");
+  // a fill below half a particle spacing: one row of flattened particles (found by the fuzzer,
+  // fuzz/regressions/job/flat-lattice.json)
+  doc = base_job();
+  doc["tank"]["fill_height"] = 1e-92;
+  expect_error(doc, "tank.fill_height", "must be at least half a particle spacing");
+  doc = base_job();
+  doc["numerics"]["particles_y"] = 100;
+  expect_error(doc, "numerics.particles_y", "dy/dx must be between 0.5 and 2");
   doc = base_job();
   doc["tank"].erase("length");
   expect_error(doc, "tank.length", "is required");

@@ -94,7 +94,10 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   // reserve: a lattice has about pi (1.1 beta)^2 = 15 neighbours per particle within h + skin
   // at beta = 2, plus up to three padding entries; 2x that margin covers any weakly
   // compressible state
-  const double per_particle = 2.0 * std::numbers::pi * std::pow(nl.cell_size, 2) / (p.dx * p.dy);
+  // (and never more than every particle and ghost: a lattice of flattened particles asks for
+  // absurd counts)
+  const double per_particle =
+      std::min(2.0 * std::numbers::pi * std::pow(nl.cell_size, 2) / (p.dx * p.dy), double(total));
   nl.row_scratch.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
   nl.entries.assign(2 * nl.row_scratch.size(), 0);
   nl.kept_fac.assign(nl.entries.size(), 0.0);
