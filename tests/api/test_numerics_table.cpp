@@ -80,6 +80,10 @@ std::vector<json> accepted_values(const NumericsField& f) {
     case FieldType::kInteger:
       values = {json(static_cast<std::int64_t>(r.min) + (r.min_exclusive ? 1 : 0)),
                 json(static_cast<std::int64_t>(r.max) - (r.max_exclusive ? 1 : 0))};
+      // the rows across the depth are bounded by the spacing along the length too (dy/dx in
+      // [0.5, 2], tests/api/test_job.cpp): at the paper's 60 across its 0.1 m fill takes 8 to
+      // 30 rows; the range's 100000 is for a tank as deep against its spacing
+      if (std::string(f.name) == "particles_y") values = {json(0), json(8), json(29)};
       break;
     case FieldType::kBoolean: values = {true, false}; break;
     case FieldType::kChoice:
