@@ -14,7 +14,9 @@ namespace {
 // particles across the tank length (docs/accuracy.md, section 7): harmonic forcing
 // a_g = 0.25 m/s^2 sin(2 pi 0.7 f1 t) after a two-period ramp, 7 s, in the paper tank
 // (L = 0.4 m, h_l = 0.1 m, k1 eta = 0.07), amplitude of the response at f over the last four
-// periods at 0.01 m from the left wall against run_linear (25 modes, laminar damping 0.113 %);
+// periods at 0.01 m from the left wall, fitted together with the free first mode the ramp leaves
+// (at each model's own frequency, fit_forced), against run_linear (25 modes, laminar damping
+// 0.113 %);
 // the symplectic integrator with the automatic step, Wendland C2 settled 0.5 s. The rows are
 // printed by `bench_validate resolution`.
 struct Measured {
@@ -36,38 +38,37 @@ bool same_family(const Measured& m, const core::NumericsSpec& n) {
 
 std::string family_name(core::KernelType kernel, double beta, bool fourtakas);
 constexpr Measured kMeasured[] = {
-    {core::KernelType::kSpiky, 2.0, false, 20, 0.1954},
-    {core::KernelType::kSpiky, 2.0, false, 30, 0.2138},
-    {core::KernelType::kSpiky, 2.0, false, 40, 0.2032},
-    {core::KernelType::kSpiky, 2.0, false, 60, 0.1060},
-    {core::KernelType::kSpiky, 2.0, false, 80, 0.1372},
-    {core::KernelType::kSpiky, 2.0, false, 120, 0.1260},
-    {core::KernelType::kSpiky, 4.0, false, 20, 0.1037},
-    {core::KernelType::kSpiky, 4.0, false, 30, 0.0524},
-    {core::KernelType::kSpiky, 4.0, false, 40, 0.0510},
-    {core::KernelType::kSpiky, 4.0, false, 60, 0.0343},
-    {core::KernelType::kSpiky, 4.0, false, 80, 0.0320},
-    {core::KernelType::kSpiky, 4.0, false, 120, 0.0297},
-    {core::KernelType::kWendlandC2, 3.0, false, 20, 0.0901},
-    {core::KernelType::kWendlandC2, 3.0, false, 30, 0.0364},
-    {core::KernelType::kWendlandC2, 3.0, false, 40, 0.0513},
-    {core::KernelType::kWendlandC2, 3.0, false, 60, 0.0351},
-    {core::KernelType::kWendlandC2, 3.0, false, 80, 0.0273},
-    {core::KernelType::kWendlandC2, 3.0, false, 120, 0.0261},
-    {core::KernelType::kWendlandC2, 4.0, false, 20, 0.1470},
-    {core::KernelType::kWendlandC2, 4.0, false, 30, 0.0442},
-    {core::KernelType::kWendlandC2, 4.0, false, 40, 0.0244},
-    {core::KernelType::kWendlandC2, 4.0, false, 60, 0.0113},
-    {core::KernelType::kWendlandC2, 4.0, false, 80, 0.0067},
-    {core::KernelType::kWendlandC2, 4.0, false, 120, 0.0091},
-    // the fast preset's family: no convergence toward linear theory, a floor of about 3 % from
-    // 30 to 120 across (the 0.4 % at 20 across is a cancellation of errors)
-    {core::KernelType::kWendlandC2, 3.0, true, 20, 0.0041},
-    {core::KernelType::kWendlandC2, 3.0, true, 30, 0.0311},
-    {core::KernelType::kWendlandC2, 3.0, true, 40, 0.0355},
-    {core::KernelType::kWendlandC2, 3.0, true, 60, 0.0357},
-    {core::KernelType::kWendlandC2, 3.0, true, 80, 0.0292},
-    {core::KernelType::kWendlandC2, 3.0, true, 120, 0.0316},
+    {core::KernelType::kSpiky, 2.0, false, 20, 0.2146},
+    {core::KernelType::kSpiky, 2.0, false, 30, 0.1673},
+    {core::KernelType::kSpiky, 2.0, false, 40, 0.0918},
+    {core::KernelType::kSpiky, 2.0, false, 60, 0.1051},
+    {core::KernelType::kSpiky, 2.0, false, 80, 0.0937},
+    {core::KernelType::kSpiky, 2.0, false, 120, 0.1052},
+    {core::KernelType::kSpiky, 4.0, false, 20, 0.0473},
+    {core::KernelType::kSpiky, 4.0, false, 30, 0.0316},
+    {core::KernelType::kSpiky, 4.0, false, 40, 0.0190},
+    {core::KernelType::kSpiky, 4.0, false, 60, 0.0027},
+    {core::KernelType::kSpiky, 4.0, false, 80, 0.0067},
+    {core::KernelType::kSpiky, 4.0, false, 120, 0.0035},
+    {core::KernelType::kWendlandC2, 3.0, false, 20, 0.0580},
+    {core::KernelType::kWendlandC2, 3.0, false, 30, 0.0217},
+    {core::KernelType::kWendlandC2, 3.0, false, 40, 0.0169},
+    {core::KernelType::kWendlandC2, 3.0, false, 60, 0.0077},
+    {core::KernelType::kWendlandC2, 3.0, false, 80, 0.0018},
+    {core::KernelType::kWendlandC2, 3.0, false, 120, 0.0012},
+    {core::KernelType::kWendlandC2, 4.0, false, 20, 0.0536},
+    {core::KernelType::kWendlandC2, 4.0, false, 30, 0.0010},
+    {core::KernelType::kWendlandC2, 4.0, false, 40, 0.0012},
+    {core::KernelType::kWendlandC2, 4.0, false, 60, 0.0128},
+    {core::KernelType::kWendlandC2, 4.0, false, 80, 0.0156},
+    {core::KernelType::kWendlandC2, 4.0, false, 120, 0.0127},
+    // the fast preset's family, with the hydrostatic density diffusion
+    {core::KernelType::kWendlandC2, 3.0, true, 20, 0.0364},
+    {core::KernelType::kWendlandC2, 3.0, true, 30, 0.0097},
+    {core::KernelType::kWendlandC2, 3.0, true, 40, 0.0101},
+    {core::KernelType::kWendlandC2, 3.0, true, 60, 0.0089},
+    {core::KernelType::kWendlandC2, 3.0, true, 80, 0.0023},
+    {core::KernelType::kWendlandC2, 3.0, true, 120, 0.0062},
 };
 
 // Measured relative error of the ensemble-mean peak elevation at the walls (the larger of the

@@ -15,6 +15,7 @@ namespace slosh::bench {
 using core::analyse_free_oscillation;
 using core::fit_harmonic;
 using core::fit_harmonics;
+using core::fit_forced;
 using core::FreeOscillation;
 using core::Harmonic;
 

@@ -215,13 +215,13 @@ HarmonicFigures run_harmonic(const Config& config, const HarmonicSetup& s,
       core::run_linear(tank, core::FluidSpec{}, {kReferenceDamping, 25}, rec, out);
   const double t0 = s.duration - s.cycles * period;
   const std::vector<double>& t = h.run.result.time;
-  // the forced component fitted together with the free first mode that the ramp leaves (at
-  // linear theory's f1, and about 4 % higher for SPH's stiffer mode): a fit at f alone reads
-  // part of the free oscillation as forced response, the linear reference's (damped at
-  // kReferenceDamping) more than SPH's
+  // the forced component fitted together with the free first mode that the ramp leaves, each
+  // model's at its own frequency (fit_forced): a fit at f alone reads part of the free
+  // oscillation as forced response, the linear reference's (damped at kReferenceDamping) more
+  // than SPH's
   const double f1 = first_frequency(tank);
-  h.sph = fit_harmonics(t, h.run.result.probes[0].elevation, {f, 1.04 * f1}, t0, s.duration)[0];
-  h.linear = fit_harmonics(linear.time, linear.probes[0].elevation, {f, f1}, t0, s.duration)[0];
+  h.sph = fit_forced(t, h.run.result.probes[0].elevation, f, f1, t0, s.duration);
+  h.linear = fit_forced(linear.time, linear.probes[0].elevation, f, f1, t0, s.duration);
   h.amplitude_ratio = h.sph.amplitude / h.linear.amplitude;
   h.phase_difference = std::remainder(h.sph.phase - h.linear.phase, 2.0 * kPi);
   h.vs_linear = compare_traces(t, h.run.result.probes[0].elevation, linear.time,

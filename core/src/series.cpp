@@ -87,7 +87,8 @@ Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& e
 }
 
 std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vector<double>& eta,
-                                    const std::vector<double>& f, double t0, double t1) {
+                                    const std::vector<double>& f, double t0, double t1,
+                                    double* rms_residual) {
   const std::size_t k = f.size(), n = 2 * k + 1;
   std::vector<std::vector<double>> m(n, std::vector<double>(n + 1, 0.0));
   std::vector<double> basis(n);
@@ -115,12 +116,44 @@ std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vec
       for (std::size_t c = r; c <= n; ++c) m[q][c] -= ratio * m[r][c];
     }
   }
+  std::vector<double> x(n);
+  for (std::size_t r = 0; r < n; ++r) x[r] = m[r][n] / m[r][r];
   std::vector<Harmonic> out(k);
-  for (std::size_t j = 0; j < k; ++j) {
-    const double a = m[2 * j][n] / m[2 * j][2 * j], b = m[2 * j + 1][n] / m[2 * j + 1][2 * j + 1];
-    out[j] = {std::hypot(a, b), std::atan2(b, a)};
+  for (std::size_t j = 0; j < k; ++j) out[j] = {std::hypot(x[2 * j], x[2 * j + 1]),
+                                                std::atan2(x[2 * j + 1], x[2 * j])};
+  if (rms_residual) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] < t0 || t[i] > t1) continue;
+      double model = x[n - 1];
+      for (std::size_t j = 0; j < k; ++j)
+        model += x[2 * j] * std::cos(2 * kPi * f[j] * t[i]) +
+                 x[2 * j + 1] * std::sin(2 * kPi * f[j] * t[i]);
+      sum += (eta[i] - model) * (eta[i] - model);
+      ++count;
+    }
+    *rms_residual = count ? std::sqrt(sum / double(count)) : 0.0;
   }
   return out;
+}
+
+Harmonic fit_forced(const std::vector<double>& t, const std::vector<double>& eta, double f,
+                    double f_free, double t0, double t1, double* free_frequency) {
+  Harmonic best;
+  double best_residual = 0.0, best_free = f_free;
+  for (int step = 0; step <= 100; ++step) {
+    const double g = (0.9 + 0.0025 * step) * f_free;
+    double residual = 0.0;
+    const Harmonic forced = fit_harmonics(t, eta, {f, g}, t0, t1, &residual)[0];
+    if (step == 0 || residual < best_residual) {
+      best = forced;
+      best_residual = residual;
+      best_free = g;
+    }
+  }
+  if (free_frequency) *free_frequency = best_free;
+  return best;
 }
 
 }  // namespace slosh::core

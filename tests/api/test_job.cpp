@@ -330,7 +330,9 @@ TEST(JobDocument, IntegratorTimeStepAndPresets) {
 // so in the effective parameters.
 TEST(JobDocument, ResolutionAutoMeetsTheTolerance) {
   json doc = base_job();
-  doc["numerics"] = {{"preset", "accurate"}, {"resolution", "auto"}, {"tolerance", 0.05}};
+  // the spiky kernel at beta 4: 4.7 % at 20 across, 3.2 % at 30, 1.9 % at 40 (docs/accuracy.md,
+  // section 7), so 5 % takes 20 across and 3 % takes 40
+  doc["numerics"] = {{"preset", "paper"}, {"beta", 4}, {"resolution", "auto"}, {"tolerance", 0.05}};
   JobSpec job = parse_job(doc);
   ASSERT_TRUE(job.resolution.has_value());
   EXPECT_LE(job.resolution->expected_error, 0.05);
@@ -384,7 +386,7 @@ TEST(JobDocument, ResolutionAutoAccountsForTheRegime) {
   for (auto& a : doc["excitation"]["record"]["accel"]) a = a.get<double>() * 0.01;
   job = parse_job(doc);
   EXPECT_NE(job.resolution->reason.find("gentle"), std::string::npos) << job.resolution->reason;
-  EXPECT_EQ(job.numerics.particles_x, 20);  // the family's gentle-regime floor of about 3 %
+  EXPECT_EQ(job.numerics.particles_x, 20);  // the family's gentle errors: 3.6 % at 20, 1 % finer
   // accurate's family was measured in the violent regime at 80 across only: nothing coarser
   doc["excitation"]["record"]["accel"] = accel;
   doc["numerics"] = {{"preset", "accurate"}, {"resolution", "auto"}};

@@ -107,6 +107,13 @@ TEST(Analysis, HarmonicsFittedTogetherDoNotLeak) {
   EXPECT_NEAR(h[1].amplitude, 0.0025, 1e-12);
   EXPECT_NEAR(h[1].phase, -1.1, 1e-9);
   EXPECT_GT(std::abs(fit_harmonic(t, y, f, 2.0, 7.0).amplitude - 0.009), 1e-5);
+  // the free component's frequency unknown within a few %: fit_forced finds it on its grid
+  // (steps of 0.0025 of the guess) and the forced component with it
+  double found = 0.0;
+  const Harmonic forced = fit_forced(t, y, f, g / 1.03, 2.0, 7.0, &found);
+  EXPECT_NEAR(found, g, 0.0013 * g / 1.03);
+  EXPECT_NEAR(forced.amplitude, 0.009, 2e-5);
+  EXPECT_NEAR(forced.phase, 0.4, 2e-3);
 }
 
 TEST(Analysis, HarmonicFitAndTraceComparison) {

@@ -442,10 +442,11 @@ INSTANTIATE_TEST_SUITE_P(
 // a_g = A s(t) sin(2 pi f t) with f = 0.7 f1, A = 0.25 m/s^2 and a sin^2 ramp s over the first
 // two periods, 7 s. Linear theory (run_linear on the same record, damping ratio 1%) gives 9.07
 // mm at the left wall (k eta = 0.07, eta/h = 0.09: linear). Over the last four periods the
-// components at f and at the free first mode are fitted together (fit_harmonics): the ramp
-// leaves a free oscillation, 2.6 mm in the linear model and 1.1-2.2 mm in SPH, which a fit at f
-// alone takes partly in (it reads the linear model 3.2% high, 9.36 mm, and SPH less so, since
-// SPH damps the free mode more: a bias of about 3% against SPH from the reference itself).
+// components at f and at the free first mode are fitted together, the free one at each model's
+// own frequency (fit_forced): the ramp leaves a free oscillation, 2.6 mm in the linear model and
+// 1.1-2.2 mm in SPH, which a fit at f alone takes partly in (it reads the linear model 3.1%
+// high, 9.36 mm against 9.08 mm, and SPH less so, since SPH damps the free mode more: a bias of
+// about 2-3% against SPH from the reference itself).
 // The off-resonance harmonic case for given numerics and ensemble member: the SPH and linear
 // forced components at f.
 struct HarmonicResponse {
@@ -472,21 +473,22 @@ HarmonicResponse harmonic_response(const NumericsSpec& numerics, std::uint64_t m
   const RunResult linear = run_linear(p.tank, p.fluid, lin, rec, out);
   const double t0 = duration - cycles * period, f1 = f1_paper();
   HarmonicResponse r;
-  // the free mode at its own frequency: linear theory's, and SPH's about 4% higher (SphFreeDecay;
-  // a few % either way moves the forced component by less than 0.1%)
-  r.sph = fit_harmonics(sph.time, sph.probes[0].elevation, {f, 1.04 * f1}, t0, duration)[0];
-  r.linear = fit_harmonics(linear.time, linear.probes[0].elevation, {f, f1}, t0, duration)[0];
+  // the free mode at each model's own frequency (fit_forced: SPH's is a few % stiff)
+  double sph_free = 0.0, linear_free = 0.0;
+  r.sph = fit_forced(sph.time, sph.probes[0].elevation, f, f1, t0, duration, &sph_free);
+  r.linear = fit_forced(linear.time, linear.probes[0].elevation, f, f1, t0, duration, &linear_free);
   r.dx = p.dx;
   const double sph_alone = fit_harmonic(sph.time, sph.probes[0].elevation, f, t0, duration).amplitude;
   const double linear_alone =
       fit_harmonic(linear.time, linear.probes[0].elevation, f, t0, duration).amplitude;
   std::printf(
       "[ measured ] harmonic f = %.4f Hz, member %llu: SPH %.3f mm, linear %.3f mm (ratio %.4f), "
-      "phase difference %+.3f rad; by a fit at f alone SPH %.3f mm, linear %.3f mm (ratio "
-      "%.4f)\n",
+      "phase difference %+.3f rad (free modes at %.4f and %.4f f1); by a fit at f alone SPH "
+      "%.3f mm, linear %.3f mm (ratio %.4f)\n",
       f, static_cast<unsigned long long>(member), 1e3 * r.sph.amplitude, 1e3 * r.linear.amplitude,
       r.sph.amplitude / r.linear.amplitude, wrap_angle(r.sph.phase - r.linear.phase),
-      1e3 * sph_alone, 1e3 * linear_alone, sph_alone / linear_alone);
+      sph_free / f1, linear_free / f1, 1e3 * sph_alone, 1e3 * linear_alone,
+      sph_alone / linear_alone);
   return r;
 }
 
@@ -498,12 +500,14 @@ HarmonicResponse harmonic_response(const NumericsSpec& numerics, std::uint64_t m
 // measured in the test). The phase: below resonance the phase lag of a mode is
 // atan(2 zeta r / (1 - r^2)), 0.028 rad for the linear reference's zeta = 1% at r = 0.7 and less
 // for SPH's smaller damping, so the difference is bounded by 0.028 rad plus three standard
-// errors. Measured: ratios 0.9975, 0.9933 (members 0, 1), phases within 0.03 rad.
-// The paper numerics (beta 2) are not asserted here: over 8 members they measure a ratio of
-// 0.881 (sd 0.030, standard error 0.011), of which the +4.5% first-mode stiffness at beta 2
-// explains 0.925; the remaining 4-5% is a disagreement of the paper numerics with linear theory
-// at 4 standard errors, the same at every gauge from the wall to L/4, so not the gauge's
-// (docs/accuracy.md, section 1).
+// errors. Measured: ratios 0.9895, 0.9836, 0.9948 (mean 0.9893, standard error 0.0033), phases
+// -0.006 to -0.001 rad; the free modes fitted at 1.025-1.0275 f1 for SPH, 1.0025 f1 for the
+// linear model.
+// The paper numerics (beta 2) are not asserted here: with the free mode fitted at a fixed
+// 1.045 f1, 8 members measured a ratio of 0.881 (sd 0.030, standard error 0.011), of which the
+// +4.5% first-mode stiffness at beta 2 explains 0.925; the remaining 4-5% is a disagreement of
+// the paper numerics with linear theory at 4 standard errors, the same at gauges from the wall
+// to L/4, so not the gauge's (docs/accuracy.md, section 1).
 TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
   NumericsSpec n = numerics_at(60);
   n.beta = 4.0;
@@ -537,9 +541,9 @@ TEST(SphHarmonic, OffResonanceResponseMatchesLinearModel) {
 
 // The same case with the numerics of the "fast" preset (api/src/job.cpp): Wendland C2 at
 // beta 3, 30 across, settled 0.5 s, the symplectic integrator with the automatic step and the
-// hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019). Measured ratio 0.9992 with
+// hydrostatic density diffusion (delta 0.1, Fourtakas et al. 2019). Measured ratio 0.9868 with
 // the free mode fitted beside the forced one (0.9724 by a fit at f alone, which reads the
-// linear reference's free oscillation as forced response), phase -0.019 rad, in under a
+// linear reference's free oscillation as forced response), phase -0.002 rad, in under a
 // second. Asserted: the preset's documented 5 %.
 TEST(SphHarmonic, FastPresetNumericsWithinFivePercent) {
   NumericsSpec n;

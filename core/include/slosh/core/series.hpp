@@ -37,7 +37,17 @@ Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& e
 /// over a window that holds few periods of their difference. One Harmonic per frequency, as
 /// fit_harmonic().
 std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vector<double>& eta,
-                                    const std::vector<double>& f, double t0, double t1);
+                                    const std::vector<double>& f, double t0, double t1,
+                                    double* rms_residual = nullptr);
+
+/// The forced component at f (Hz) of a series over [t0, t1] that also holds a free oscillation
+/// near f_free (Hz; the first mode's frequency by theory): fit_harmonics() at f and at the
+/// free frequency, which is taken, within 0.9 to 1.15 f_free in steps of 0.0025 f_free, where
+/// the fit's residual is least, so that a model whose own first mode is off theory's (SPH is a
+/// few % stiff) has its free oscillation fitted at its own frequency. The chosen free
+/// frequency into *free_frequency when given.
+Harmonic fit_forced(const std::vector<double>& t, const std::vector<double>& eta, double f,
+                    double f_free, double t0, double t1, double* free_frequency = nullptr);
 
 /// The least-squares slope of y against x (same sizes, at least two distinct x).
 double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y);
