@@ -48,29 +48,12 @@ class Sampler {
   }
   void keep(const SimState& s) {
     t_before_ = s.time;
-    const Particles& f = s.particles;
-    for (std::size_t i = 0; i < f.id.size(); ++i) {
-      const int j = f.id[i];
-      bx_[j] = f.x[i];
-      by_[j] = f.y[i];
-      bu_[j] = f.u[i];
-      bv_[j] = f.v[i];
-      brho_[j] = f.rho[i];
-    }
+    by_id(s.particles, bx_.data(), by_.data(), bu_.data(), bv_.data(), brho_.data(), nullptr);
     kept_ = true;
   }
   // The stepped state itself.
   StateView current(const SimState& s) {
-    const Particles& f = s.particles;
-    for (std::size_t i = 0; i < f.id.size(); ++i) {
-      const int j = f.id[i];
-      ix_[j] = f.x[i];
-      iy_[j] = f.y[i];
-      iu_[j] = f.u[i];
-      iv_[j] = f.v[i];
-      irho_[j] = f.rho[i];
-      ip_[j] = f.p[i];
-    }
+    by_id(s.particles, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data());
     return view(s.time);
   }
   // The state at t, with t_before <= t <= s.time for a kept step; the stepped state itself
@@ -92,6 +75,19 @@ class Sampler {
   }
 
  private:
+  // The particles' fields into arrays in the order of their ids (the pressure unless p is null).
+  static void by_id(const Particles& f, double* x, double* y, double* u, double* v, double* rho,
+                    double* p) {
+    for (std::size_t i = 0; i < f.id.size(); ++i) {
+      const int j = f.id[i];
+      x[j] = f.x[i];
+      y[j] = f.y[i];
+      u[j] = f.u[i];
+      v[j] = f.v[i];
+      rho[j] = f.rho[i];
+      if (p) p[j] = f.p[i];
+    }
+  }
   StateView view(double t) const {
     return {t, ix_.data(), iy_.data(), iu_.data(), iv_.data(), irho_.data(), ip_.data()};
   }

@@ -51,6 +51,7 @@ struct ChunkStep {
   const SimParams* p;
   SimState* s;
   Ab4History* h;
+  const Ab4Update* U;  // the step's update (update_of)
   GroundAccel a_g;
   std::atomic<int>* gathered;  // chunks whose records are written
   int chunk;
@@ -70,17 +71,9 @@ void run_chunk(void* context) {
   const PairJob job = pair_job(p, s, cs.a_g);
   cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
   ParticleRates& now = cs.h->slot[cs.h->head];
-  double* __restrict du = now.du.data();
-  double* __restrict dv = now.dv.data();
-  double* __restrict drho = now.drho.data();
   const SlotRange own = chunk_slots(p, nl, cs.chunk);
-  for (int r = own.first; r < own.last; ++r) {  // run_pass's copy into the slots
-    const int a = nl.group_rows[r];
-    du[r] = nl.sax[a] - cs.a_g.x;
-    dv[r] = nl.say[a] - (kGravity + cs.a_g.y);
-    drho[r] = nl.sdrho[a];
-  }
-  ab4_slots(update_of(p, s, *cs.h), own.first, own.last, cs.reduced);
+  copy_rates(nl, cs.a_g, own, now.du.data(), now.dv.data(), now.drho.data());
+  ab4_slots(*cs.U, own.first, own.last, cs.reduced);
 }
 
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
@@ -108,19 +101,14 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   } else {
     static_assert(NeighbourLists::kChunks == 2);
     std::atomic<int> gathered{0};
-    ChunkStep second{&p, &s, &h, a_g, &gathered, 1};
-    ChunkStep first{&p, &s, &h, a_g, &gathered, 0};
+    ChunkStep second{&p, &s, &h, &U, a_g, &gathered, 1};
+    ChunkStep first{&p, &s, &h, &U, a_g, &gathered, 0};
     worker->start(run_chunk, &second);
     run_chunk(&first);
     worker->wait();
     s.diagnostics.wall_force = first.wall + second.wall;
-    for (const ChunkStep* cs : {&first, &second}) {
-      R.max_dev = std::max(R.max_dev, cs->reduced.max_dev);
-      R.disp2 = std::max(R.disp2, cs->reduced.disp2);
-      R.speed2 = std::max(R.speed2, cs->reduced.speed2);
-      R.bounces += cs->reduced.bounces;
-      R.bad = std::max(R.bad, cs->reduced.bad);
-    }
+    join(R, first.reduced);
+    join(R, second.reduced);
   }
   R.disp2 = std::max(R.disp2, s.neighbours.max_displacement2);
   const double t_new = s.time + dt;

@@ -25,6 +25,15 @@ struct Ab4Reduced {
   T max_dev, disp2, speed2, bounces, bad;
 };
 
+// Folds what r found into `into`: the maxima, and the sum of the counts (exact).
+inline void join(Ab4Reduced<double>& into, const Ab4Reduced<double>& r) {
+  into.max_dev = into.max_dev < r.max_dev ? r.max_dev : into.max_dev;
+  into.disp2 = into.disp2 < r.disp2 ? r.disp2 : into.disp2;
+  into.speed2 = into.speed2 < r.speed2 ? r.speed2 : into.speed2;
+  into.bounces += r.bounces;
+  into.bad = into.bad < r.bad ? r.bad : into.bad;
+}
+
 // Updates slots [first, last), folding what it finds into R; the maxima and counts are exact
 // whatever the split into ranges or lanes.
 void ab4_slots(const Ab4Update& U, int first, int last, Ab4Reduced<double>& R);

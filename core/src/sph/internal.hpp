@@ -48,6 +48,13 @@ void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c);
 // acceleration a_g.
 PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g);
 
+// The pair sums of the rows of slots [slots.first, slots.last) into those slots (row r's
+// particle is in slot r, Particles): the accelerations with the body force per unit mass in the
+// tank frame (inertial -a_g.x along x, -(g + a_g.y) along y) into du and dv, the density rate
+// into drho; a null pointer skips its field.
+void copy_rates(const NeighbourLists& nl, GroundAccel a_g, SlotRange slots, double* du,
+                double* dv, double* drho);
+
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
 // one) and copies its sums from the rows into the particles' slots (row r's particle is in slot
 // r, Particles): the accelerations, with the body

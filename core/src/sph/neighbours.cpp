@@ -296,9 +296,7 @@ bool rebuild_if_needed(const SimParams& p, SimState& s) {
 }
 
 void update_neighbours(const SimParams& p, SimState& s) {
-  const NeighbourLists& nl = s.neighbours;
-  if (nl.rebuild_needed || 4.0 * nl.max_displacement2 > nl.skin * nl.skin) rebuild(p, s);
-  else gather(p, s);
+  if (!rebuild_if_needed(p, s)) gather(p, s);
 }
 
 }  // namespace sph

@@ -59,16 +59,21 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
   if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
-  // from the rows into the slots, with the body force per unit mass in the tank frame
-  // (inertial -a_g along x, gravity and the inertial -a_v along -y: -(g + a_v))
-  for (int r = 0; r < n; ++r) {  // row r's particle is in slot r (Particles)
-    const int a = nl.group_rows[r];
-    if constexpr (kMomentum) {
-      du_out[r] = nl.sax[a] - a_g.x;
-      dv_out[r] = nl.say[a] - (kGravity + a_g.y);
+  copy_rates(nl, a_g, {0, n}, kMomentum ? du_out : nullptr, kMomentum ? dv_out : nullptr,
+             kDensity ? drho_out : nullptr);
+}
+
+void copy_rates(const NeighbourLists& nl, GroundAccel a_g, SlotRange slots, double* du,
+                double* dv, double* drho) {
+  const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
+  if (du && dv)
+    for (int r = slots.first; r < slots.last; ++r) {
+      const int a = nl.group_rows[r];
+      du[r] = nl.sax[a] + fx;
+      dv[r] = nl.say[a] + fy;
     }
-    if constexpr (kDensity) drho_out[r] = nl.sdrho[a];
-  }
+  if (drho)
+    for (int r = slots.first; r < slots.last; ++r) drho[r] = nl.sdrho[nl.group_rows[r]];
 }
 
 

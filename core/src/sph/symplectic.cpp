@@ -154,30 +154,22 @@ void run_sym_chunk(void* context) {
     gather_chunk(p, s, cs.a_start, c);
     barrier(*cs.arrived, 2);
     pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
-    each([&](int r) {
-      K.g0[r] = nl.sdrho[nl.group_rows[r]];
-      drift(K, r, cs.reduced);
-    });
+    copy_rates(nl, cs.a_start, chunk_slots(p, nl, c), nullptr, nullptr, K.g0);
+    each([&](int r) { drift(K, r, cs.reduced); });
     return;
   }
   if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c);
   barrier(*cs.arrived, 1);
   const PairJob job = pair_job(p, s, cs.a_end);
   pair_groups(job, Pass::kGradient, g0, g1);
-  each([&](int r) {
-    K.g1[r] = nl.sdrho[nl.group_rows[r]];
-    density(p, K, r);
-  });
+  copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), nullptr, nullptr, K.g1);
+  each([&](int r) { density(p, K, r); });
   barrier(*cs.arrived, 2);
   gather_chunk(p, s, cs.a_end, c);
   barrier(*cs.arrived, 3);
   cs.wall = pair_groups(job, Pass::kForce, g0, g1);
-  each([&](int r) {
-    const int a = nl.group_rows[r];
-    K.fu[r] = nl.sax[a] - cs.a_end.x;
-    K.fv[r] = nl.say[a] - (kGravity + cs.a_end.y);
-    second_kick(K, r, cs.reduced);
-  });
+  copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), K.fu, K.fv, nullptr);
+  each([&](int r) { second_kick(K, r, cs.reduced); });
 }
 
 }  // namespace

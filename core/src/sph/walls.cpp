@@ -49,7 +49,7 @@ void MirroredGhosts::gather_pressure(const SimParams& p, SimState& s, GroundAcce
   for (int r = 0; r < n; ++r) nl.mat[4 * nl.group_rows[r] + 2] = prr[r];  // row r in slot r
   for (int j = 0; j < s.ghosts.count; ++j) {
     const int a = nl.ghost_slots[j];
-    nl.mat[4 * a + 2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);
+    nl.mat[4 * a + 2] = ghost_p_rho2(p, s, fx, fy, a, s.ghosts.source[nl.order[a] - n]);
   }
 }
 
