@@ -6,8 +6,8 @@
 //
 //   bench_converge [--cases sine05,sine15,elcentro] [--ladder 30,60,120,240] [--members 8]
 //                  [--finest-members 4] [--threads 2] [--duration S] [--scheme reference|paper|
-//                  fast|accurate] [--record RECORD.AT2] [--json OUT.json] [--cache DIR]
-//                  [--smoke]
+//                  fast|accurate] [--b-coefficient B] [--record RECORD.AT2] [--json OUT.json]
+//                  [--cache DIR] [--smoke]
 //
 // Cases, in the paper's tank (0.4 x 0.4 m, 0.1 m of water): sine05, 0.5 sin(2 pi t) m/s^2 for
 // 10 s (near the first mode, 1.13 Hz; run-up without roof contact); sine15, the same at
@@ -15,6 +15,10 @@
 // ensemble-mean peak elevation at 0.01 m and 0.39 m from the left wall, the ensemble-mean max
 // |base shear|, and the RMS difference of the ensemble-mean elevation at 0.01 m from the finest
 // level's over the window before the finest level's members decorrelate.
+//
+// --b-coefficient B sets the Tait stiffness of every level (seed eq. 13; c0 = sqrt(B g h_l), the
+// scheme's own, 200, when not given): roof impacts need c0 of ten times the largest speed
+// (docs/convergence.md, case ii).
 //
 // --cache DIR keeps each level's figures and ensemble-mean series in DIR (one file per case,
 // scheme, resolution, members and duration, written when the level finishes) and reads a level
@@ -56,6 +60,7 @@ struct Options {
   std::vector<int> ladder = {30, 60, 120, 240};
   int members = 8, finest_members = 4, threads = 2;
   double duration = -1.0;  // s; -1: the case's own
+  double b_coefficient = 0.0;  // 0: the scheme's own
   std::string scheme = "reference", json_out, cache;
   std::string record = std::string(SLOSH_SHARED_DIR) + "/data/ground_motions/I-ELC180.AT2";
 };
@@ -82,6 +87,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--threads") o.threads = std::stoi(value());
     else if (a == "--duration") o.duration = std::stod(value());
     else if (a == "--scheme") o.scheme = value();
+    else if (a == "--b-coefficient") o.b_coefficient = std::stod(value());
     else if (a == "--record") o.record = value();
     else if (a == "--json") o.json_out = value();
     else if (a == "--cache") o.cache = value();
@@ -99,6 +105,7 @@ Options parse(int argc, char** argv) {
     if (c != "sine05" && c != "sine15" && c != "elcentro") fail("unknown case " + c);
   if (o.ladder.size() < 3) fail("--ladder needs at least three resolutions");
   if (o.members < 2 || o.finest_members < 2) fail("ensembles need at least 2 members");
+  if (o.b_coefficient < 0.0) fail("--b-coefficient must be positive");
   return o;
 }
 
@@ -191,6 +198,7 @@ Level level_from_json(const json& j) {
 std::string cache_path(const Options& o, const std::string& c, int particles_x, int members) {
   std::ostringstream name;
   name << c << "-" << o.scheme << "-" << particles_x << "x-" << members << "m";
+  if (o.b_coefficient > 0) name << "-b" << o.b_coefficient;
   if (o.duration > 0) name << "-" << o.duration << "s";
   return (std::filesystem::path(o.cache) / (name.str() + ".json")).string();
 }
@@ -203,6 +211,7 @@ slosh::api::JobSpec level_job(const Options& o, const json& doc, int particles_x
     fail(e.what());
   }
   job.numerics = scheme_numerics(o.scheme, particles_x);
+  if (o.b_coefficient > 0) job.numerics.b_coefficient = o.b_coefficient;
   job.ensemble = slosh::core::EnsembleSpec{members, 1};
   return job;
 }
@@ -303,6 +312,7 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   json out = {{"scheme", o.scheme}, {"ladder", o.ladder}, {"members", o.members},
               {"finest_members", o.finest_members}, {"seed", 1}};
+  if (o.b_coefficient > 0) out["b_coefficient"] = o.b_coefficient;
   for (const std::string& c : o.cases) {
     const json doc = case_document(o, c);
     std::vector<Level> levels;

@@ -69,11 +69,17 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 // ---------------------------------------------------------------------------------------------
 // 1. A tank at rest stays at rest
 
+// What the lattice does at rest, and so what its verdict must say (below).
+enum class Rest {
+  kQuiet,   // stays below the lattice-noise floor: lattice_noise passes
+  kErupts,  // linearly unstable: it moves of itself, and lattice_noise says so
+  kEither,  // not robust: either, decided by round-off; the verdict must match what it did
+};
 struct RestCase {
   const char* name;
   KernelType kernel;
   double settle_time;        // s
-  bool expect_quiet;         // max speed below the lattice-noise floor (below)
+  Rest rest;
   double density_deviation;  // bound on max |rho/rho0 - 1|
   double surface_bound;      // bound on |eta| of gauges and outline, in particle spacings dx
 };
@@ -88,10 +94,19 @@ class SphRest : public ::testing::TestWithParam<RestCase> {};
 // every output time and from the outline at the end is flat within dx/2 (a particle's own
 // half-spacing; dx for the paper preset, see below), no energy is created (the energy balance of
 // docs/quality.md: with no forcing, whatever moves took its energy from the lattice's own
-// potential and elastic energy, so kinetic + potential + elastic never rises), and, for the
-// settled Wendland lattice, the largest particle speed stays below the lattice-noise floor of
-// the verdict, a tenth of a particle spacing per first-mode period (0.75 mm/s here: such a
-// speed moves nothing by a spacing within the record's first cycles).
+// potential and elastic energy, so kinetic + potential + elastic never rises; the speeds this
+// allows are bounded by the lattice's own energy, so no bound on speed is set by hand), and the
+// verdict's lattice_noise check tells what the lattice did. Its floor is a tenth of a particle
+// spacing per first-mode period (0.75 mm/s here: such a speed moves nothing by a spacing within
+// the record's first cycles), and with no forcing the check compares the largest rms particle
+// speed with it:
+//   - the settled Wendland lattice stays below it (its largest particle speed too), and the
+//     check passes;
+//   - the paper preset's lattice is linearly unstable (below): it must move of itself, and the
+//     check must fail, making the verdict "suspect";
+//   - the settled spiky lattice does either, by round-off (below); the check must agree with
+//     the rms speed of the final snapshot's velocities, which it bounds from above (it is the
+//     largest over the run), and flag it whenever that speed is above the floor.
 //
 // The paper preset is not at rest: the square lattice of the spiky kernel under positive
 // pressure is linearly unstable to a zigzag shear of alternate rows (about 43/s at the bottom
@@ -105,13 +120,14 @@ class SphRest : public ::testing::TestWithParam<RestCase> {};
 // with the gather-only one (dx = 6.7 mm), so dx/2 would test round-off. The same holds for the
 // settled spiky lattice (outline 1.3-3.3 mm in both builds). Measured maximum speeds over the 2 s (output
 // every 0.01 s):
-//   paper (spiky, no settling)           0.127 m/s, density deviation 0.0099
+//   paper (spiky, no settling)           0.13-0.14 m/s, density deviation 0.0094-0.0099
 //   spiky, settle 3 s (tau 0.1 s)        1.9e-4 m/s at 60 across with one summation order,
 //                                        0.0215 m/s with another (round-off only); 5e-4 at
 //                                        30, 1.4e-3 at 90, 0.036-0.05 at 120 across: settling
 //                                        the spiky lattice is not robust (it relaxes to a
-//                                        glassy state that can yield again), so only the
-//                                        paper's bounds are asserted for it
+//                                        glassy state that can yield again), so its
+//                                        speed is bounded by the energy balance and its
+//                                        verdict, as above
 //   Wendland C2, settle 0.5 s            2.3e-4 m/s (9e-5 at 120 across; 2.8e-3 without
 //                                        settling, the breathing of the initial lattice)
 TEST_P(SphRest, TankAtRestStaysAtRest) {
@@ -137,28 +153,54 @@ TEST_P(SphRest, TankAtRestStaysAtRest) {
     outline_max = std::max(outline_max, std::abs(q.y - p.tank.fill_height));
   EXPECT_LT(outline_max, c.surface_bound * p.dx);
 
-  // the lattice-noise floor of the verdict (slosh/core/quality.hpp): 0.1 dy per first-mode period
+  // the lattice-noise floor of the verdict (slosh/core/quality.cpp): 0.1 dy per first-mode period
   const double limit = 0.1 * p.dy * f1_paper();
   ASSERT_TRUE(r.quality);
-  for (const QualityCheck& q : r.quality->checks)
+  const QualityCheck* noise = nullptr;
+  bool all_ok = true;
+  for (const QualityCheck& q : r.quality->checks) {
     if (q.name == "energy_balance") {
       EXPECT_TRUE(q.ok) << c.name << ": energy created " << q.value;
     }
+    if (q.name == "lattice_noise") noise = &q;
+    all_ok = all_ok && q.ok;
+  }
+  ASSERT_NE(noise, nullptr);
+  EXPECT_EQ(r.quality->verdict, all_ok ? "ok" : "suspect");
+  // the rms speed of the final state, from the snapshot's velocities (the tank is at rest)
+  double v2 = 0.0;
+  for (const Vec2& u : r.snapshots[0].velocity) v2 += u.x * u.x + u.y * u.y;
+  const double v_rms = std::sqrt(v2 / double(r.snapshots[0].velocity.size()));
   std::printf(
-      "[ measured ] %s: max speed %.3g m/s (limit %.3g), density deviation %.4f, "
-      "gauges %.2g m, outline %.2g m (bound %.2g m)\n",
-      c.name, r.diagnostics.max_speed, limit, r.diagnostics.max_density_deviation, eta_max,
-      outline_max, c.surface_bound * p.dx);
-  if (c.expect_quiet) {
-    EXPECT_LT(r.diagnostics.max_speed, limit);
+      "[ measured ] %s: max speed %.3g m/s, final rms speed %.3g m/s (floor %.3g), "
+      "lattice_noise %.3g, density deviation %.4f, gauges %.2g m, outline %.2g m (bound %.2g m)\n",
+      c.name, r.diagnostics.max_speed, v_rms, limit, noise->value,
+      r.diagnostics.max_density_deviation, eta_max, outline_max, c.surface_bound * p.dx);
+  // the check's value is the largest rms speed over the floor, so at least the final one's
+  EXPECT_GE(noise->value, (1.0 - 1e-9) * v_rms / limit);
+  switch (c.rest) {
+    case Rest::kQuiet:
+      EXPECT_LT(r.diagnostics.max_speed, limit);
+      EXPECT_TRUE(noise->ok);
+      break;
+    case Rest::kErupts:
+      EXPECT_FALSE(noise->ok);
+      EXPECT_EQ(r.quality->verdict, "suspect");
+      break;
+    case Rest::kEither:
+      if (v_rms > limit) {
+        EXPECT_FALSE(noise->ok);
+      }
+      break;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     SphVariants, SphRest,
-    ::testing::Values(RestCase{"paper", KernelType::kSpiky, 0.0, false, 0.015, 1.0},
-                      RestCase{"spiky_settled", KernelType::kSpiky, 3.0, false, 0.01, 1.0},
-                      RestCase{"wendland_settled", KernelType::kWendlandC2, 0.5, true, 0.01, 0.5}),
+    ::testing::Values(RestCase{"paper", KernelType::kSpiky, 0.0, Rest::kErupts, 0.015, 1.0},
+                      RestCase{"spiky_settled", KernelType::kSpiky, 3.0, Rest::kEither, 0.01, 1.0},
+                      RestCase{"wendland_settled", KernelType::kWendlandC2, 0.5, Rest::kQuiet, 0.01,
+                               0.5}),
     [](const ::testing::TestParamInfo<RestCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------
@@ -349,6 +391,7 @@ struct DecayCase {
   double damping_max;  // bound on the measured damping ratio
   bool long_running = false;  // only with SLOSH_LONG_TESTS set (ctest -L long)
   int members = 1;     // ensemble members (perturbation seeds 0, 1, ...); the median is tested
+  KernelType kernel = KernelType::kSpiky;
 };
 void PrintTo(const DecayCase& c, std::ostream* os) { *os << c.name; }
 
@@ -365,12 +408,25 @@ class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
 //   60 x 15,  beta 4, A 0.3, 3.5 s:          +1.6%, 0.2%  (+1.2% over 4.5 s)
 //   120 x 30, beta 4, A 0.3, 3.5 s:          +0.86%, 0.15% (dt halved; the paper's h; 148 s,
 //                                            so only with ctest -L long)
-//   60 x 15,  beta 2, settled 3 s, A 0.1:    +5.2%, 0.1%  (2 mm at L/6); with another
-//                                            summation order +5.1%, 0.87%: the settled spiky
-//                                            lattice is not robust (SphRest), so its damping
-//                                            is bounded at 2% like the others
-//   (settled 3 s, A 0.3: +4.1%, 1.3%; Wendland C2 settled 0.5 s: +7.9%, 0.4%; at A 0.1
-//   +7.1%, 0.15%; at 120 x 30 +8.7%, 0.6%)
+//   60 x 15,  Wendland C2, beta 3, settled 0.5 s, A 0.1 (2 mm at L/6), 6 s:
+//                                            +1.20%, 0.23%; seeds 1 and 2 +1.12%, +1.25%,
+//                                            0.16%, 0.15% (beta 4: +0.57% to +0.70%,
+//                                            0.03-0.09%)
+//   60 x 15,  spiky, beta 2, settled 3 s, A 0.1: the unperturbed lattice +3.1%, 0.8%, seeds
+//                                            1-4 +10.4%, +3.1%, +25.2%, +22.5% with damping
+//                                            up to 5.7%: the settled spiky lattice yields
+//                                            again (SphRest), so a 2 mm wave on it measures
+//                                            round-off, and it is not a case here
+//   (Wendland C2, beta 2, settled 0.5 s: +7.9%, 0.4%; at A 0.1 +7.1%, 0.15%; at 120 x 30
+//   +8.7%, 0.6%)
+// The small-amplitude case is the linear regime proper (k eta = 0.02, where the nonlinear
+// frequency shift of Tadjbakhsh & Keller 1960 is 0.01%): its damping is the method's own, and
+// it is bounded by 0.5%, the convective damping the design codes assume (ACI 350.3, API 650,
+// ASCE 7, EN 1998-4; ../shared/THEORY.md section 4) and above the laminar value of this 2-D
+// tank, 0.11%: a model that damped the linear first mode more would lower the sloshing height
+// of a long record below the codes' own basis. At A = 0.3 the paper numerics damp more
+// (0.8-1.2%, falling with resolution and with amplitude), so there 2% only bounds a gross
+// dissipation; the frequency is what those cases measure.
 // The paper numerics cannot be measured at A = 0.1: the stirring of the zigzag instability
 // (SphRest) swamps a 2 mm wave. At A = 0.3 it can erupt early enough to swamp the 6 mm wave
 // too, and whether it does depends on round-off: over the unperturbed lattice and five
@@ -379,20 +435,20 @@ class SphFreeDecay : public ::testing::TestWithParam<DecayCase> {};
 // 6.4%) for the unperturbed lattice with the gather-only one; an earlier perturbation
 // generator gave two such outliers in six for the former loop. So that case takes
 // the median of three ensemble members: a property of the method, not of one round-off. The
-// damping at A = 0.3 is mostly amplitude-dependent (0.1% at
-// A = 0.1 once settled) and falls with resolution.
+// damping at A = 0.3 is mostly amplitude-dependent and falls with resolution.
 // The bias does not fall when dx is halved at fixed beta = h/dx: it is the discretisation error
 // of SPH sums with a fixed number of neighbours, which depends on h/dx only (Quinlan, Basa &
 // Lastiwka 2006), not the smoothing error, which falls with h. It falls when h/dx grows (beta
 // 3: +1.9%, 4: +1.2%; Wendland C2: +8.1%, +1.2%, +0.6% at beta 2, 3, 4). So the paper
-// resolution meets 5% at A = 0.3 (but a settled, small-amplitude wave is 5.2% stiff, asserted at
-// 6%), twice the resolution at the paper's beta does not meet 2% (it is asserted at 5%, the same
-// bias), and 2% is asserted where the neighbour count is raised.
+// resolution meets 5% at A = 0.3, twice the resolution at the paper's beta does not meet 2%
+// (it is asserted at 5%, the same bias), and 2% is asserted where the neighbour count is
+// raised (beta 4, or Wendland C2 at beta 3, the kernel of the presets other than the paper's
+// and of the reference scheme).
 TEST_P(SphFreeDecay, FirstModeFrequencyMatchesLinearTheory) {
   const DecayCase& c = GetParam();
   if (c.long_running && !std::getenv("SLOSH_LONG_TESTS"))
     GTEST_SKIP() << c.name << " takes minutes: run ctest -L long (sets SLOSH_LONG_TESTS)";
-  NumericsSpec n = numerics_at(c.particles_x, KernelType::kSpiky, c.settle_time);
+  NumericsSpec n = numerics_at(c.particles_x, c.kernel, c.settle_time);
   n.beta = c.beta;
   const SimParams p = params_for(n);
   const double pulse = 0.44, duration = c.duration;
@@ -431,7 +487,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(DecayCase{"nx60_beta2", 60, 2.0, 0.0, 0.3, 6.0, 0.05, 0.02, false, 3},
                       DecayCase{"nx120_beta2", 120, 2.0, 0.0, 0.3, 3.5, 0.05, 0.02},
                       DecayCase{"nx60_beta4", 60, 4.0, 0.0, 0.3, 3.5, 0.02, 0.02},
-                      DecayCase{"nx60_settled_small", 60, 2.0, 3.0, 0.1, 6.0, 0.06, 0.02},
+                      // the linear regime proper, on the lattice that stays at rest (SphRest)
+                      DecayCase{"nx60_wendland_beta3_settled_small", 60, 3.0, 0.5, 0.1, 6.0, 0.02,
+                                0.005, false, 1, KernelType::kWendlandC2},
                       // twice the resolution per axis with the paper's smoothing length h
                       DecayCase{"nx120_beta4", 120, 4.0, 0.0, 0.3, 3.5, 0.02, 0.02, true}),
     [](const ::testing::TestParamInfo<DecayCase>& info) { return std::string(info.param.name); });
