@@ -32,6 +32,10 @@ target_include_directories(slosh_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # -fno-math-errno lets sqrt be one instruction (it changes no value); the vector helpers are
 # internal and inlined, so the ABI note of -Wpsabi does not apply.
 set_source_files_properties(src/sph/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
+# the wall-pressure meter's loop over profile cells vectorises (the same values: no FMA, no
+# reassociation)
+set_source_files_properties(src/wall_loads.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-ftree-vectorize;-fvect-cost-model=dynamic;-ffp-contract=off")
 # the AB4 update likewise, on internal, inlined vectors of two, four and eight doubles
 set_source_files_properties(src/sph/ab4_update.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

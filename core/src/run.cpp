@@ -276,7 +276,11 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
       }
     }
   };
-  double pairs_sum = 0.0;  // pairs within h, summed over the samples
+  // pairs within h, summed over every kPairsEvery-th sample (a count over the whole list, a
+  // few per cent of a short-step run's time if taken at every sample)
+  constexpr std::size_t kPairsEvery = 16;
+  double pairs_sum = 0.0;
+  std::size_t pairs_counts = 0;
   // The energy balance (Diagnostics::ground_work): the work of the ground and the integral of
   // |a_g| at the start and the end of the last step, by the trapezoidal rule over each step
   // (second order, as the integrators), interpolated linearly to samples within a step.
@@ -302,7 +306,10 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
     diag.elastic_energy.push_back(elastic_energy(p, view.rho) - elastic0);
     diag.ground_work.push_back(work_before + w * (work - work_before));
     diag.ground_speed_bound.push_back(bound_before + w * (bound - bound_before));
-    pairs_sum += double(pairs_within_support(p, s));
+    if (result.time.size() % kPairsEvery == 0) {
+      pairs_sum += double(pairs_within_support(p, s));
+      ++pairs_counts;
+    }
     result.time.push_back(view.t);
     build_measure_grid(p, view.x, view.y, view.rho, grid);
     for (ProbeSeries& series : result.probes)
@@ -435,7 +442,7 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
                fluid.y[i] <= p.tank.height);
   diag.mass_final = p.mass * inside;
   diag.bounce_force_max_abs = bounce_peak;
-  diag.pairs_per_step = result.time.empty() ? 0.0 : pairs_sum / double(result.time.size());
+  diag.pairs_per_step = pairs_counts == 0 ? 0.0 : pairs_sum / double(pairs_counts);
   compute_peaks(result);
   result.force_max_abs = force_peak;
   result.force_t_max = force_peak_t;

@@ -37,6 +37,24 @@ void wall_coordinates(Wall w, double L, double H, double x, double y, double& s,
   }
 }
 
+// One particle (or image) at s = si along a wall and d from it (d2 = d^2) added to the profile
+// cells lo..hi, whose midpoints lie within the kernel's support of it: the weights
+// V W(r) and V W(r) (c0 + c1 s). W is WendlandC2Kernel::w written without its branch (the
+// cells are within the support, and a clamps to 0 at its edge, where w is 0 either way), so
+// that the loop over the cells vectorises; the values are w's.
+void scatter(double* __restrict num, double* __restrict den, int lo, int hi, double ds_cell,
+             double si, double d2, double volume, double c0, double c1,
+             const WendlandC2Kernel& kernel) {
+  const double h = kernel.h, norm = kernel.norm;
+  for (int k = lo; k <= hi; ++k) {
+    const double s = (k + 0.5) * ds_cell, ds = s - si;
+    const double q = std::sqrt(d2 + ds * ds) / h, a = std::max(1.0 - q, 0.0);
+    const double wk = volume * (norm * a * a * a * a * (1.0 + 4.0 * q));
+    num[k] += wk * (c0 + c1 * s);
+    den[k] += wk;
+  }
+}
+
 }  // namespace
 
 WallPressureMeter::WallPressureMeter(const SimParams& params, std::vector<PressureProbe> probes)
@@ -125,6 +143,8 @@ void WallPressureMeter::measure(const double* x, const double* y, const double* 
     const int cells = int(b.num.size());
     std::fill(b.num.begin(), b.num.end(), 0.0);
     std::fill(b.den.begin(), b.den.end(), 0.0);
+    double* const num = b.num.data();
+    double* const den = b.den.data();
     double xw0 = 0.0, yw0 = 0.0, xw1 = 0.0, yw1 = 0.0;  // the wall point at s = 0 and s = 1 m
     wall_point(wall, 0.0, xw0, yw0);
     wall_point(wall, 1.0, xw1, yw1);
@@ -148,12 +168,7 @@ void WallPressureMeter::measure(const double* x, const double* y, const double* 
         const double si = images[m];
         const int lo = std::max(0, int(std::ceil((si - reach) * inv_ds - 0.5)));
         const int hi = std::min(cells - 1, int(std::floor((si + reach) * inv_ds - 0.5)));
-        for (int k = lo; k <= hi; ++k) {
-          const double s = (k + 0.5) * b.ds, ds = s - si;
-          const double wk = volume * kernel.w(std::sqrt(dj * dj + ds * ds));
-          b.num[k] += wk * (c0 + c1 * s);
-          b.den[k] += wk;
-        }
+        scatter(num, den, lo, hi, b.ds, si, dj * dj, volume, c0, c1, kernel);
       }
     }
     for (int k = 0; k < cells; ++k) b.pressure[k] = b.den[k] >= kWet ? b.num[k] / b.den[k] : 0.0;

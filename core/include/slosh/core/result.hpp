@@ -116,7 +116,8 @@ struct Diagnostics {
                                         // sloshing period of the record, on average
   double pairs_per_step = 0.0;          // mean (fluid particle, neighbour) pairs closer than h,
                                         // each fluid pair counted from both sides: the kernel
-                                        // evaluations of a rate evaluation (at the samples)
+                                        // evaluations of a rate evaluation (at every 16th
+                                        // output sample, the first included)
   double mass_initial = 0.0;            // kg per m of breadth
   double mass_final = 0.0;              // kg per m of breadth
   std::vector<double> kinetic_energy;   // J per m of breadth, one per entry of RunResult::time
