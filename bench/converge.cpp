@@ -18,7 +18,9 @@
 //
 // --b-coefficient B sets the Tait stiffness of every level (seed eq. 13; c0 = sqrt(B g h_l), the
 // scheme's own, 200, when not given): roof impacts need c0 of ten times the largest speed
-// (docs/convergence.md, case ii).
+// (docs/convergence.md, case ii). The base shear's window (0.01 s) and the settling (0.5 s,
+// damping time 0.1 s) stay those of the paper's stiffness, so that every stiffness measures
+// the same quantity (a job scales both with the acoustic time unless given, docs/job.md).
 //
 // --cache DIR keeps each level's figures and ensemble-mean series in DIR (one file per case,
 // scheme, resolution, members and duration, written when the level finishes) and reads a level

@@ -24,11 +24,14 @@ inline std::vector<std::string> split_commas(const std::string& text) {
 }
 
 /// The paper's tank with the two wall gauges ("left" at 0.01 m, "right" at 0.39 m), sampled
-/// every 0.01 s, without excitation or numerics.
+/// every 0.01 s, the base shear averaged over 0.01 s (the job's default for this tank at the
+/// paper's stiffness, given here so that it stays the same for every scheme and stiffness:
+/// the job's default scales with the acoustic time, docs/job.md), without excitation or
+/// numerics.
 inline nlohmann::json paper_tank_job() {
   using nlohmann::json;
   return {{"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
-          {"output", {{"interval", 0.01},
+          {"output", {{"interval", 0.01}, {"force_window", 0.01},
                       {"probes", json::array({{{"name", "left"}, {"x", 0.01}},
                                               {{"name", "right"}, {"x", 0.39}}})}}}};
 }

@@ -85,7 +85,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
   PairWorker* const worker = s.worker.get();
   // (a rebuild moves the particles and their history: Particles)
   if (worker) rebuild_if_needed(p, s);
-  else update_neighbours(p, s);
+  else update_neighbours(p, s, &a_g);  // the records with their p/rho^2, in one walk
   h.head = (h.head + 1) & 3;
   h.count = std::min(h.count + 1, 4);
   // (unused history slots have zero coefficients, so the four-term sum holds at every order)

@@ -18,8 +18,9 @@ constexpr double kSkinFraction = 0.1;
 int ghost_capacity(const SimParams& p, double band);
 
 // Copies positions, velocities and densities of fluid and ghosts into cell order (the records
-// kin and mat).
-void gather(const SimParams& p, SimState& s);
+// kin and mat); with pressure_under, p/rho^2 too, the ghosts' under the body force of that
+// ground acceleration (what MirroredGhosts::gather_pressure() writes), in the same walk.
+void gather(const SimParams& p, SimState& s, const GroundAccel* pressure_under = nullptr);
 
 // Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather-only neighbour list
 // of each fluid particle (pairs closer than h + skin), the move of the particles into the slots
@@ -27,8 +28,9 @@ void gather(const SimParams& p, SimState& s);
 void rebuild(const SimParams& p, SimState& s);
 
 // Rebuilds the neighbour list when a particle has moved half the skin since the last rebuild,
-// else refreshes the gathered state of the fixed list.
-void update_neighbours(const SimParams& p, SimState& s);
+// else refreshes the gathered state of the fixed list; with pressure_under, the records' p/rho^2
+// too, as gather().
+void update_neighbours(const SimParams& p, SimState& s, const GroundAccel* pressure_under = nullptr);
 
 // The rebuild of update_neighbours alone: whether it rebuilt.
 bool rebuild_if_needed(const SimParams& p, SimState& s);
@@ -60,7 +62,9 @@ void copy_rates(const NeighbourLists& nl, GroundAccel a_g, SlotRange slots, doub
 // r, Particles): the accelerations, with the body
 // force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into
 // du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
-// rate into drho_out when it has one.
+// rate into drho_out when it has one. A pass with forces reads p/rho^2 from the records, which
+// the caller has gathered under a_g (gather() or update_neighbours() with it, or
+// MirroredGhosts::gather_pressure()).
 template <Pass kPass>
 void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
               double* drho_out);

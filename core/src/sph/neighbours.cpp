@@ -68,8 +68,8 @@ void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int 
 
 }  // namespace
 
-void gather(const SimParams& p, SimState& s) {
-  gather_range(p, s, {0, p.particles}, 0, s.ghosts.count, nullptr);
+void gather(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
+  gather_range(p, s, {0, p.particles}, 0, s.ghosts.count, pressure_under);
 }
 
 namespace {
@@ -295,8 +295,9 @@ bool rebuild_if_needed(const SimParams& p, SimState& s) {
   return true;
 }
 
-void update_neighbours(const SimParams& p, SimState& s) {
-  if (!rebuild_if_needed(p, s)) gather(p, s);
+void update_neighbours(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
+  if (!rebuild_if_needed(p, s)) gather(p, s, pressure_under);
+  else if (pressure_under) MirroredGhosts::gather_pressure(p, s, *pressure_under);
 }
 
 }  // namespace sph

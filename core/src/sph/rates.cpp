@@ -38,7 +38,6 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   const int n = p.particles;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
-  if constexpr (kMomentum) MirroredGhosts::gather_pressure(p, s, a_g);
   const sph::PairJob job = pair_job(p, s, a_g);
   // the groups in two fixed chunks (split at the rebuild), the second on the helper thread when
   // there is one; each group writes only its own rows' sums, and the two wall forces are added in
@@ -86,6 +85,7 @@ template void run_pass<Pass::kForce>(const SimParams&, SimState&, GroundAccel, d
 
 void compute_rates(const SimParams& p, SimState& s, GroundAccel a_g, ParticleRates& rates) {
   rates.resize(p.particles);
+  sph::MirroredGhosts::gather_pressure(p, s, a_g);
   sph::run_pass<sph::Pass::kFused>(p, s, a_g, rates.du.data(), rates.dv.data(),
                                    rates.drho.data());
 }

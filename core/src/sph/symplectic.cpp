@@ -187,6 +187,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
   if (!rates.current) {  // no rates of the current state yet: the first step, or after settling
     sph::update_neighbours(p, s);
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_start, nullptr, nullptr, g0);
+    sph::MirroredGhosts::gather_pressure(p, s, a_g_start);
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_start, fu, fv, nullptr);
     rates.current = true;
   } else if (!s.neighbours.kept_valid) {  // the lists were rebuilt since the last step
@@ -242,7 +243,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
     for (int i = 0; i < n; ++i) sph::density(p, K, i);
     // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
-    sph::gather(p, s);
+    sph::gather(p, s, &a_g_end);  // with p/rho^2 of the new density
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
     for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
   }
