@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The violent chart's table in docs/accuracy.md (section 9) and the violent-regime rows of
-api/src/resolution.cpp and the presets' violent figures in docs/job.md are those of docs/speed_violent.csv, the file that
+api/src/resolution.cpp and the presets' violent figures in docs/job.md and the README are those of
+docs/speed_violent.csv, the file that
 `bench_speed_vs_accuracy violent` wrote.
 
   check_violent_docs.py SOURCE_DIR [--print]
@@ -70,18 +71,19 @@ def main():
             fail(f"api/src/resolution.cpp lacks the violent row {row} ({label})")
     if violent.count("{core::KernelType::") != len(RESOLUTION_ROWS):
         fail("api/src/resolution.cpp has violent rows that docs/speed_violent.csv does not give")
-    # the presets' violent figures in the table of presets of docs/job.md
-    readme = open(os.path.join(source, "docs", "job.md"), encoding="utf-8").read()
-    for preset in ("paper", "fast", "accurate"):
-        r = by_label[preset]
-        def pct(x):
-            return f"{100 * float(x):+.1f} %".replace("-", "\u2212")
-        cells = f"| {pct(r['peak_error'])} | {pct(r['force_error'])} | {float(r['cpu_s']):.1f} s |"
-        if not any(line.startswith(f"| `{preset}` |") and line.endswith(cells)
-                   for line in readme.splitlines()):
-            fail(f"docs/job.md's row of {preset} does not end with {cells}")
+    # the presets' violent figures in the tables of presets of docs/job.md and the README
+    for name in ("docs/job.md", "README.md"):
+        text = open(os.path.join(source, name), encoding="utf-8").read()
+        for preset in ("paper", "fast", "accurate"):
+            r = by_label[preset]
+            def pct(x):
+                return f"{100 * float(x):+.1f} %".replace("-", "\u2212")
+            cells = f"| {pct(r['peak_error'])} | {pct(r['force_error'])} | {float(r['cpu_s']):.1f} s |"
+            if not any(line.startswith(f"| `{preset}`") and line.endswith(cells)
+                       for line in text.splitlines()):
+                fail(f"{name}'s row of {preset} does not end with {cells}")
     print("check_violent_docs: the violent table, the resolution rows and the presets of docs/job.md "
-          "are docs/speed_violent.csv")
+          "and the README are docs/speed_violent.csv")
 
 
 main()
