@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The table of the speed-accuracy sweeps (docs/accuracy.md, section 5) is that of
 docs/speed_linear.csv and docs/speed_faltinsen.csv, the files `bench_speed_vs_accuracy linear` and
-`faltinsen` wrote; and what the section says of the potential-flow family holds in those files:
-its frequency error shrinks with the grid and stays below that of every SPH configuration, and
+`faltinsen` wrote, and the presets' frequency errors in docs/job.md and the README are
+theirs; and what the section says of the potential-flow family holds in those files: its frequency error shrinks with the grid and stays below that of every SPH configuration, and
 at 40 x 10 and finer below 0.1 % (the grid error of the model's own convergence test,
 PotentialModel.FrequencyConvergesAtSecondOrderInSpace: below 1e-3 at 40 x 10).
 
@@ -85,6 +85,14 @@ def main():
     for label in family:
         if int(label.split("_")[1].split("x")[0]) >= 40 and float(linear[label]["error"]) >= 1e-3:
             fail(f"{label}: frequency error {linear[label]['error']} not below 0.1 %")
+    # the presets' frequency errors in the tables of presets of docs/job.md and the README
+    for name in ("docs/job.md", "README.md"):
+        text = open(os.path.join(source, name), encoding="utf-8").read()
+        for preset in ("paper", "fast", "accurate"):
+            v = f"{100 * float(linear[preset]['freq_error']):.2f} %"
+            if not any(line.startswith(f"| `{preset}`") and (f"| {v} |" in line or f"| +{v} |" in line)
+                       for line in text.splitlines()):
+                fail(f"{name}'s row of {preset} does not give the frequency error {v}")
     print(f"check_speed_docs: the table of the two sweeps is docs/accuracy.md's; the potential "
           f"family's frequency error {100 * errors[0]:.3f} % ... {100 * errors[-1]:.3f} %, below "
           f"the best SPH point's {100 * best_sph:.2f} %")
