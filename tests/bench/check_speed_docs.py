@@ -2,8 +2,9 @@
 """The table of the speed-accuracy sweeps (docs/accuracy.md, section 5) is that of
 docs/speed_linear.csv and docs/speed_faltinsen.csv, the files `bench_speed_vs_accuracy linear` and
 `faltinsen` wrote, and the presets' frequency errors in docs/job.md and the README are
-theirs; and what the section says of the potential-flow family holds in those files: its frequency error shrinks with the grid and stays below that of every SPH configuration, and
-at 40 x 10 and finer below 0.1 % (the grid error of the model's own convergence test,
+theirs; and what the section says of the potential-flow family holds in those files: its
+frequency error shrinks with the grid and stays below that of every SPH configuration, and at
+40 x 10 and finer below 0.1 % (the grid error of the model's own convergence test,
 PotentialModel.FrequencyConvergesAtSecondOrderInSpace: below 1e-3 at 40 x 10).
 
   check_speed_docs.py SOURCE_DIR [--print]
