@@ -1251,6 +1251,11 @@ components:
               description: >-
                 SPH, N/m: the largest |x-force of the bounce-back reflections on the liquid|,
                 time-averaged as the base shear, which does not contain it (docs/quality.md).
+            threads:
+              type: integer
+              description: >-
+                SPH: the threads the steps ran on, 1 or 2 (a single run of fewer than 500
+                particles stays on one: docs/performance.md, "Two threads").
             pairs_per_step:
               type: number
               description: >-

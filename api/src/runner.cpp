@@ -137,7 +137,10 @@ core::RunResult run_job(const JobSpec& job, const core::RunControl& control) {
   } else if (job.ensemble) {
     result = core::run_ensemble(sim_params(job), ground_motion(job), job.output, *job.ensemble, control);
   } else {
-    result = core::run_sph(sim_params(job), ground_motion(job), job.output, control);
+    const core::SimParams params = sim_params(job);
+    core::RunControl run_control = control;
+    if (params.particles < kShareableParticles) run_control.threads = 1;
+    result = core::run_sph(params, ground_motion(job), job.output, run_control);
   }
   result.model_choice = why;
   return result;

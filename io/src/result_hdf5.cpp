@@ -410,6 +410,7 @@ void write_contents(const Writer& w, hid_t file, const core::RunResult& result,
     w.attribute(g, "/diagnostics", "bounced_particles", d.bounced_particles);
     w.attribute(g, "/diagnostics", "bounced_repeatedly", d.bounced_repeatedly);
     w.attribute(g, "/diagnostics", "bounce_force_max_abs", d.bounce_force_max_abs);
+    w.attribute(g, "/diagnostics", "threads", std::int64_t{d.threads});
     w.attribute(g, "/diagnostics", "pairs_per_step", d.pairs_per_step);
     w.attribute(g, "/diagnostics", "mass_initial", d.mass_initial);
     w.attribute(g, "/diagnostics", "mass_final", d.mass_final);

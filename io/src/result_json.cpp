@@ -225,6 +225,7 @@ json result_to_json(const core::RunResult& result, const json& effective,
         {"bounced_particles", d.bounced_particles},
         {"bounced_repeatedly", d.bounced_repeatedly},
         {"bounce_force_max_abs", number(d.bounce_force_max_abs)},
+        {"threads", d.threads},
         {"pairs_per_step", d.pairs_per_step},
         {"mass_initial", number(d.mass_initial)},
         {"mass_final", number(d.mass_final)},
@@ -455,6 +456,7 @@ core::RunResult result_from_json(const nlohmann::json& doc) {
   r.diagnostics.bounced_particles = d.at("bounced_particles").get<std::int64_t>();
   // absent from results written before it existed
   r.diagnostics.pairs_per_step = d.contains("pairs_per_step") ? number(d.at("pairs_per_step")) : 0.0;
+  r.diagnostics.threads = d.value("threads", 1);
   r.diagnostics.mass_initial = number(d.at("mass_initial"));
   r.diagnostics.mass_final = number(d.at("mass_final"));
   r.diagnostics.kinetic_energy = numbers(d.at("kinetic_energy"));

@@ -123,5 +123,22 @@ INSTANTIATE_TEST_SUITE_P(Presets, Observation,
                                            Case{"accurate", 0.3}),
                          [](const auto& info) { return std::string(info.param.preset); });
 
+// Two threads where a step is long enough to share them, one below kShareableParticles: the
+// same bits either way, and diagnostics.threads says which ran (fast: 240 particles; paper: 900).
+TEST(Threads, ASmallRunStaysOnOneThreadWithTheSameBits) {
+  for (const auto& [preset, expected] : {std::pair{"fast", 1}, std::pair{"paper", 2}}) {
+    const JobSpec job = parse_job(base_job(preset, 0.05));
+    ASSERT_EQ(sim_params(job).particles < kShareableParticles, expected == 1) << preset;
+    core::RunControl one, two;
+    two.threads = 2;
+    const core::RunResult r1 = run_job(job, one), r2 = run_job(job, two);
+    ASSERT_EQ(r2.status, core::RunStatus::kSucceeded) << preset << ": " << r2.reason;
+    EXPECT_EQ(r1.diagnostics.threads, 1) << preset;
+    EXPECT_EQ(r2.diagnostics.threads, expected) << preset;
+    EXPECT_EQ(r2.probes[0].elevation, r1.probes[0].elevation) << preset;
+    EXPECT_EQ(r2.force, r1.force) << preset;
+  }
+}
+
 }  // namespace
 }  // namespace slosh::api

@@ -114,6 +114,7 @@ struct Diagnostics {
                                         // part of (the base shear is the ghosts' force)
   std::int64_t bounced_repeatedly = 0;  // particles reflected more than once per first-mode
                                         // sloshing period of the record, on average
+  int threads = 1;                      // threads the steps ran on (SPH)
   double pairs_per_step = 0.0;          // mean (fluid particle, neighbour) pairs closer than h,
                                         // each fluid pair counted from both sides: the kernel
                                         // evaluations of a rate evaluation (at every 16th
