@@ -74,24 +74,41 @@ def main():
                     fail(f"{case} {q}: an order for differences that do not shrink")
     # the presets against the finest level of each reference: case (i), and case (iii) once its
     # study is in docs/
-    tables = [("sine05", (("paper", "ensemble_spread_sine.json"), ("fast", "preset_sine05_fast.json"),
-                          ("accurate", "preset_sine05_accurate.json")))]
+    tables = [("sine05", "convergence_sine05.json",
+               (("paper", "ensemble_spread_sine.json"), ("fast", "preset_sine05_fast.json"),
+                ("accurate", "preset_sine05_accurate.json")))]
     if os.path.exists(os.path.join(source, "docs", "convergence_elcentro.json")):
-        tables.append(("elcentro", (("paper", "ensemble_spread_elcentro.json"),
-                                    ("fast", "preset_elcentro_fast.json"),
-                                    ("accurate", "preset_elcentro_accurate.json"))))
-    for case, presets in tables:
-        check_presets(source, doc, case, presets)
+        tables.append(("elcentro", "convergence_elcentro.json",
+                       (("paper", "ensemble_spread_elcentro.json"),
+                        ("fast", "preset_elcentro_fast.json"),
+                        ("accurate", "preset_elcentro_accurate.json"))))
+    # case (ii): the stiff reference, the presets' base shear only (every peak is the roof)
+    tables.append(("sine15", "convergence_sine15_b5000.json",
+                   (("fast", "preset_sine15_fast.json"), ("accurate", "preset_sine15_accurate.json"),
+                    ("paper", "preset_sine15_paper.json"))))
+    for case, reference, presets in tables:
+        check_presets(source, doc, case, reference, presets)
     print(f"check_convergence_docs: the tables of {', '.join(files)} and of the presets are in "
           "docs/convergence.md")
 
 
-def check_presets(source, doc, case, presets):
-    ref = json.load(open(os.path.join(source, "docs", f"convergence_{case}.json")))
+def check_presets(source, doc, case, reference, presets):
+    ref = json.load(open(os.path.join(source, "docs", reference)))
     finest = ref["cases"][case]["levels"][-1]
     for preset, name in presets:
         d = json.load(open(os.path.join(source, "docs", name)))
         e = d["ensembles"][str(d["members"])]
+        if case == "sine15":  # the base shear alone, or the divergence
+            if d["succeeded"] == 0:
+                row = (f"| `{preset}` | 0 of {d['members']} | diverged | "
+                       f"{d['wall_seconds']:.0f} s |")
+            else:
+                m, r = e["force"]["mean"], finest["force"]["mean"]
+                row = (f"| `{preset}` | {d['succeeded']} of {d['members']} | "
+                       f"{m:.1f} ({100 * (m / r - 1):+.0f} %) | {d['wall_seconds']:.0f} s |")
+            if row not in doc:
+                fail(f"docs/convergence.md lacks the row of {name}:\n{row}")
+            continue
         cells = []
         for q, digits in (("left", 4), ("right", 4), ("force", 1)):
             m, r = e[q]["mean"], finest[q]["mean"]
