@@ -1,6 +1,8 @@
 // The fast preset's error in the violent regime (docs/accuracy.md section 9) is what this build
 // gives: its 8-member ensemble on case (i) of docs/convergence.md, run here, against the row of
-// docs/speed_violent.csv that the chart and the README state.
+// docs/speed_violent.csv that the chart and the README state; and its ensemble on case (ii),
+// roof impacts, against docs/preset_sine15_fast.json and the stiff reference of
+// docs/convergence_sine15_b5000.json.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,6 +83,45 @@ TEST(ViolentError, TheFastPresetsEnsembleIsTheChartsRow) {
     const double stated = std::stod(row.at(mean)), spread = std::stod(row.at(sd));
     EXPECT_NEAR(got, stated, k * spread) << mean << " (sd " << spread << ")";
   }
+}
+
+// Case (ii) of docs/convergence.md, roof impacts (1.5 sin(2 pi t) m/s^2, 10 s): the fast
+// preset's 8-member ensemble is the one of docs/preset_sine15_fast.json (7 of 8 members ran
+// through, 42 % above the stiff reference's base shear) within the same three standard errors
+// of a difference of two means as above, and the stiff reference scheme's figure it is compared
+// with is docs/convergence_sine15_b5000.json's (read here, as the document states it).
+TEST(ViolentError, TheFastPresetsRoofImpactEnsembleIsTheDocumentsRow) {
+  const json stated = json::parse(std::ifstream(std::string(SLOSH_SOURCE_DIR) +
+                                                "/docs/preset_sine15_fast.json"));
+  const json reference = json::parse(std::ifstream(std::string(SLOSH_SOURCE_DIR) +
+                                                   "/docs/convergence_sine15_b5000.json"));
+  json accel = json::array();
+  for (int k = 0; k * 0.005 <= 10.0 + 1e-12; ++k) accel.push_back(1.5 * std::sin(2.0 * M_PI * k * 0.005));
+  const json doc = {
+      {"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
+      {"excitation", {{"record", {{"dt", 0.005}, {"accel", accel}, {"units", "m/s2"}}}}},
+      {"numerics", {{"preset", "fast"}}},
+      {"ensemble", {{"members", 8}, {"seed", 1}}},
+      {"output", {{"interval", 0.01}, {"force_window", 0.01},
+                  {"probes", json::array({{{"name", "left"}, {"x", 0.01}}, {{"name", "right"}, {"x", 0.39}}})}}}};
+  core::RunControl control;
+  control.threads = 2;
+  const core::RunResult r = run_job(parse_job(doc), control);
+  ASSERT_TRUE(r.ensemble);
+  const core::EnsembleResult& e = *r.ensemble;
+  ASSERT_GE(e.succeeded, 2) << "fewer than two members ran through";
+  const json& f = stated.at("ensembles").at("8").at("force");
+  const double mean = f.at("mean").get<double>(), sd = f.at("sd").get<double>();
+  const double n = stated.at("succeeded").get<double>(), m = e.succeeded;
+  EXPECT_NEAR(e.force_max_abs.mean, mean, 3.0 * sd * std::sqrt(1.0 / n + 1.0 / m))
+      << "sd " << sd << ", " << e.succeeded << " members ran through";
+  // above the stiff reference's finest level: the difference of the two means exceeds two
+  // standard errors of that difference (a 2.3 % chance for normal spreads if it did not)
+  const json& finest = reference.at("cases").at("sine15").at("levels").back().at("force");
+  const double ref = finest.at("mean").get<double>(), ref_se = finest.at("standard_error").get<double>();
+  std::printf("[ measured ] fast on roof impacts: max |base shear| %.1f N/m (%d of 8 members), "
+              "stiff reference %.1f +- %.1f N/m\n", e.force_max_abs.mean, e.succeeded, ref, ref_se);
+  EXPECT_GT(e.force_max_abs.mean - ref, 2.0 * std::hypot(e.force_max_abs.sd / std::sqrt(m), ref_se));
 }
 
 }  // namespace
