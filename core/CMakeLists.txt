@@ -35,7 +35,7 @@ set_source_files_properties(src/sph/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "
 # the wall-pressure meter's loop over profile cells vectorises (the same values: no FMA, no
 # reassociation)
 set_source_files_properties(src/wall_loads.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-ftree-vectorize;-fvect-cost-model=dynamic;-ffp-contract=off")
+  COMPILE_OPTIONS "-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>;-ffp-contract=off")
 # the AB4 update likewise, on internal, inlined vectors of two, four and eight doubles
 set_source_files_properties(src/sph/ab4_update.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
