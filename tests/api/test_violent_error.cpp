@@ -51,6 +51,25 @@ std::map<std::string, std::string> violent_row(const std::string& label) {
   return {};
 }
 
+// The fast preset's 8-member ensemble (seed 1, two at a time) in the paper's tank under
+// A sin(2 pi t) m/s^2 for 10 s, gauges at 0.01 m and 0.39 m, the base shear over 0.01 s (the
+// cases of bench/support/violent_cases.hpp).
+core::RunResult fast_ensemble(double amplitude) {
+  json accel = json::array();
+  for (int k = 0; k * 0.005 <= 10.0 + 1e-12; ++k)
+    accel.push_back(amplitude * std::sin(2.0 * M_PI * k * 0.005));
+  const json doc = {
+      {"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
+      {"excitation", {{"record", {{"dt", 0.005}, {"accel", accel}, {"units", "m/s2"}}}}},
+      {"numerics", {{"preset", "fast"}}},
+      {"ensemble", {{"members", 8}, {"seed", 1}}},
+      {"output", {{"interval", 0.01}, {"force_window", 0.01},
+                  {"probes", json::array({{{"name", "left"}, {"x", 0.01}}, {{"name", "right"}, {"x", 0.39}}})}}}};
+  core::RunControl control;
+  control.threads = 2;
+  return run_job(parse_job(doc), control);
+}
+
 // The ensemble is a sample of a chaotic flow: another build (another summation order) gives
 // another sample of the same distribution, so each mean may move by the standard error of the
 // difference of two 8-member means, sqrt(2) sd / sqrt(8); 3 of them (a 0.3 % chance for a
@@ -59,18 +78,7 @@ std::map<std::string, std::string> violent_row(const std::string& label) {
 TEST(ViolentError, TheFastPresetsEnsembleIsTheChartsRow) {
   const auto row = violent_row("fast");
   ASSERT_FALSE(row.empty()) << "docs/speed_violent.csv has no row fast";
-  json accel = json::array();
-  for (int k = 0; k * 0.005 <= 10.0 + 1e-12; ++k) accel.push_back(0.5 * std::sin(2.0 * M_PI * k * 0.005));
-  const json doc = {
-      {"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
-      {"excitation", {{"record", {{"dt", 0.005}, {"accel", accel}, {"units", "m/s2"}}}}},
-      {"numerics", {{"preset", "fast"}}},
-      {"ensemble", {{"members", 8}, {"seed", 1}}},
-      {"output", {{"interval", 0.01},
-                  {"probes", json::array({{{"name", "left"}, {"x", 0.01}}, {{"name", "right"}, {"x", 0.39}}})}}}};
-  core::RunControl control;
-  control.threads = 2;
-  const core::RunResult r = run_job(parse_job(doc), control);
+  const core::RunResult r = fast_ensemble(0.5);
   ASSERT_EQ(r.status, core::RunStatus::kSucceeded) << r.reason;
   ASSERT_TRUE(r.ensemble);
   const core::EnsembleResult& e = *r.ensemble;
@@ -95,18 +103,7 @@ TEST(ViolentError, TheFastPresetsRoofImpactEnsembleIsTheDocumentsRow) {
                                                 "/docs/preset_sine15_fast.json"));
   const json reference = json::parse(std::ifstream(std::string(SLOSH_SOURCE_DIR) +
                                                    "/docs/convergence_sine15_b5000.json"));
-  json accel = json::array();
-  for (int k = 0; k * 0.005 <= 10.0 + 1e-12; ++k) accel.push_back(1.5 * std::sin(2.0 * M_PI * k * 0.005));
-  const json doc = {
-      {"tank", {{"length", 0.4}, {"breadth", 0.3}, {"height", 0.4}, {"fill_height", 0.1}}},
-      {"excitation", {{"record", {{"dt", 0.005}, {"accel", accel}, {"units", "m/s2"}}}}},
-      {"numerics", {{"preset", "fast"}}},
-      {"ensemble", {{"members", 8}, {"seed", 1}}},
-      {"output", {{"interval", 0.01}, {"force_window", 0.01},
-                  {"probes", json::array({{{"name", "left"}, {"x", 0.01}}, {{"name", "right"}, {"x", 0.39}}})}}}};
-  core::RunControl control;
-  control.threads = 2;
-  const core::RunResult r = run_job(parse_job(doc), control);
+  const core::RunResult r = fast_ensemble(1.5);
   ASSERT_TRUE(r.ensemble);
   const core::EnsembleResult& e = *r.ensemble;
   ASSERT_GE(e.succeeded, 2) << "fewer than two members ran through";
