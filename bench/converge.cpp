@@ -89,7 +89,10 @@ Options parse(int argc, char** argv) {
     else if (a == "--threads") o.threads = std::stoi(value());
     else if (a == "--duration") o.duration = std::stod(value());
     else if (a == "--scheme") o.scheme = value();
-    else if (a == "--b-coefficient") o.b_coefficient = std::stod(value());
+    else if (a == "--b-coefficient") {
+      o.b_coefficient = std::stod(value());
+      if (!(o.b_coefficient > 0.0)) fail("--b-coefficient must be positive");
+    }
     else if (a == "--record") o.record = value();
     else if (a == "--json") o.json_out = value();
     else if (a == "--cache") o.cache = value();
@@ -107,7 +110,6 @@ Options parse(int argc, char** argv) {
     if (c != "sine05" && c != "sine15" && c != "elcentro") fail("unknown case " + c);
   if (o.ladder.size() < 3) fail("--ladder needs at least three resolutions");
   if (o.members < 2 || o.finest_members < 2) fail("ensembles need at least 2 members");
-  if (o.b_coefficient < 0.0) fail("--b-coefficient must be positive");
   return o;
 }
 

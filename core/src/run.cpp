@@ -228,7 +228,7 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
 
   SimState s = make_initial_state(p, control.perturbation_seed);
   set_threads(s, control.threads);
-  result.diagnostics.threads = control.threads >= 2 ? 2 : 1;
+  result.diagnostics.threads = s.worker.get() ? 2 : 1;
   Diagnostics& diag = result.diagnostics;
   diag.mass_initial = p.mass * p.particles;
   // optional settling at rest before the record starts (NumericsSpec::settle_time)

@@ -66,24 +66,7 @@ FreeOscillation analyse_free_oscillation(const std::vector<double>& t,
 
 Harmonic fit_harmonic(const std::vector<double>& t, const std::vector<double>& eta, double f,
                       double t0, double t1) {
-  double m[3][4] = {};
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < t0 || t[i] > t1) continue;
-    const double basis[3] = {std::cos(2 * kPi * f * t[i]), std::sin(2 * kPi * f * t[i]), 1.0};
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) m[r][c] += basis[r] * basis[c];
-      m[r][3] += basis[r] * eta[i];
-    }
-  }
-  // Gauss-Jordan elimination on the normal equations (symmetric positive definite)
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) {
-      if (k == r) continue;
-      const double q = m[k][r] / m[r][r];
-      for (int c = 0; c < 4; ++c) m[k][c] -= q * m[r][c];
-    }
-  const double a = m[0][3] / m[0][0], b = m[1][3] / m[1][1];
-  return {std::hypot(a, b), std::atan2(b, a)};
+  return fit_harmonics(t, eta, {f}, t0, t1)[0];
 }
 
 std::vector<Harmonic> fit_harmonics(const std::vector<double>& t, const std::vector<double>& eta,

@@ -39,17 +39,14 @@ void wall_coordinates(Wall w, double L, double H, double x, double y, double& s,
 
 // One particle (or image) at s = si along a wall and d from it (d2 = d^2) added to the profile
 // cells lo..hi, whose midpoints lie within the kernel's support of it: the weights
-// V W(r) and V W(r) (c0 + c1 s). W is WendlandC2Kernel::w written without its branch (the
-// cells are within the support, and a clamps to 0 at its edge, where w is 0 either way), so
-// that the loop over the cells vectorises; the values are w's.
+// V W(r) and V W(r) (c0 + c1 s), W without its branch (WendlandC2Kernel::w_within), so that the
+// loop over the cells vectorises.
 void scatter(double* __restrict num, double* __restrict den, int lo, int hi, double ds_cell,
              double si, double d2, double volume, double c0, double c1,
              const WendlandC2Kernel& kernel) {
-  const double h = kernel.h, norm = kernel.norm;
   for (int k = lo; k <= hi; ++k) {
     const double s = (k + 0.5) * ds_cell, ds = s - si;
-    const double q = std::sqrt(d2 + ds * ds) / h, a = std::max(1.0 - q, 0.0);
-    const double wk = volume * (norm * a * a * a * a * (1.0 + 4.0 * q));
+    const double wk = volume * kernel.w_within(std::sqrt(d2 + ds * ds));
     num[k] += wk * (c0 + c1 * s);
     den[k] += wk;
   }

@@ -3,6 +3,7 @@
 // the pair loop of the SPH engine (grad_factor, on SIMD vectors of doubles there), the
 // free-surface gauges (w) and the tests.
 
+#include <algorithm>
 #include <numbers>
 
 namespace slosh::core {
@@ -43,9 +44,11 @@ struct WendlandC2Kernel {
   explicit WendlandC2Kernel(double support) : h(support), norm(7.0 / (std::numbers::pi * support * support)) {}
 
   /// W(r) in 1/m^2.
-  double w(double r) const {
-    if (r >= h) return 0.0;
-    const double q = r / h, a = 1.0 - q;
+  double w(double r) const { return r >= h ? 0.0 : w_within(r); }
+  /// W(r) for a finite r >= 0 without a branch (1 - q clamped at 0 past the support, where W is
+  /// 0 either way), so that loops over it vectorise: the values of w().
+  double w_within(double r) const {
+    const double q = r / h, a = std::max(1.0 - q, 0.0);
     return norm * a * a * a * a * (1.0 + 4.0 * q);
   }
   /// (dW/dr) / r in 1/m^4 for 0 <= r < h: -20 norm (1 - q)^3 / R^2 (finite at r = 0). T is
