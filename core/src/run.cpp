@@ -287,14 +287,9 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
   // (second order, as the integrators), interpolated linearly to samples within a step.
   double work_before = 0.0, work = 0.0, bound_before = 0.0, bound = 0.0, t_step_before = t0;
   double potential0 = 0.0, elastic0 = 0.0;  // J/m, at the first sample
-  // the liquid's momentum, kg m/s per m, at the end of a step
-  struct Momentum {
-    double x = 0.0, y = 0.0;
-  };
-  auto momentum_of = [&p](const SimState& st) {
-    return Momentum{momentum(p, st.particles.u.data()), momentum(p, st.particles.v.data())};
-  };
-  Momentum liquid_momentum = momentum_of(s);
+  // the liquid's momentum, kg m/s per m, at the end of a step (the step's own sums,
+  // StateDiagnostics::momentum), first of the state at t0 once its lists are built
+  Momentum momentum_end;
   auto sample = [&](const StateView& view) {
     const double w = s.time > t_step_before
                          ? std::clamp((view.t - t_step_before) / (s.time - t_step_before), 0.0, 1.0)
@@ -330,6 +325,7 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
 
   // the state at t0, with the wall force of the initial rates
   refresh_neighbours(p, s);
+  momentum_end = liquid_momentum(p, s);
   ParticleRates initial_rates;
   compute_rates(p, s, motion.at(s.time), initial_rates);
   force.start(t0, s.diagnostics.wall_force, output.force_window, p.dt);
@@ -370,14 +366,14 @@ RunResult run_sph(const SimParams& p, const GroundMotion& motion, const OutputSp
         (next_snap < snap_times.size() && snap_times[next_snap] < s.time + dt - eps);
     if (observed) sampler.keep(s);
     const GroundAccel a_begin = motion.at(s.time), a_end = motion.at(s.time + dt);
-    const Momentum momentum_begin = liquid_momentum;
+    const Momentum momentum_begin = momentum_end;
     t_step_before = s.time;
     const StepStatus status = integrator.advance(p, s, dt, a_begin, a_end);
-    liquid_momentum = momentum_of(s);
+    momentum_end = s.diagnostics.momentum;
     work_before = work;
     bound_before = bound;
     work -= 0.5 * dt * (a_begin.x * momentum_begin.x + a_begin.y * momentum_begin.y +
-                        a_end.x * liquid_momentum.x + a_end.y * liquid_momentum.y);
+                        a_end.x * momentum_end.x + a_end.y * momentum_end.y);
     bound += 0.5 * dt * (std::hypot(a_begin.x, a_begin.y) + std::hypot(a_end.x, a_end.y));
     force.add_step(s.time, s.diagnostics.wall_force);
     bounce_force.add_step(s.time, s.diagnostics.bounce_force);

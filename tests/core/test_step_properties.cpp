@@ -82,6 +82,8 @@ TEST(SphStep, RunIsDeterministicForAnyThreadCount) {
     EXPECT_EQ(r->diagnostics.max_density_deviation, r1.diagnostics.max_density_deviation);
     EXPECT_EQ(r->diagnostics.bounce_events, r1.diagnostics.bounce_events);
     EXPECT_EQ(r->diagnostics.bounce_force_max_abs, r1.diagnostics.bounce_force_max_abs);
+    // the ground's work, from the momentum each chunk's thread sums over its own particles
+    EXPECT_EQ(r->diagnostics.ground_work, r1.diagnostics.ground_work);
     ASSERT_EQ(r->snapshots.size(), 1u);
     for (std::size_t i = 0; i < r1.snapshots[0].position.size(); ++i) {
       ASSERT_EQ(r->snapshots[0].position[i].x, r1.snapshots[0].position[i].x) << i;
@@ -202,6 +204,8 @@ TEST(SphStep, VariableStepIsDeterministicAndSamplesAtOutputTimes) {
   ASSERT_EQ(r1.status, RunStatus::kSucceeded) << r1.reason;
   EXPECT_EQ(r2.probes[0].elevation, r1.probes[0].elevation);
   EXPECT_EQ(r2.force, r1.force);
+  EXPECT_EQ(r2.diagnostics.ground_work, r1.diagnostics.ground_work);
+  EXPECT_GT(std::abs(r1.diagnostics.ground_work.back()), 0.0);  // the ground did work
   ASSERT_EQ(r1.time.size(), 51u);  // 0, 0.01, ..., 0.5
   for (std::size_t k = 0; k < r1.time.size(); ++k) EXPECT_NEAR(r1.time[k], 0.01 * double(k), 1e-12);
   ASSERT_EQ(r1.snapshots.size(), 2u);

@@ -57,6 +57,7 @@ struct ChunkStep {
   int chunk;
   double wall = 0.0;
   Ab4Reduced<double> reduced{};
+  VelocitySums velocity{};  // over the chunk's slots after its update
 };
 
 void run_chunk(void* context) {
@@ -74,6 +75,7 @@ void run_chunk(void* context) {
   const SlotRange own = chunk_slots(p, nl, cs.chunk);
   copy_rates(nl, cs.a_g, own, now.du.data(), now.dv.data(), now.drho.data());
   ab4_slots(*cs.U, own.first, own.last, cs.reduced);
+  cs.velocity = velocity_sums(s, own);
 }
 
 // One step of the seed paper's scheme: rates at the current state, AB4 for velocity and density
@@ -98,6 +100,7 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     run_pass<Pass::kFused>(p, s, a_g, h.slot[h.head].du.data(), h.slot[h.head].dv.data(),
                            h.slot[h.head].drho.data());
     ab4_slots(U, 0, n, R);
+    s.diagnostics.momentum = liquid_momentum(p, s);
   } else {
     static_assert(NeighbourLists::kChunks == 2);
     std::atomic<int> gathered{0};
@@ -107,6 +110,8 @@ StepStatus step_ab4(const SimParams& p, SimState& s, Ab4History& h, GroundAccel 
     run_chunk(&first);
     worker->wait();
     s.diagnostics.wall_force = first.wall + second.wall;
+    const VelocitySums sums[] = {first.velocity, second.velocity};
+    s.diagnostics.momentum = momentum_of(p, sums);
     join(R, first.reduced);
     join(R, second.reduced);
   }

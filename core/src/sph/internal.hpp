@@ -41,6 +41,15 @@ struct SlotRange {
 };
 SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c);
 
+// The sums of u and of v over the slots, four partial sums in slot order: a chunk's share of
+// liquid_momentum(), which its own thread takes at the end of its part of a step.
+struct VelocitySums {
+  double u = 0.0, v = 0.0;
+};
+VelocitySums velocity_sums(const SimState& s, SlotRange slots);
+// The momentum of the chunks' sums, added in chunk order (liquid_momentum()).
+Momentum momentum_of(const SimParams& p, const VelocitySums* chunks);
+
 // The records of chunk c's own sorted positions (its fluid rows and the ghosts among them),
 // with p/rho^2 (the ghosts' under the body force of a_g): the same values gather() and
 // MirroredGhosts::gather_pressure() write there, for the chunk's thread alone.

@@ -175,14 +175,41 @@ double elastic_energy(const SimParams& p, const double* rho) {
   return p.mass * p.b_tait / rho0 * sum;
 }
 
-double momentum(const SimParams& p, const double* u) {
+namespace sph {
+
+VelocitySums velocity_sums(const SimState& s, SlotRange slots) {
   // four partial sums in a fixed order (independent chains of additions, one vector)
-  double part[4] = {0.0, 0.0, 0.0, 0.0};
-  int i = 0;
-  for (; i + 4 <= p.particles; i += 4)
-    for (int l = 0; l < 4; ++l) part[l] += u[i + l];
-  for (; i < p.particles; ++i) part[0] += u[i];
-  return p.mass * ((part[0] + part[1]) + (part[2] + part[3]));
+  const double* __restrict u = s.particles.u.data();
+  const double* __restrict v = s.particles.v.data();
+  double pu[4] = {0.0, 0.0, 0.0, 0.0}, pv[4] = {0.0, 0.0, 0.0, 0.0};
+  int i = slots.first;
+  for (; i + 4 <= slots.last; i += 4) {
+    for (int l = 0; l < 4; ++l) pu[l] += u[i + l];
+    for (int l = 0; l < 4; ++l) pv[l] += v[i + l];
+  }
+  for (; i < slots.last; ++i) {
+    pu[0] += u[i];
+    pv[0] += v[i];
+  }
+  return {(pu[0] + pu[1]) + (pu[2] + pu[3]), (pv[0] + pv[1]) + (pv[2] + pv[3])};
+}
+
+Momentum momentum_of(const SimParams& p, const VelocitySums* chunks) {
+  double su = 0.0, sv = 0.0;
+  for (int c = 0; c < NeighbourLists::kChunks; ++c) {
+    su += chunks[c].u;
+    sv += chunks[c].v;
+  }
+  return {p.mass * su, p.mass * sv};
+}
+
+}  // namespace sph
+
+Momentum liquid_momentum(const SimParams& p, const SimState& s) {
+  sph::VelocitySums chunks[NeighbourLists::kChunks];
+  for (int c = 0; c < NeighbourLists::kChunks; ++c)
+    chunks[c] = sph::velocity_sums(s, sph::chunk_slots(p, s.neighbours, c));
+  return sph::momentum_of(p, chunks);
 }
 
 double kinetic_energy(const SimParams& p, const SimState& s) {

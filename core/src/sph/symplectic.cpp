@@ -126,6 +126,7 @@ struct SymChunk {
   bool rebuilt = false;
   double wall = 0.0;
   KdkReduced reduced{};
+  VelocitySums velocity{};  // over the chunk's slots at the end of task 1
 };
 
 void barrier(std::atomic<int>& arrived, int number) {
@@ -170,6 +171,7 @@ void run_sym_chunk(void* context) {
   cs.wall = pair_groups(job, Pass::kForce, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), K.fu, K.fv, nullptr);
   each([&](int r) { second_kick(K, r, cs.reduced); });
+  cs.velocity = velocity_sums(s, chunk_slots(p, nl, c));
 }
 
 }  // namespace
@@ -223,6 +225,8 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     worker->wait();
     s.neighbours.kept_valid = true;
     s.diagnostics.wall_force = first.wall + second.wall;
+    const sph::VelocitySums sums[] = {first.velocity, second.velocity};
+    s.diagnostics.momentum = sph::momentum_of(p, sums);
     R.check = {};
     sph::join(R, first.reduced);
     sph::join(R, second.reduced);
@@ -246,6 +250,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     sph::gather(p, s, &a_g_end);  // with p/rho^2 of the new density
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
     for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
+    s.diagnostics.momentum = liquid_momentum(p, s);
   }
   // the reflections' x-force: their changes of u summed in slot order, in a step that had
   // one

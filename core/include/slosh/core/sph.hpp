@@ -198,7 +198,14 @@ struct NeighbourLists {
 
 /// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
 /// step_density_deviation) and by the run's diagnostics.
+/// The liquid's momentum, kg m/s per metre of breadth.
+struct Momentum {
+  double x = 0.0, y = 0.0;  // sum m u, sum m v
+};
+
 struct StateDiagnostics {
+  Momentum momentum;                     // kg m/s per m, the liquid's after the last step
+                                         // (liquid_momentum), summed by each chunk's thread
   double wall_force = 0.0;               // N/m, x-force of the ghosts on the fluid at the
                                          // last rate evaluation (base shear)
   double max_density_deviation = 0.0;    // max |rho/rho0 - 1| so far
@@ -337,8 +344,9 @@ double potential_energy(const SimParams& params, const double* y);
 /// drho/dt of the continuity equation (Monaghan 2005, Rep. Prog. Phys. 68, sec. 4.3).
 double elastic_energy(const SimParams& params, const double* rho);
 
-/// The fluid's momentum along one axis, sum m u of the params.particles velocity components u[i]
-/// (m/s; the x-momentum for u, the y-momentum for v), kg m/s per metre of breadth.
-double momentum(const SimParams& params, const double* u);
+/// The momentum of a state whose lists are built (refresh_neighbours): each chunk's sums of u
+/// and v (four partial sums in slot order) added in chunk order, the values every step leaves
+/// in StateDiagnostics::momentum, whether its chunks ran on one thread or on two.
+Momentum liquid_momentum(const SimParams& params, const SimState& s);
 
 }  // namespace slosh::core
