@@ -14,6 +14,7 @@ add_library(slosh_core
   src/sph/symplectic.cpp
   src/free_surface.cpp
   src/wall_loads.cpp
+  src/wall_profile.cpp
   src/run.cpp
   src/ensemble.cpp
   src/quality.cpp
@@ -32,9 +33,9 @@ target_include_directories(slosh_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # -fno-math-errno lets sqrt be one instruction (it changes no value); the vector helpers are
 # internal and inlined, so the ABI note of -Wpsabi does not apply.
 set_source_files_properties(src/sph/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
-# the wall-pressure meter's loop over profile cells vectorises (the same values: no FMA, no
+# the wall-pressure meter's profile loop, built like the pair loop (the same values: no FMA, no
 # reassociation)
-set_source_files_properties(src/wall_loads.cpp PROPERTIES
+set_source_files_properties(src/wall_profile.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>;-ffp-contract=off")
 # the AB4 update likewise, on internal, inlined vectors of two, four and eight doubles
 set_source_files_properties(src/sph/ab4_update.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
@@ -46,6 +47,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/sph/pair_forces_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
   target_sources(slosh_core PRIVATE src/sph/ab4_update_avx2.cpp src/sph/ab4_update_avx512.cpp)
+  target_sources(slosh_core PRIVATE src/wall_profile_avx2.cpp src/wall_profile_avx512.cpp)
+  set_source_files_properties(src/wall_profile_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>")
+  set_source_files_properties(src/wall_profile_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off;-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>")
   set_source_files_properties(src/sph/ab4_update_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
   set_source_files_properties(src/sph/ab4_update_avx512.cpp PROPERTIES

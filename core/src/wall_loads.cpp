@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "slosh/core/kernel.hpp"
+#include "wall_profile.hpp"
 
 namespace slosh::core {
 namespace {
@@ -37,21 +38,6 @@ void wall_coordinates(Wall w, double L, double H, double x, double y, double& s,
   }
 }
 
-// One particle (or image) at s = si along a wall and d from it (d2 = d^2) added to the profile
-// cells lo..hi, whose midpoints lie within the kernel's support of it: the weights
-// V W(r) and V W(r) (c0 + c1 s), W without its branch (WendlandC2Kernel::w_within), so that the
-// loop over the cells vectorises.
-void scatter(double* __restrict num, double* __restrict den, int lo, int hi, double ds_cell,
-             double si, double d2, double volume, double c0, double c1,
-             const WendlandC2Kernel& kernel) {
-  for (int k = lo; k <= hi; ++k) {
-    const double s = (k + 0.5) * ds_cell, ds = s - si;
-    const double wk = volume * kernel.w_within(std::sqrt(d2 + ds * ds));
-    num[k] += wk * (c0 + c1 * s);
-    den[k] += wk;
-  }
-}
-
 }  // namespace
 
 WallPressureMeter::WallPressureMeter(const SimParams& params, std::vector<PressureProbe> probes)
@@ -68,10 +54,20 @@ WallPressureMeter::WallPressureMeter(const SimParams& params, std::vector<Pressu
     b.length = side_wall(Wall(w)) ? height_ : length_;
     const int cells = std::max(1, int(std::ceil(b.length / target)));
     b.ds = b.length / cells;
-    b.num.assign(cells, 0.0);
-    b.den.assign(cells, 0.0);
     b.pressure.assign(cells, 0.0);
     b.near.assign(particles_, 0);
+    // the bins of the images along the wall: one per cell, and reach_cells + 1 beyond each end
+    // for the images across the end walls (within h of them). An image within h of cell k's
+    // midpoint (k + 1/2) ds lies in cell k - m .. k + m for m = floor(h / ds + 1/2) (the
+    // 1e-9 keeps an image at h on the safe side of the rounding of h / ds).
+    b.reach_cells = int(std::floor(h_ / b.ds + 0.5 + 1e-9));
+    b.bins = cells + 2 * b.reach_cells + 2;
+    b.bin_start.assign(b.bins + 1, 0);
+    const std::size_t images = 3 * std::size_t(particles_);  // a particle and its two images
+    for (auto* f : {&b.image_s, &b.image_d2, &b.image_v, &b.image_c0, &b.image_c1, &b.sorted_s,
+                    &b.sorted_d2, &b.sorted_v, &b.sorted_c0, &b.sorted_c1})
+      f->assign(images, 0.0);
+    b.image_bin.assign(images, 0);
   }
 }
 
@@ -133,42 +129,65 @@ void WallPressureMeter::measure(const double* x, const double* y, const double* 
     if (y[j] < h) walls_[int(Wall::kBottom)].near[walls_[int(Wall::kBottom)].count++] = j;
     if (y[j] > height_ - h) walls_[int(Wall::kRoof)].near[walls_[int(Wall::kRoof)].count++] = j;
   }
-  // each wall's profile: every particle near it scattered to the cell midpoints within h
+  // each wall's profile. The images (each particle near the wall, and its images across the
+  // walls at the ends of this one within h of them) are put in bins of the cells along the
+  // wall (a stable counting sort), so that the images within h of a cell's midpoint lie in
+  // the bins of reach_cells cells either side of its own; each cell then sums its own
+  // (wall::profile). Scattering each image to the cells within its reach instead was bound
+  // by latency: consecutive images share cells, so each waited for the last one's sums.
+  const wall::ProfileFn profile = wall::profile_for_current_isa();
   for (int w = 0; w < 4; ++w) {
     Band& b = walls_[w];
     const Wall wall = Wall(w);
-    const int cells = int(b.num.size());
-    std::fill(b.num.begin(), b.num.end(), 0.0);
-    std::fill(b.den.begin(), b.den.end(), 0.0);
-    double* const num = b.num.data();
-    double* const den = b.den.data();
     double xw0 = 0.0, yw0 = 0.0, xw1 = 0.0, yw1 = 0.0;  // the wall point at s = 0 and s = 1 m
     wall_point(wall, 0.0, xw0, yw0);
     wall_point(wall, 1.0, xw1, yw1);
     const double dfds = fx * (xw1 - xw0) + fy * (yw1 - yw0);  // m/s^2, f . dr_w/ds
     const double inv_ds = 1.0 / b.ds;
+    const int offset = b.reach_cells + 1;  // the bin of cell 0
+    int images = 0;
     for (int n = 0; n < b.count; ++n) {
       const int j = b.near[n];
       double sj = 0.0, dj = 0.0;
       wall_coordinates(wall, length_, height_, x[j], y[j], sj, dj);
-      const double reach2 = h2 - dj * dj;
-      if (reach2 <= 0.0) continue;
-      const double reach = std::sqrt(reach2), volume = mass_ / rho[j];
+      if (dj * dj >= h2) continue;
+      const double volume = mass_ / rho[j];
       // the carried pressure is linear along the wall: value(s) = c0 + c1 s
       const double c0 = p[j] + rho[j] * (fx * (xw0 - x[j]) + fy * (yw0 - y[j]));
       const double c1 = rho[j] * dfds;
-      // the particle, and its images across the walls at the ends of this one within h of them
-      const double images[3] = {sj, -sj, 2.0 * b.length - sj};
-      const bool present[3] = {true, sj<h, sj> b.length - h};
+      const double at[3] = {sj, -sj, 2.0 * b.length - sj};
+      const bool present[3] = {true, sj < h, sj > b.length - h};
       for (int m = 0; m < 3; ++m) {
         if (!present[m]) continue;
-        const double si = images[m];
-        const int lo = std::max(0, int(std::ceil((si - reach) * inv_ds - 0.5)));
-        const int hi = std::min(cells - 1, int(std::floor((si + reach) * inv_ds - 0.5)));
-        scatter(num, den, lo, hi, b.ds, si, dj * dj, volume, c0, c1, kernel);
+        b.image_s[images] = at[m];
+        b.image_d2[images] = dj * dj;
+        b.image_v[images] = volume;
+        b.image_c0[images] = c0;
+        b.image_c1[images] = c1;
+        b.image_bin[images] =
+            std::clamp(int(std::floor(at[m] * inv_ds)) + offset, 0, b.bins - 1);
+        ++images;
       }
     }
-    for (int k = 0; k < cells; ++k) b.pressure[k] = b.den[k] >= kWet ? b.num[k] / b.den[k] : 0.0;
+    int* const start = b.bin_start.data();
+    std::fill(b.bin_start.begin(), b.bin_start.end(), 0);
+    for (int i = 0; i < images; ++i) ++start[b.image_bin[i] + 1];
+    for (int c = 0; c < b.bins; ++c) start[c + 1] += start[c];
+    // start[c] serves as the fill cursor of bin c, then is restored by one shift
+    for (int i = 0; i < images; ++i) {
+      const int to = start[b.image_bin[i]]++;
+      b.sorted_s[to] = b.image_s[i];
+      b.sorted_d2[to] = b.image_d2[i];
+      b.sorted_v[to] = b.image_v[i];
+      b.sorted_c0[to] = b.image_c0[i];
+      b.sorted_c1[to] = b.image_c1[i];
+    }
+    for (int c = b.bins; c > 0; --c) start[c] = start[c - 1];
+    start[0] = 0;
+    const wall::BinnedImages binned{b.sorted_s.data(),  b.sorted_d2.data(), b.sorted_v.data(),
+                                    b.sorted_c0.data(), b.sorted_c1.data(), start,
+                                    b.bins,             b.reach_cells};
+    profile(binned, int(b.pressure.size()), b.ds, kernel, kWet, b.pressure.data());
   }
   // the loads: midpoint-rule integrals of the profiles
   auto integral = [](const Band& b, auto lever) {

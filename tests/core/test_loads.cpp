@@ -14,6 +14,8 @@
 
 #include "records.hpp"
 #include "slosh/core/accelerogram.hpp"
+#include "slosh/core/isa.hpp"
+#include "slosh/core/kernel.hpp"
 #include "slosh/core/linear_model.hpp"
 #include "slosh/core/params.hpp"
 #include "slosh/core/run.hpp"
@@ -148,6 +150,86 @@ TEST(WallPressureMeter, HydrostaticLatticeReadsTheHydrostaticField) {
     std::printf("[ measured ] one measurement of the 900-particle lattice, %s gauges: %.2f us\n",
                 m == &bare ? "no" : "11", us);
   }
+}
+
+// The profile of every wall is the meter's definition (wall_loads.hpp) summed directly: over
+// every particle and its images across the two end walls, each with the branching kernel
+// WendlandC2Kernel::w, on a scrambled liquid that wets all four walls (a nearly full tank, each
+// particle moved by up to 0.4 dx and dy, densities within 2 % and pressures of either sign) under
+// a tilted body force. The meter bins the images along each wall and sums only those of a
+// cell's neighbouring bins, in another order: the two agree to round-off (1e-12 of the largest
+// carried pressure, for sums of some thirty terms of 1e-16 each), and a cell where the
+// denominator lies within 1e-9 of the wet threshold 1/4 is skipped (round-off may put it on
+// either side). The same bits on every instruction set the machine runs.
+TEST(WallPressureMeter, ProfileIsTheShepardSumOverEveryParticleAndImage) {
+  TankSpec tank;
+  tank.fill_height = 0.395;  // of 0.4: the roof is wet
+  NumericsSpec n = fast_numerics();
+  const SimParams p = derive_params(tank, FluidSpec{}, n);
+  SimState s = make_initial_state(p);
+  Particles& f = s.particles;
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {  // in [-1, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-52 - 1.0;
+  };
+  for (int j = 0; j < p.particles; ++j) {
+    f.x[j] = std::clamp(f.x[j] + 0.4 * p.dx * uniform(), 1e-6, p.tank.length - 1e-6);
+    f.y[j] = std::clamp(f.y[j] + 0.4 * p.dy * uniform(), 1e-6, p.tank.height - 1e-6);
+    f.rho[j] *= 1.0 + 0.02 * uniform();
+    f.p[j] = 2000.0 * uniform();
+  }
+  const double fx = 1.3, fy = -kGravity;
+  const WendlandC2Kernel kernel(p.h);
+  const double L = p.tank.length, H = p.tank.height;
+  const Isa before = current_isa();
+  std::vector<std::vector<double>> first(4);
+  for (Isa isa : {Isa::kAvx512, Isa::kAvx2, Isa::kBaseline}) {
+    if (!isa_supported(isa)) continue;
+    set_isa(isa);
+    WallPressureMeter meter(p, {});
+    meter.measure(f.x.data(), f.y.data(), f.rho.data(), f.p.data(), fx, fy);
+    int wet[4] = {0, 0, 0, 0}, dry = 0;
+    for (int w = 0; w < 4; ++w) {
+      const Wall wall = Wall(w);
+      const std::vector<double>& profile = meter.profile(wall);
+      if (first[w].empty()) first[w] = profile;
+      EXPECT_EQ(profile, first[w]) << to_string(isa) << ": not the same bits, wall " << w;
+      const double length = wall == Wall::kLeft || wall == Wall::kRight ? H : L;
+      const double ds = meter.profile_step(wall);
+      double largest = 0.0;
+      for (std::size_t k = 0; k < profile.size(); ++k) {
+        const double sk = (double(k) + 0.5) * ds;
+        // the wall point and the particles' coordinates along and from the wall
+        const double xw = wall == Wall::kLeft ? 0.0 : wall == Wall::kRight ? L : sk;
+        const double yw = wall == Wall::kBottom ? 0.0 : wall == Wall::kRoof ? H : sk;
+        double num = 0.0, den = 0.0;
+        for (int j = 0; j < p.particles; ++j) {
+          const bool side = wall == Wall::kLeft || wall == Wall::kRight;
+          const double sj = side ? f.y[j] : f.x[j];
+          const double dj = wall == Wall::kLeft     ? f.x[j]
+                            : wall == Wall::kRight  ? L - f.x[j]
+                            : wall == Wall::kBottom ? f.y[j]
+                                                    : H - f.y[j];
+          const double carried = f.p[j] + f.rho[j] * (fx * (xw - f.x[j]) + fy * (yw - f.y[j]));
+          largest = std::max(largest, std::abs(carried));
+          for (double si : {sj, -sj, 2.0 * length - sj}) {
+            const double wj = p.mass / f.rho[j] * kernel.w(std::hypot(dj, sk - si));
+            num += wj * carried;
+            den += wj;
+          }
+        }
+        if (std::abs(den - 0.25) < 1e-9) continue;
+        const double expected = den >= 0.25 ? num / den : 0.0;
+        EXPECT_NEAR(profile[k], expected, 1e-12 * largest) << "wall " << w << " cell " << k;
+        (den >= 0.25 ? wet[w] : dry) += 1;
+      }
+    }
+    // the comparison covers wet cells of every wall, the roof's included, and dry ones
+    for (int w = 0; w < 4; ++w) EXPECT_GT(wet[w], 10) << to_string(isa) << " wall " << w;
+    EXPECT_GT(dry, 0) << to_string(isa);
+  }
+  set_isa(before);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -59,9 +59,17 @@ class WallPressureMeter {
   struct Band {           // one wall: its profile and the particles within h of it
     double length = 0.0;  // m, along the wall
     double ds = 0.0;      // m, profile cell
-    std::vector<double> num, den, pressure;  // per cell: sums, Pa
-    std::vector<int> near;                   // particles within h (indices)
-    int count = 0;                           // entries of near in use
+    std::vector<double> pressure;  // Pa, per cell
+    std::vector<int> near;         // particles within h (indices)
+    int count = 0;                 // entries of near in use
+    // the images near the wall (wall_profile.hpp): along-wall position (m), squared distance
+    // from it (m^2), volume (m^2) and carried pressure c0 + c1 s (Pa, Pa/m), as found and
+    // their bins, then sorted by bin
+    int reach_cells = 0;  // floor(h / ds + 1/2): the cells of a cell's images either side
+    int bins = 0;         // the cells' and reach_cells + 1 beyond each end
+    std::vector<int> bin_start, image_bin;
+    std::vector<double> image_s, image_d2, image_v, image_c0, image_c1;
+    std::vector<double> sorted_s, sorted_d2, sorted_v, sorted_c0, sorted_c1;
   };
   // The wall point at s along a wall, in tank coordinates (m).
   void wall_point(Wall wall, double s, double& xw, double& yw) const;
