@@ -111,104 +111,137 @@ struct Sums {
   V x, y, r, wall;  // acceleration, density rate, and the ghosts' share of the x-force
 };
 
-// The pair interaction of seed eqs. 9, 10 and 12 (the kernel's grad_factor for eq. 4 or
-// Wendland C2), with the optional delta-SPH density diffusion of Molteni & Colagrossi (2009)
-// and Monaghan's (1992) artificial viscosity, summed over the entries k0 + kGroupLanes j (the
-// lanes of V from there) for j = 0, 1, ... while below k1: the entries of one row for vectors
-// of four, of both rows of a group for vectors of eight. Gather only: each particle sums the
-// contributions of all its neighbours b, no scatter. Entries beyond h (the Verlet skin and the
-// padding) and coincident pairs (r < 1e-12 h, whose gradient has no direction) contribute
-// exactly zero through masks, without branches.
-template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
-[[gnu::always_inline]] inline Sums<V> sums(const PairJob& J, const Kernel& kernel,
-                                           const Own<V>& A, int k0, int k1) {
-  using Mask = typename Lanes<V>::Mask;
-  constexpr bool kDensity = kPass != Pass::kForce;
-  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
-  constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
-  const double h2 = J.h * J.h, eta2 = 0.01 * h2, tiny2 = 1e-24 * h2;
-  const double visc = 2.0 * J.viscosity;  // seed eq. 12: 2 mu (times m_b / (rho_a rho_b))
-  const double diffusion = 2.0 * J.diffusion * J.h * J.c0;
-  const double artificial = J.artificial * J.h * J.c0;
+// The constants of the pair interaction, the same for every row.
+struct PairConstants {
+  double h2, eta2, tiny2;  // m^2: h^2, (0.1 h)^2, (1e-12 h)^2
+  double visc;             // 2 mu (seed eq. 12, times m_b / (rho_a rho_b))
+  double diffusion;        // 2 delta h c0
+  double artificial;       // alpha h c0
+};
+inline PairConstants pair_constants(const PairJob& J) {
+  const double h2 = J.h * J.h;
+  return {h2, 0.01 * h2, 1e-24 * h2, 2.0 * J.viscosity, 2.0 * J.diffusion * J.h * J.c0,
+          J.artificial * J.h * J.c0};
+}
+
+// What a row's sums use of its own particle beyond its values.
+template <class V>
+struct RowTerms {
+  V visc_a;    // 2 mu / rho_a
+  V k_a, q_a;  // the hydrostatic density's slope and curvature about a (below)
+};
+template <class V, bool kDiffusion>
+[[gnu::always_inline]] inline RowTerms<V> row_terms(const PairJob& J, const PairConstants& C,
+                                                    const Own<V>& A) {
   const V zero = {};
-  const V visc_a = visc * A.inv;
+  RowTerms<V> T{C.visc * A.inv, zero, zero};
   // The hydrostatic density rho^H(y) = rho0 (1 + rho0 g (h_l - y) / B)^(1/gamma) (the initial
   // state's) about a to second order: rho^H_b - rho^H_a = k_a r_y + q_a r_y^2 (r_y = y_a -
   // y_b), with k_a = -d rho^H / dy = rho0 rho_a g / (gamma (p_a + B)) and q_a = (1 - gamma)
   // k_a^2 / (2 rho_a), both in a's own density and pressure; times 1 or 0
   // (PairJob::hydrostatic_diffusion). Only the diffusion reads them.
-  [[maybe_unused]] V k_a = zero, q_a = zero;
   if constexpr (kDiffusion) {
-    k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * A.inv /
-          (A.p + J.b_tait * A.inv * A.inv);
-    q_a = 0.5 * (1.0 - J.gamma) * k_a * k_a * A.inv;
+    T.k_a = J.hydrostatic_diffusion * J.gravity_over_gamma * J.rho0 * A.inv /
+            (A.p + J.b_tait * A.inv * A.inv);
+    T.q_a = 0.5 * (1.0 - J.gamma) * T.k_a * T.k_a * A.inv;
   }
-  Sums<V> acc{zero, zero, zero, zero};
-  for (int k = k0; k < k1; k += kGroupLanes) {
-    // the list holds offsets into the records of four: 4 b
-    const Fields<V> kin = gather(static_cast<V*>(nullptr), J.kin, J.nb + k);  // x, y, u, v
-    const Fields<V> mat = gather(static_cast<V*>(nullptr), J.mat, J.nb + k);  // rho, 1/rho,
-                                                                              // p/rho^2, ghost
-    const V rx = A.x - kin.f0, ry = A.y - kin.f1;
-    V fac, w;        // (dW/dr)/r and (dW/dr) r / (r^2 + eta^2)
-    V inv_e = zero;  // 1 / (r^2 + eta^2)
-    if constexpr (kKept) {
-      fac = load<V>(J.kept_fac + k);
-      w = load<V>(J.kept_w + k);
-      if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + eta2);
-    } else {
-      const V r2 = rx * rx + ry * ry;
-      const Mask inside = (r2 < h2) & (r2 >= tiny2);
-      // one division, d = 1 / (r^2 (r^2 + eta^2)), gives 1/(r^2 + eta^2) = d r^2 and 1/r = r d
-      // (r^2 + eta^2); it runs beside the square root, not after it
-      const V e = r2 + eta2;
-      const V d = 1.0 / (r2 * e);
-      const V r = vsqrt(r2);
-      fac = inside ? kernel.grad_factor(r, r * (d * e)) : zero;
-      inv_e = inside ? d * r2 : zero;
-      w = fac * r2 * inv_e;
-      if constexpr (kPass == Pass::kGradient) {
-        store(J.kept_fac + k, fac);
-        store(J.kept_w + k, w);
-      }
-    }
-    const V gx = fac * rx, gy = fac * ry;  // grad_a W_ab
-    const V du = A.u - kin.f2, dv = A.v - kin.f3;
-    if constexpr (kDensity) {
-      // continuity, seed eq. 9
-      V dr = du * gx + dv * gy;
-      if constexpr (kDiffusion) {
-        // Molteni & Colagrossi (2009); with the hydrostatic form, Fourtakas et al. (2019) eq.
-        // 16: the dynamic density difference, fluid pairs only (k_a = 0 and the mask 1
-        // otherwise, which leaves the first form's values exactly as they are)
-        const V fluid = 1.0 - J.hydrostatic_diffusion * mat.f3;
-        dr += diffusion * ((mat.f0 - A.rho) - ry * (k_a + q_a * ry)) * (zero - w) * mat.f1 * fluid;
-      }
-      acc.r += dr;
-    }
-    if constexpr (kMomentum) {
-      // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
-      V pp = A.p + mat.f2;
-      if constexpr (kArtificial) {
-        // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
-        const V ur = du * rx + dv * ry;
-        const V rho_ab = 0.5 * (A.rho + mat.f0);
-        pp -= ur < 0.0 ? artificial * ur * inv_e / rho_ab : zero;
-      }
-      const V vis = visc_a * mat.f1 * w;
-      const V fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
-      acc.x += fx;
-      acc.y += fy;
-      acc.wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
+  return T;
+}
+
+// The pair interaction of seed eqs. 9, 10 and 12 (the kernel's grad_factor for eq. 4 or
+// Wendland C2), with the optional delta-SPH density diffusion of Molteni & Colagrossi (2009)
+// and Monaghan's (1992) artificial viscosity, of the entries k .. k + kGroupLanes - 1 (the
+// lanes of V from k), added to acc: the entries of one row for vectors of four, of both rows
+// of a group for vectors of eight. Gather only: each particle sums the contributions of all
+// its neighbours b, no scatter. Entries beyond h (the Verlet skin and the padding) and
+// coincident pairs (r < 1e-12 h, whose gradient has no direction) contribute exactly zero
+// through masks, without branches.
+template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
+[[gnu::always_inline]] inline void add_entries(const PairJob& J, const PairConstants& C,
+                                               const Kernel& kernel, const Own<V>& A,
+                                               const RowTerms<V>& T, int k, Sums<V>& acc) {
+  using Mask = typename Lanes<V>::Mask;
+  constexpr bool kDensity = kPass != Pass::kForce;
+  constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
+  constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
+  const V zero = {};
+  // the list holds offsets into the records of four: 4 b
+  const Fields<V> kin = gather(static_cast<V*>(nullptr), J.kin, J.nb + k);  // x, y, u, v
+  const Fields<V> mat = gather(static_cast<V*>(nullptr), J.mat, J.nb + k);  // rho, 1/rho,
+                                                                            // p/rho^2, ghost
+  const V rx = A.x - kin.f0, ry = A.y - kin.f1;
+  V fac, w;        // (dW/dr)/r and (dW/dr) r / (r^2 + eta^2)
+  V inv_e = zero;  // 1 / (r^2 + eta^2)
+  if constexpr (kKept) {
+    fac = load<V>(J.kept_fac + k);
+    w = load<V>(J.kept_w + k);
+    if constexpr (kArtificial && kMomentum) inv_e = 1.0 / (rx * rx + ry * ry + C.eta2);
+  } else {
+    const V r2 = rx * rx + ry * ry;
+    const Mask inside = (r2 < C.h2) & (r2 >= C.tiny2);
+    // one division, d = 1 / (r^2 (r^2 + eta^2)), gives 1/(r^2 + eta^2) = d r^2 and 1/r = r d
+    // (r^2 + eta^2); it runs beside the square root, not after it
+    const V e = r2 + C.eta2;
+    const V d = 1.0 / (r2 * e);
+    const V r = vsqrt(r2);
+    fac = inside ? kernel.grad_factor(r, r * (d * e)) : zero;
+    inv_e = inside ? d * r2 : zero;
+    w = fac * r2 * inv_e;
+    if constexpr (kPass == Pass::kGradient) {
+      store(J.kept_fac + k, fac);
+      store(J.kept_w + k, w);
     }
   }
+  const V gx = fac * rx, gy = fac * ry;  // grad_a W_ab
+  const V du = A.u - kin.f2, dv = A.v - kin.f3;
+  if constexpr (kDensity) {
+    // continuity, seed eq. 9
+    V dr = du * gx + dv * gy;
+    if constexpr (kDiffusion) {
+      // Molteni & Colagrossi (2009); with the hydrostatic form, Fourtakas et al. (2019) eq.
+      // 16: the dynamic density difference, fluid pairs only (k_a = 0 and the mask 1
+      // otherwise, which leaves the first form's values exactly as they are)
+      const V fluid = 1.0 - J.hydrostatic_diffusion * mat.f3;
+      dr += C.diffusion * ((mat.f0 - A.rho) - ry * (T.k_a + T.q_a * ry)) * (zero - w) * mat.f1 *
+            fluid;
+    }
+    acc.r += dr;
+  }
+  if constexpr (kMomentum) {
+    // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
+    V pp = A.p + mat.f2;
+    if constexpr (kArtificial) {
+      // Pi_ab = -alpha h c0 (u_ab . r_ab) / (rho_ab (r^2 + eta^2)) for approaching pairs
+      const V ur = du * rx + dv * ry;
+      const V rho_ab = 0.5 * (A.rho + mat.f0);
+      pp -= ur < 0.0 ? C.artificial * ur * inv_e / rho_ab : zero;
+    }
+    const V vis = T.visc_a * mat.f1 * w;
+    const V fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
+    acc.x += fx;
+    acc.y += fy;
+    acc.wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
+  }
+}
+
+// The sums of the entries k0 + kGroupLanes j (j = 0, 1, ...) below k1.
+template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
+[[gnu::always_inline]] inline Sums<V> sums(const PairJob& J, const PairConstants& C,
+                                           const Kernel& kernel, const Own<V>& A, int k0,
+                                           int k1) {
+  const RowTerms<V> T = row_terms<V, kDiffusion>(J, C, A);
+  Sums<V> acc{};
+  for (int k = k0; k < k1; k += kGroupLanes)
+    add_entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, A, T, k, acc);
   return acc;
 }
 
 // Groups [g0, g1): with AVX-512 both rows of a group at once in vectors of eight, which halves
 // the instructions per entry and gives the processor two independent chains of a row's short
-// loop (about twelve entries at beta = 2) to overlap; otherwise row by row in vectors of four.
-// Every particle has the same mass m_b = mass, so it multiplies the sums once, at the end.
+// loop (about twelve entries at beta = 2) to overlap, and two groups at a time, their entries'
+// steps alternating (the same operations in the same order for each group: the same bits), so
+// that four chains are in flight; otherwise row by row in vectors of four. Every particle has
+// the same mass m_b = mass, so it multiplies the sums once, at the end.
 template <class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
 double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
   constexpr bool kDensity = kPass != Pass::kForce;
@@ -220,36 +253,63 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
   using V = v4;
   constexpr int kPasses = kGroupRows;  // one loop per row
 #endif
+  const PairConstants C = pair_constants(J);
   const double mass = J.mass;
   double wall_force = 0.0;
-  for (int g = g0; g < g1; ++g) {
-    const int k0 = J.start[g], k1 = J.start[g + 1];
+  // row q's values (and, for vectors of eight, the group's second row's) of group g
+  auto own = [&J](int g, int q) {
     const int* rows = J.rows + kGroupRows * g;
-    for (int q = 0; q < kPasses; ++q) {
-      const double* k_first = J.kin + 4 * rows[q];
-      const double* k_second = J.kin + 4 * rows[kGroupRows - 1];
-      const double* m_first = J.mat + 4 * rows[q];
-      const double* m_second = J.mat + 4 * rows[kGroupRows - 1];
-      V* const tag = nullptr;
-      const Own<V> A{row_value(tag, k_first, k_second),         row_value(tag, k_first + 1, k_second + 1),
-                     row_value(tag, k_first + 2, k_second + 2), row_value(tag, k_first + 3, k_second + 3),
-                     row_value(tag, m_first, m_second),         row_value(tag, m_first + 1, m_second + 1),
-                     row_value(tag, m_first + 2, m_second + 2)};
-      const Sums<V> S =
-          sums<V, Kernel, kDiffusion, kArtificial, kPass>(J, kernel, A, k0 + kLanes * q, k1);
-      // the rows of these lanes: lanes 4r..4r+3 hold row q + r
-      for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
-        const int a = rows[q + r], l0 = kLanes * r;
-        if constexpr (kMomentum) {
-          J.ax[a] = mass * row_sum(S.x, l0);
-          J.ay[a] = mass * row_sum(S.y, l0);
-          // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
-          // zero)
-          wall_force += mass * (mass * row_sum(S.wall, l0));
-        }
-        if constexpr (kDensity) J.ar[a] = mass * row_sum(S.r, l0);
+    const double* k_first = J.kin + 4 * rows[q];
+    const double* k_second = J.kin + 4 * rows[kGroupRows - 1];
+    const double* m_first = J.mat + 4 * rows[q];
+    const double* m_second = J.mat + 4 * rows[kGroupRows - 1];
+    V* const tag = nullptr;
+    return Own<V>{row_value(tag, k_first, k_second),         row_value(tag, k_first + 1, k_second + 1),
+                  row_value(tag, k_first + 2, k_second + 2), row_value(tag, k_first + 3, k_second + 3),
+                  row_value(tag, m_first, m_second),         row_value(tag, m_first + 1, m_second + 1),
+                  row_value(tag, m_first + 2, m_second + 2)};
+  };
+  // the sums of row q (and the second) of group g to the rows' outputs: lanes 4r..4r+3 hold
+  // row q + r
+  auto finish = [&J, mass, &wall_force](int g, int q, const Sums<V>& S) {
+    const int* rows = J.rows + kGroupRows * g;
+    for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
+      const int a = rows[q + r], l0 = kLanes * r;
+      if constexpr (kMomentum) {
+        J.ax[a] = mass * row_sum(S.x, l0);
+        J.ay[a] = mass * row_sum(S.y, l0);
+        // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
+        // zero)
+        wall_force += mass * (mass * row_sum(S.wall, l0));
       }
+      if constexpr (kDensity) J.ar[a] = mass * row_sum(S.r, l0);
     }
+  };
+  int g = g0;
+#if defined(SLOSH_WIDE)
+  for (; g + 1 < g1; g += 2) {
+    const Own<V> A = own(g, 0), B = own(g + 1, 0);
+    const RowTerms<V> TA = row_terms<V, kDiffusion>(J, C, A), TB = row_terms<V, kDiffusion>(J, C, B);
+    Sums<V> sa{}, sb{};
+    int ka = J.start[g], kb = J.start[g + 1];
+    const int a1 = J.start[g + 1], b1 = J.start[g + 2];
+    for (; ka < a1 && kb < b1; ka += kGroupLanes, kb += kGroupLanes) {
+      add_entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, A, TA, ka, sa);
+      add_entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, B, TB, kb, sb);
+    }
+    for (; ka < a1; ka += kGroupLanes)
+      add_entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, A, TA, ka, sa);
+    for (; kb < b1; kb += kGroupLanes)
+      add_entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, B, TB, kb, sb);
+    finish(g, 0, sa);
+    finish(g + 1, 0, sb);
+  }
+#endif
+  for (; g < g1; ++g) {
+    const int k0 = J.start[g], k1 = J.start[g + 1];
+    for (int q = 0; q < kPasses; ++q)
+      finish(g, q, sums<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, own(g, q),
+                                                                     k0 + kLanes * q, k1));
   }
   return wall_force;
 }
