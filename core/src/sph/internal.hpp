@@ -17,10 +17,23 @@ constexpr double kSkinFraction = 0.1;
 // is at least 2(h + skin) long and high, otherwise all four walls and four corners.
 int ghost_capacity(const SimParams& p, double band);
 
+// The fields of the records (kin and mat) a gather writes. A step whose integrator changes
+// some fields only (the symplectic kick changes the velocities, the drift the positions, the
+// density update the densities) refreshes those, the others being already in the records.
+enum RecordFields : int {
+  kRecordPositions = 1,   // x, y
+  kRecordVelocities = 2,  // u, v
+  kRecordDensities = 4,   // rho, 1/rho, and p/rho^2 when asked
+  kRecordAll = 7,
+};
+
 // Copies positions, velocities and densities of fluid and ghosts into cell order (the records
 // kin and mat); with pressure_under, p/rho^2 too, the ghosts' under the body force of that
 // ground acceleration (what MirroredGhosts::gather_pressure() writes), in the same walk.
 void gather(const SimParams& p, SimState& s, const GroundAccel* pressure_under = nullptr);
+// The same for the given fields alone (p/rho^2 with the densities).
+void gather_fields(const SimParams& p, SimState& s, RecordFields fields,
+                   const GroundAccel* pressure_under = nullptr);
 
 // Ghosts, cell-linked list (counting sort, cell edge h + skin), the gather-only neighbour list
 // of each fluid particle (pairs closer than h + skin), the move of the particles into the slots
@@ -53,7 +66,8 @@ Momentum momentum_of(const SimParams& p, const VelocitySums* chunks);
 // The records of chunk c's own sorted positions (its fluid rows and the ghosts among them),
 // with p/rho^2 (the ghosts' under the body force of a_g): the same values gather() and
 // MirroredGhosts::gather_pressure() write there, for the chunk's thread alone.
-void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c);
+void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c,
+                  RecordFields fields = kRecordAll);
 
 // The pair loop's inputs and outputs for the state's neighbour structure under ground
 // acceleration a_g.

@@ -18,12 +18,16 @@ int ghost_capacity(const SimParams& p, double band) {
 namespace {
 
 // The records of fluid slots [slots.first, slots.last) and of the ghosts ghost_slots[g0, g1):
-// positions, velocities, densities and their reciprocals; with pressure_under, p/rho^2 too,
-// the ghosts' under the body force of that ground acceleration (the values
-// MirroredGhosts::gather_pressure() writes). The reciprocals and p/rho^2 of the slots are
-// computed once per particle first, on vectors; the records then take no branch on the kind.
+// the fields F (RecordFields) of them, positions, velocities, and densities with their
+// reciprocals; with pressure_under and the densities, p/rho^2 too, the ghosts' under the body
+// force of that ground acceleration (the values MirroredGhosts::gather_pressure() writes). The
+// reciprocals and p/rho^2 of the slots are computed once per particle first, on vectors; the
+// records then take no branch on the kind.
+template <int F>
 void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int g1,
                   const GroundAccel* pressure_under) {
+  constexpr bool kPositions = F & kRecordPositions, kVelocities = F & kRecordVelocities,
+                 kDensities = F & kRecordDensities;
   const Particles& fluid = s.particles;
   const WallGhosts& ghosts = s.ghosts;
   NeighbourLists& nl = s.neighbours;
@@ -35,41 +39,77 @@ void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int 
   const double* __restrict rho = fluid.rho.data();
   const double* __restrict pres = fluid.p.data();
   const bool every_slot = slots.first == 0 && slots.last == n;
-  for (int k = slots.first; k < slots.last; ++k) inv[k] = 1.0 / rho[k];
-  if (pressure_under)
-    for (int k = slots.first; k < slots.last; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);
+  const bool with_pressure = kDensities && pressure_under;
+  if constexpr (kDensities) {
+    for (int k = slots.first; k < slots.last; ++k) inv[k] = 1.0 / rho[k];
+    if (with_pressure)
+      for (int k = slots.first; k < slots.last; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);
+  }
   for (int r = slots.first; r < slots.last; ++r) {  // slot r's record (Particles)
     double* q = kin + 4 * nl.group_rows[r];
     double* m = mat + 4 * nl.group_rows[r];
-    q[0] = fluid.x[r];
-    q[1] = fluid.y[r];
-    q[2] = fluid.u[r];
-    q[3] = fluid.v[r];
-    m[0] = rho[r];
-    m[1] = inv[r];
-    if (pressure_under) m[2] = prr[r];
+    if constexpr (kPositions) {
+      q[0] = fluid.x[r];
+      q[1] = fluid.y[r];
+    }
+    if constexpr (kVelocities) {
+      q[2] = fluid.u[r];
+      q[3] = fluid.v[r];
+    }
+    if constexpr (kDensities) {
+      m[0] = rho[r];
+      m[1] = inv[r];
+      if (with_pressure) m[2] = prr[r];
+    }
   }
-  const double fx = pressure_under ? -pressure_under->x : 0.0;  // m/s^2, the tank frame's
-  const double fy = pressure_under ? -(kGravity + pressure_under->y) : 0.0;  // body force
+  const double fx = with_pressure ? -pressure_under->x : 0.0;  // m/s^2, the tank frame's
+  const double fy = with_pressure ? -(kGravity + pressure_under->y) : 0.0;  // body force
   for (int j = g0; j < g1; ++j) {
     const int a = nl.ghost_slots[j], g = nl.order[a] - n, src = ghosts.source[g];
     const double mx = ghosts.sign_x[g], my = ghosts.sign_y[g];
     double* q = kin + 4 * a;
     double* m = mat + 4 * a;
-    q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
-    q[1] = ghosts.offset_y[g] + my * fluid.y[src];
-    q[2] = mx * fluid.u[src];
-    q[3] = my * fluid.v[src];
-    m[0] = rho[src];
-    m[1] = every_slot ? inv[src] : 1.0 / rho[src];  // (the source may be another chunk's)
-    if (pressure_under) m[2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, src);
+    if constexpr (kPositions) {
+      q[0] = ghosts.offset_x[g] + mx * fluid.x[src];
+      q[1] = ghosts.offset_y[g] + my * fluid.y[src];
+    }
+    if constexpr (kVelocities) {
+      q[2] = mx * fluid.u[src];
+      q[3] = my * fluid.v[src];
+    }
+    if constexpr (kDensities) {
+      m[0] = rho[src];
+      m[1] = every_slot ? inv[src] : 1.0 / rho[src];  // (the source may be another chunk's)
+      if (with_pressure) m[2] = MirroredGhosts::ghost_p_rho2(p, s, fx, fy, a, src);
+    }
   }
+}
+
+template <int F>
+void gather_chunk_fields(const SimParams& p, SimState& s, const GroundAccel* a_g, int c) {
+  const NeighbourLists& nl = s.neighbours;
+  gather_range<F>(p, s, chunk_slots(p, nl, c), nl.chunk_ghosts[c], nl.chunk_ghosts[c + 1], a_g);
+}
+
+template <int F>
+void gather_all_fields(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
+  gather_range<F>(p, s, {0, p.particles}, 0, s.ghosts.count, pressure_under);
 }
 
 }  // namespace
 
 void gather(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
-  gather_range(p, s, {0, p.particles}, 0, s.ghosts.count, pressure_under);
+  gather_all_fields<kRecordAll>(p, s, pressure_under);
+}
+
+void gather_fields(const SimParams& p, SimState& s, RecordFields fields,
+                   const GroundAccel* pressure_under) {
+  switch (fields) {
+    case kRecordPositions: return gather_all_fields<kRecordPositions>(p, s, pressure_under);
+    case kRecordVelocities: return gather_all_fields<kRecordVelocities>(p, s, pressure_under);
+    case kRecordDensities: return gather_all_fields<kRecordDensities>(p, s, pressure_under);
+    default: return gather_all_fields<kRecordAll>(p, s, pressure_under);
+  }
 }
 
 namespace {
@@ -283,9 +323,14 @@ SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c) {
           std::min(kGroupRows * nl.chunk_start[c + 1], p.particles)};
 }
 
-void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c) {
-  const NeighbourLists& nl = s.neighbours;
-  gather_range(p, s, chunk_slots(p, nl, c), nl.chunk_ghosts[c], nl.chunk_ghosts[c + 1], &a_g);
+void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c,
+                  RecordFields fields) {
+  switch (fields) {
+    case kRecordPositions: return gather_chunk_fields<kRecordPositions>(p, s, &a_g, c);
+    case kRecordVelocities: return gather_chunk_fields<kRecordVelocities>(p, s, &a_g, c);
+    case kRecordDensities: return gather_chunk_fields<kRecordDensities>(p, s, &a_g, c);
+    default: return gather_chunk_fields<kRecordAll>(p, s, &a_g, c);
+  }
 }
 
 bool rebuild_if_needed(const SimParams& p, SimState& s) {

@@ -110,10 +110,12 @@ void join(KdkReduced& into, const KdkReduced& r) {
 }
 
 // One chunk's share of a step on two threads, in two tasks split by the rebuild (the rebuild
-// needs every chunk's drift). Task 0: half kick, (barrier) the chunk's records, (barrier) the
-// density rate at x_n from the kept gradients, the drift. Task 1: the chunk's records unless
-// just rebuilt, (barrier) the gradients and density rate at x_n+1, the density, (barrier) the
-// records with the new density, (barrier) the accelerations, the second half kick. A barrier
+// needs every chunk's drift). Task 0: half kick, (barrier) the velocities of the chunk's
+// records, (barrier) the density rate at x_n from the kept gradients, the drift. Task 1: the
+// positions of the chunk's records unless just rebuilt, (barrier) the gradients and density
+// rate at x_n+1, the density, (barrier) the densities of the records, (barrier) the
+// accelerations, the second half kick. Each gather writes only what changed since the last
+// (RecordFields). A barrier
 // stands wherever a chunk next reads what the other wrote (a ghost's source, a neighbour's
 // record). The values are those of the one-thread path.
 struct SymChunk {
@@ -152,21 +154,21 @@ void run_sym_chunk(void* context) {
   if (cs.task == 0) {
     each([&](int r) { half_kick(K, r, cs.reduced); });
     barrier(*cs.arrived, 1);
-    gather_chunk(p, s, cs.a_start, c);
+    gather_chunk(p, s, cs.a_start, c, kRecordVelocities);
     barrier(*cs.arrived, 2);
     pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
     copy_rates(nl, cs.a_start, chunk_slots(p, nl, c), nullptr, nullptr, K.g0);
     each([&](int r) { drift(K, r, cs.reduced); });
     return;
   }
-  if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c);
+  if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c, kRecordPositions);
   barrier(*cs.arrived, 1);
   const PairJob job = pair_job(p, s, cs.a_end);
   pair_groups(job, Pass::kGradient, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), nullptr, nullptr, K.g1);
   each([&](int r) { density(p, K, r); });
   barrier(*cs.arrived, 2);
-  gather_chunk(p, s, cs.a_end, c);
+  gather_chunk(p, s, cs.a_end, c, kRecordDensities);
   barrier(*cs.arrived, 3);
   cs.wall = pair_groups(job, Pass::kForce, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), K.fu, K.fv, nullptr);
@@ -232,8 +234,9 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     sph::join(R, second.reduced);
   } else {
     for (int i = 0; i < n; ++i) sph::half_kick(K, i, R);
-    // density rate of the half-step velocity at x_n, from the kept gradients
-    sph::gather(p, s);
+    // density rate of the half-step velocity at x_n, from the kept gradients (the records
+    // hold x_n and rho_n from the last step's force pass, or from the rebuild)
+    sph::gather_fields(p, s, sph::kRecordVelocities);
     sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
     for (int i = 0; i < n; ++i) sph::drift(K, i, R);
     s.neighbours.max_displacement2 = std::max(s.neighbours.max_displacement2, R.disp2);
@@ -243,11 +246,11 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     // is the drift of a Stormer-Verlet step, not an explicit Runge-Kutta stage, which matters:
     // the latter is unstable for the undamped acoustic modes (its amplification exceeds 1 on
     // the imaginary axis).
-    sph::update_neighbours(p, s);
+    if (!sph::rebuild_if_needed(p, s)) sph::gather_fields(p, s, sph::kRecordPositions);
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
     for (int i = 0; i < n; ++i) sph::density(p, K, i);
     // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
-    sph::gather(p, s, &a_g_end);  // with p/rho^2 of the new density
+    sph::gather_fields(p, s, sph::kRecordDensities, &a_g_end);  // with p/rho^2
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
     for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
     s.diagnostics.momentum = liquid_momentum(p, s);
