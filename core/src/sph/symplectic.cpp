@@ -47,51 +47,71 @@ struct KdkReduced {
   StepCheck check;
 };
 
+// The particle updates run over a range of slots, their reductions in locals that live in
+// registers: a reduction through the KdkReduced of the caller, whose address escapes, put a
+// store and a reload in every iteration's chain (a fifth of the step's own time on `fast`).
+
 // Half kick; bounce-back (seed eq. 15) on the half-step velocity. The change of u by the
 // reflection is kept per slot (0 without one) and summed in slot order afterwards.
-[[gnu::always_inline]] inline void half_kick(const Kdk& K, int i, KdkReduced& R) {
-  double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i];
-  const double u_free = un;
-  const bool bounce = MirroredGhosts::bounce_back(K.br, K.e, K.L, K.H, K.x[i], K.y[i], un, vn);
-  K.bounce_du[i] = un - u_free;
-  R.bounces += bounce;
-  K.bounced[i] += static_cast<std::uint8_t>(bounce & (K.bounced[i] != 255));  // saturating
-  K.u[i] = un;
-  K.v[i] = vn;
+[[gnu::always_inline]] inline void half_kicks(const Kdk& K, SlotRange slots, KdkReduced& R) {
+  std::int64_t bounces = 0;
+  for (int i = slots.first; i < slots.last; ++i) {
+    double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i];
+    const double u_free = un;
+    const bool bounce = MirroredGhosts::bounce_back(K.br, K.e, K.L, K.H, K.x[i], K.y[i], un, vn);
+    K.bounce_du[i] = un - u_free;
+    bounces += bounce;
+    K.bounced[i] += static_cast<std::uint8_t>(bounce & (K.bounced[i] != 255));  // saturating
+    K.u[i] = un;
+    K.v[i] = vn;
+  }
+  R.bounces += bounces;
 }
 
-// Drift with the half-step velocity; the move since the last rebuild.
-[[gnu::always_inline]] inline void drift(const Kdk& K, int i, KdkReduced& R) {
-  K.x[i] += K.dt * K.u[i];
-  K.y[i] += K.dt * K.v[i];
-  const double mx = K.x[i] - K.xb[i], my = K.y[i] - K.yb[i];
-  R.disp2 = std::max(R.disp2, mx * mx + my * my);
+// Drift with the half-step velocity; the largest move since the last rebuild.
+[[gnu::always_inline]] inline void drifts(const Kdk& K, SlotRange slots, KdkReduced& R) {
+  double disp2 = R.disp2;
+  for (int i = slots.first; i < slots.last; ++i) {
+    K.x[i] += K.dt * K.u[i];
+    K.y[i] += K.dt * K.v[i];
+    const double mx = K.x[i] - K.xb[i], my = K.y[i] - K.yb[i];
+    disp2 = std::max(disp2, mx * mx + my * my);
+  }
+  R.disp2 = disp2;
 }
 
 // The density by the trapezoidal rule over the drift, and its pressure.
-[[gnu::always_inline]] inline void density(const SimParams& p, const Kdk& K, int i) {
-  K.rho[i] += K.half * (K.g0[i] + K.g1[i]);
-  K.pres[i] = tait_pressure(p, K.rho[i]);
+[[gnu::always_inline]] inline void densities(const SimParams& p, const Kdk& K, SlotRange slots) {
+  for (int i = slots.first; i < slots.last; ++i) {
+    K.rho[i] += K.half * (K.g0[i] + K.g1[i]);
+    K.pres[i] = tait_pressure(p, K.rho[i]);
+  }
 }
 
 // Second half kick, and the end-of-step checks: the largest deviation at its smallest slot,
 // the largest non-finite slot, the smallest slot of a finite particle outside the tank.
-[[gnu::always_inline]] inline void second_kick(const Kdk& K, int i, KdkReduced& R) {
-  const double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i], rn = K.rho[i];
-  K.u[i] = un;
-  K.v[i] = vn;
-  R.speed2 = std::max(R.speed2, un * un + vn * vn);
-  R.accel2 = std::max(R.accel2, K.fu[i] * K.fu[i] + K.fv[i] * K.fv[i]);
-  StepCheck& c = R.check;
-  const double dev = std::abs(rn * K.inv_rho0 - 1.0);
-  if (dev > c.max_dev || (dev == c.max_dev && c.worst >= 0 && i < c.worst)) {
-    c.max_dev = dev;
-    c.worst = i;
+[[gnu::always_inline]] inline void second_kicks(const Kdk& K, SlotRange slots, KdkReduced& R) {
+  double speed2 = R.speed2, accel2 = R.accel2;
+  StepCheck c = R.check;
+  for (int i = slots.first; i < slots.last; ++i) {
+    const double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i], rn = K.rho[i];
+    K.u[i] = un;
+    K.v[i] = vn;
+    speed2 = std::max(speed2, un * un + vn * vn);
+    accel2 = std::max(accel2, K.fu[i] * K.fu[i] + K.fv[i] * K.fv[i]);
+    const double dev = std::abs(rn * K.inv_rho0 - 1.0);
+    if (dev > c.max_dev || (dev == c.max_dev && c.worst >= 0 && i < c.worst)) {
+      c.max_dev = dev;
+      c.worst = i;
+    }
+    const double xn = K.x[i], yn = K.y[i];
+    if (!std::isfinite(xn + yn + un + vn + rn)) c.bad = std::max(c.bad, i);
+    else if (!(xn >= 0.0 && xn <= K.L && yn >= 0.0 && yn <= K.H) && (c.outside < 0 || i < c.outside))
+      c.outside = i;
   }
-  const double xn = K.x[i], yn = K.y[i];
-  if (!std::isfinite(xn + yn + un + vn + rn)) c.bad = std::max(c.bad, i);
-  else if (!(xn >= 0.0 && xn <= K.L && yn >= 0.0 && yn <= K.H) && (c.outside < 0 || i < c.outside))
-    c.outside = i;
+  R.speed2 = speed2;
+  R.accel2 = accel2;
+  R.check = c;
 }
 
 void join(KdkReduced& into, const KdkReduced& r) {
@@ -145,20 +165,16 @@ void run_sym_chunk(void* context) {
   NeighbourLists& nl = s.neighbours;
   const int c = cs.chunk;
   const int g0 = nl.chunk_start[c], g1 = nl.chunk_start[c + 1];
-  // the chunk's particles, row r's in slot r (Particles); the slots change at the rebuild
-  // between the tasks
-  auto each = [&](auto&& f) {
-    const SlotRange own = chunk_slots(p, nl, c);
-    for (int r = own.first; r < own.last; ++r) f(r);
-  };
+  // the chunk's particles, row r's in slot r (Particles): chunk_slots(); the slots change at
+  // the rebuild between the tasks
   if (cs.task == 0) {
-    each([&](int r) { half_kick(K, r, cs.reduced); });
+    half_kicks(K, chunk_slots(p, nl, c), cs.reduced);
     barrier(*cs.arrived, 1);
     gather_chunk(p, s, cs.a_start, c, kRecordVelocities);
     barrier(*cs.arrived, 2);
     pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
     copy_rates(nl, cs.a_start, chunk_slots(p, nl, c), nullptr, nullptr, K.g0);
-    each([&](int r) { drift(K, r, cs.reduced); });
+    drifts(K, chunk_slots(p, nl, c), cs.reduced);
     return;
   }
   if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c, kRecordPositions);
@@ -166,13 +182,13 @@ void run_sym_chunk(void* context) {
   const PairJob job = pair_job(p, s, cs.a_end);
   pair_groups(job, Pass::kGradient, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), nullptr, nullptr, K.g1);
-  each([&](int r) { density(p, K, r); });
+  densities(p, K, chunk_slots(p, nl, c));
   barrier(*cs.arrived, 2);
   gather_chunk(p, s, cs.a_end, c, kRecordDensities);
   barrier(*cs.arrived, 3);
   cs.wall = pair_groups(job, Pass::kForce, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), K.fu, K.fv, nullptr);
-  each([&](int r) { second_kick(K, r, cs.reduced); });
+  second_kicks(K, chunk_slots(p, nl, c), cs.reduced);
   cs.velocity = velocity_sums(s, chunk_slots(p, nl, c));
 }
 
@@ -233,12 +249,12 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     sph::join(R, first.reduced);
     sph::join(R, second.reduced);
   } else {
-    for (int i = 0; i < n; ++i) sph::half_kick(K, i, R);
+    sph::half_kicks(K, {0, n}, R);
     // density rate of the half-step velocity at x_n, from the kept gradients (the records
     // hold x_n and rho_n from the last step's force pass, or from the rebuild)
     sph::gather_fields(p, s, sph::kRecordVelocities);
     sph::run_pass<sph::Pass::kContinuity>(p, s, a_g_start, nullptr, nullptr, g0);
-    for (int i = 0; i < n; ++i) sph::drift(K, i, R);
+    sph::drifts(K, {0, n}, R);
     s.neighbours.max_displacement2 = std::max(s.neighbours.max_displacement2, R.disp2);
     // density rate of the half-step velocity at x_n+1 (and the gradients there), then the
     // density by the trapezoidal rule over the drift: rho_n+1 = rho_n + dt/2 (G(x_n) +
@@ -248,11 +264,11 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     // the imaginary axis).
     if (!sph::rebuild_if_needed(p, s)) sph::gather_fields(p, s, sph::kRecordPositions);
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
-    for (int i = 0; i < n; ++i) sph::density(p, K, i);
+    sph::densities(p, K, {0, n});
     // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
     sph::gather_fields(p, s, sph::kRecordDensities, &a_g_end);  // with p/rho^2
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
-    for (int i = 0; i < n; ++i) sph::second_kick(K, i, R);
+    sph::second_kicks(K, {0, n}, R);
     s.diagnostics.momentum = liquid_momentum(p, s);
   }
   // the reflections' x-force: their changes of u summed in slot order, in a step that had
