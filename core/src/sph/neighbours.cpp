@@ -2,6 +2,7 @@
 // list, the gather into cell order and the gather-only Verlet list (Verlet 1967).
 
 #include <algorithm>
+#include <cstring>
 
 #include "slosh/core/accelerogram.hpp"
 #include "sph/internal.hpp"
@@ -266,6 +267,7 @@ void rebuild(const SimParams& p, SimState& s) {
   nl.row_begin[rows] = count;
   nl.groups = rows / sph::kGroupRows;
   // interleave: four entries of the first row, four of the second, ...; the shorter row padded
+  // (each row's length is a multiple of kLanes already: blocks of four are copied whole)
   const std::size_t longest = static_cast<std::size_t>(count) * 2 + 64;  // both rows' maximum
   if (nl.entries.size() < longest) {
     nl.entries.resize(longest);
@@ -274,14 +276,17 @@ void rebuild(const SimParams& p, SimState& s) {
   }
   const int* scratch = nl.row_scratch.data();
   int* __restrict entries = nl.entries.data();
+  int padding[sph::kLanes];
+  std::fill(padding, padding + sph::kLanes, 4 * pad);
   int k = 0;
   for (int g = 0; g < nl.groups; ++g) {
     nl.group_start[g] = k;
     const int b0 = nl.row_begin[2 * g], l0 = nl.row_begin[2 * g + 1] - b0;
     const int b1 = nl.row_begin[2 * g + 1], l1 = nl.row_begin[2 * g + 2] - b1;
     for (int j = 0; j < std::max(l0, l1); j += sph::kLanes) {
-      for (int l = j; l < j + sph::kLanes; ++l) entries[k++] = l < l0 ? scratch[b0 + l] : 4 * pad;
-      for (int l = j; l < j + sph::kLanes; ++l) entries[k++] = l < l1 ? scratch[b1 + l] : 4 * pad;
+      std::memcpy(entries + k, j < l0 ? scratch + b0 + j : padding, sizeof padding);
+      std::memcpy(entries + k + sph::kLanes, j < l1 ? scratch + b1 + j : padding, sizeof padding);
+      k += sph::kGroupLanes;
     }
   }
   nl.group_start[nl.groups] = k;
