@@ -11,11 +11,14 @@ namespace slosh::core {
 /// Spiky kernel (Desbrun & Gascuel 1996; seed eq. 4): W = alpha (h - r)^3 for r < h, with
 /// alpha = 10 / (pi h^5), which integrates to one over the plane.
 struct SpikyKernel {
-  double h = 0.0;      // m, support radius
-  double alpha = 0.0;  // 1/m^5
+  double h = 0.0;           // m, support radius
+  double alpha = 0.0;       // 1/m^5
+  double grad_scale = 0.0;  // 1/m^5, -3 alpha (grad_factor's constant, computed once)
 
   explicit SpikyKernel(double support)
-      : h(support), alpha(10.0 / (std::numbers::pi * support * support * support * support * support)) {}
+      : h(support),
+        alpha(10.0 / (std::numbers::pi * support * support * support * support * support)),
+        grad_scale(-3.0 * alpha) {}
 
   /// W(r) in 1/m^2.
   double w(double r) const {
@@ -28,7 +31,7 @@ struct SpikyKernel {
   template <class T>
   T grad_factor(T r, T inv_r) const {
     const T q = h - r;
-    return (-3.0 * alpha) * q * q * inv_r;
+    return grad_scale * q * q * inv_r;
   }
   /// dW/dr in 1/m^3 (negative inside the support; 0 outside).
   double dwdr(double r) const { return r >= h || r <= 0.0 ? 0.0 : grad_factor(r, 1.0 / r) * r; }
@@ -38,10 +41,18 @@ struct SpikyKernel {
 /// Smoother than the spiky kernel, so its lattice sums are close to one at any point; used for
 /// free-surface measurement, and in the pair forces with numerics.kernel = wendland_c2.
 struct WendlandC2Kernel {
-  double h = 0.0;      // m, support radius R
-  double norm = 0.0;   // 1/m^2, 7/(pi R^2)
+  double h = 0.0;           // m, support radius R
+  double norm = 0.0;        // 1/m^2, 7/(pi R^2)
+  double inv_h = 0.0;       // 1/m, 1/R
+  double grad_scale = 0.0;  // 1/m^4, -20 norm / R^2
+  // (grad_factor's constants, computed once: in its loop they were a scalar division and
+  // multiplications per call, on the divider the vector square roots and divisions need)
 
-  explicit WendlandC2Kernel(double support) : h(support), norm(7.0 / (std::numbers::pi * support * support)) {}
+  explicit WendlandC2Kernel(double support)
+      : h(support),
+        norm(7.0 / (std::numbers::pi * support * support)),
+        inv_h(1.0 / support),
+        grad_scale(-20.0 * norm / (support * support)) {}
 
   /// W(r) in 1/m^2.
   double w(double r) const { return r >= h ? 0.0 : w_within(r); }
@@ -55,8 +66,8 @@ struct WendlandC2Kernel {
   /// double or a GCC vector of doubles; inv_r is not needed.
   template <class T>
   T grad_factor(T r, T /*inv_r*/) const {
-    const T a = 1.0 - r * (1.0 / h);
-    return (-20.0 * norm / (h * h)) * a * a * a;
+    const T a = 1.0 - r * inv_h;
+    return grad_scale * a * a * a;
   }
   /// dW/dr in 1/m^3: -20 q (1 - q)^3 norm / R.
   double dwdr(double r) const { return r >= h ? 0.0 : grad_factor(r, 0.0) * r; }
