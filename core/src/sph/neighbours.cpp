@@ -7,6 +7,7 @@
 #include "slosh/core/accelerogram.hpp"
 #include "sph/internal.hpp"
 #include "sph/walls.hpp"
+#include "sph/worker.hpp"
 
 namespace slosh::core {
 namespace sph {
@@ -159,6 +160,66 @@ void move_to_row_order(const SimParams& p, SimState& s) {
 
 }  // namespace
 
+namespace {
+
+// One part of the rows of the list: the fluid particles of cells [c_begin, c_end) in cell
+// order, each row the candidates within h + skin in its own and the eight cells around it
+// (list_candidates), in cell order, padded with the far-away slot to a multiple of kLanes, into
+// the part's row_scratch; its row offsets, sorted positions and row count in the part's
+// row_begin, row_position and part_rows.
+struct RowPart {
+  const SimParams* p;
+  NeighbourLists* nl;
+  int part, c_begin, c_end;
+};
+
+void build_rows(void* context) {
+  const RowPart& job = *static_cast<const RowPart*>(context);
+  NeighbourLists& nl = *job.nl;
+  const SimParams& p = *job.p;
+  const double reach = p.h + nl.skin, reach2 = reach * reach;
+  const int* cs = nl.cell_start.data();
+  std::vector<int>& scratch = nl.row_scratch[job.part];
+  int* const begin = nl.row_begin[job.part].data();
+  int* const position = nl.row_position[job.part].data();
+  const int pad = nl.pad_index;
+  int count = 0, rows = 0;
+  for (int c = job.c_begin; c < job.c_end; ++c) {
+    if (cs[c] == cs[c + 1]) continue;
+    const int cy = c / nl.ncx, cx = c - cy * nl.ncx;
+    // the three rows of cells around c: each a contiguous range of sorted positions
+    int lo[3], hi[3], ranges = 0, candidates = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= nl.ncy) continue;
+      const int row = y * nl.ncx;
+      lo[ranges] = cs[row + std::max(cx - 1, 0)];
+      hi[ranges] = cs[row + std::min(cx + 1, nl.ncx - 1) + 1];
+      candidates += hi[ranges] - lo[ranges];
+      ++ranges;
+    }
+    for (int a = cs[c]; a < cs[c + 1]; ++a) {
+      if (nl.mat[4 * a + 3] != 0.0) continue;
+      // room for every candidate, the filter's overrun and the padding; the scratch grows
+      // only under extreme clustering
+      const std::size_t need = static_cast<std::size_t>(count + candidates + 8 + kLanes);
+      if (need > scratch.size()) scratch.resize(2 * need);
+      int* __restrict out = scratch.data();
+      begin[rows] = count;
+      position[rows++] = a;
+      const double xa = nl.sorted_x[a], ya = nl.sorted_y[a];
+      for (int r = 0; r < ranges; ++r)
+        count += list_candidates(nl.sorted_x.data(), nl.sorted_y.data(), lo[r], hi[r], a, xa,
+                                 ya, reach2, out + count);
+      while ((count - begin[rows - 1]) % kLanes != 0) out[count++] = 4 * pad;
+    }
+  }
+  begin[rows] = count;
+  nl.part_rows[job.part] = rows;
+}
+
+}  // namespace
+
 void rebuild(const SimParams& p, SimState& s) {
   const Particles& fluid = s.particles;
   const WallGhosts& ghosts = s.ghosts;
@@ -220,52 +281,42 @@ void rebuild(const SimParams& p, SimState& s) {
 
   // full list, gather only: for each fluid particle, every particle closer than h + skin in
   // its own and the eight cells around it, in cell order, padded with the far-away slot to a
-  // multiple of the SIMD lanes; first row by row into row_scratch (list_candidates: the
-  // candidates of a range of sorted positions, eight at a time on AVX-512, without a branch on
-  // the distance), then interleaved in groups of two rows (sph/pair_forces.hpp)
-  const double reach2 = reach * reach;
-  const int* cs = nl.cell_start.data();
+  // multiple of the SIMD lanes; first row by row (build_rows: the candidates of a range of
+  // sorted positions, eight at a time on AVX-512, without a branch on the distance), in two
+  // parts of about half the fluid particles each (the cells before the one that holds the
+  // (n/2 + 1)-th, and the rest), the second on the helper thread when there is one, then
+  // interleaved in groups of two rows (sph/pair_forces.hpp). The list is the same whichever
+  // thread built which part.
+  int split = 0;
+  for (int fluid_seen = 0; split < cells && fluid_seen < n / 2; ++split)
+    for (int a = nl.cell_start[split]; a < nl.cell_start[split + 1]; ++a)
+      fluid_seen += nl.mat[4 * a + 3] == 0.0;
+  RowPart parts[2] = {{&p, &nl, 0, 0, split}, {&p, &nl, 1, split, cells}};
+  if (PairWorker* const worker = s.worker.get()) {
+    worker->start(build_rows, &parts[1]);
+    build_rows(&parts[0]);
+    worker->wait();
+  } else {
+    build_rows(&parts[0]);
+    build_rows(&parts[1]);
+  }
   const int pad = nl.pad_index;
-  int count = 0, rows = 0;
-  for (int cy = 0; cy < nl.ncy; ++cy) {
-    for (int cx = 0; cx < nl.ncx; ++cx) {
-      const int c = cy * nl.ncx + cx;
-      if (cs[c] == cs[c + 1]) continue;
-      // the three rows of cells around c: each a contiguous range of sorted positions
-      int lo[3], hi[3], ranges = 0, candidates = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = cy + dy;
-        if (y < 0 || y >= nl.ncy) continue;
-        const int row = y * nl.ncx;
-        lo[ranges] = cs[row + std::max(cx - 1, 0)];
-        hi[ranges] = cs[row + std::min(cx + 1, nl.ncx - 1) + 1];
-        candidates += hi[ranges] - lo[ranges];
-        ++ranges;
-      }
-      for (int a = cs[c]; a < cs[c + 1]; ++a) {
-        if (nl.mat[4 * a + 3] != 0.0) continue;
-        // room for every candidate, the filter's overrun and the padding; the scratch grows
-        // only under extreme clustering
-        const std::size_t need = static_cast<std::size_t>(count + candidates + 8 + sph::kLanes);
-        if (need > nl.row_scratch.size()) nl.row_scratch.resize(2 * need);
-        int* __restrict out = nl.row_scratch.data();
-        nl.row_begin[rows] = count;
-        nl.group_rows[rows++] = a;
-        const double xa = nl.sorted_x[a], ya = nl.sorted_y[a];
-        for (int r = 0; r < ranges; ++r)
-          count += list_candidates(nl.sorted_x.data(), nl.sorted_y.data(), lo[r], hi[r], a, xa,
-                                   ya, reach2, out + count);
-        while ((count - nl.row_begin[rows - 1]) % sph::kLanes != 0) out[count++] = 4 * pad;
-      }
-    }
-  }
-  // an odd row count: the last group's second row is the padding slot's, empty
-  if (rows % sph::kGroupRows != 0) {
-    nl.row_begin[rows] = count;
-    nl.group_rows[rows++] = pad;
-  }
-  nl.row_begin[rows] = count;
-  nl.groups = rows / sph::kGroupRows;
+  // row r of the whole: part 0's rows, then part 1's; an odd count gets the padding slot's
+  // empty row as the last group's second
+  const int rows0 = nl.part_rows[0], rows1 = nl.part_rows[1];
+  const int rows = rows0 + rows1;
+  const int padded_rows = rows + rows % kGroupRows;
+  auto row_entries = [&nl, rows0](int r, int& length) -> const int* {
+    const int part = r < rows0 ? 0 : 1, q = r - part * rows0;
+    const int b = nl.row_begin[part][q];
+    length = nl.row_begin[part][q + 1] - b;
+    return nl.row_scratch[part].data() + b;
+  };
+  for (int r = 0; r < rows; ++r)
+    nl.group_rows[r] = r < rows0 ? nl.row_position[0][r] : nl.row_position[1][r - rows0];
+  if (padded_rows > rows) nl.group_rows[rows] = pad;
+  nl.groups = padded_rows / kGroupRows;
+  const int count = nl.row_begin[0][rows0] + nl.row_begin[1][rows1];
   // interleave: four entries of the first row, four of the second, ...; the shorter row padded
   // (each row's length is a multiple of kLanes already: blocks of four are copied whole)
   const std::size_t longest = static_cast<std::size_t>(count) * 2 + 64;  // both rows' maximum
@@ -274,19 +325,19 @@ void rebuild(const SimParams& p, SimState& s) {
     nl.kept_fac.resize(longest);
     nl.kept_w.resize(longest);
   }
-  const int* scratch = nl.row_scratch.data();
   int* __restrict entries = nl.entries.data();
-  int padding[sph::kLanes];
-  std::fill(padding, padding + sph::kLanes, 4 * pad);
+  int padding[kLanes];
+  std::fill(padding, padding + kLanes, 4 * pad);
   int k = 0;
   for (int g = 0; g < nl.groups; ++g) {
     nl.group_start[g] = k;
-    const int b0 = nl.row_begin[2 * g], l0 = nl.row_begin[2 * g + 1] - b0;
-    const int b1 = nl.row_begin[2 * g + 1], l1 = nl.row_begin[2 * g + 2] - b1;
-    for (int j = 0; j < std::max(l0, l1); j += sph::kLanes) {
-      std::memcpy(entries + k, j < l0 ? scratch + b0 + j : padding, sizeof padding);
-      std::memcpy(entries + k + sph::kLanes, j < l1 ? scratch + b1 + j : padding, sizeof padding);
-      k += sph::kGroupLanes;
+    int l0 = 0, l1 = 0;
+    const int* first = row_entries(2 * g, l0);
+    const int* second = 2 * g + 1 < rows ? row_entries(2 * g + 1, l1) : padding;
+    for (int j = 0; j < std::max(l0, l1); j += kLanes) {
+      std::memcpy(entries + k, j < l0 ? first + j : padding, sizeof padding);
+      std::memcpy(entries + k + kLanes, j < l1 ? second + j : padding, sizeof padding);
+      k += kGroupLanes;
     }
   }
   nl.group_start[nl.groups] = k;

@@ -82,7 +82,10 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   nl.order.assign(total, 0);
   nl.group_start.assign(n / sph::kGroupRows + 2, 0);
   nl.group_rows.assign(n + sph::kGroupRows, 0);
-  nl.row_begin.assign(n + sph::kGroupRows + 1, 0);
+  for (int part = 0; part < 2; ++part) {
+    nl.row_begin[part].assign(n + 1, 0);
+    nl.row_position[part].assign(n, 0);
+  }
   nl.ghost_slots.assign(gcap, 0);
   nl.sorted_x.assign(total + 8, 0.0);
   nl.sorted_y.assign(total + 8, 0.0);
@@ -98,8 +101,9 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   // absurd counts)
   const double per_particle =
       std::min(2.0 * std::numbers::pi * std::pow(nl.cell_size, 2) / (p.dx * p.dy), double(total));
-  nl.row_scratch.assign(static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64, 0);
-  nl.entries.assign(2 * nl.row_scratch.size(), 0);
+  const std::size_t rows_size = static_cast<std::size_t>((per_particle + sph::kLanes) * n) + 64;
+  for (std::vector<int>& scratch : nl.row_scratch) scratch.assign(rows_size, 0);
+  nl.entries.assign(2 * rows_size, 0);
   nl.kept_fac.assign(nl.entries.size(), 0.0);
   nl.kept_w.assign(nl.entries.size(), 0.0);
   // the sorted arrays have one slot more, far outside every support: the padding of the rows

@@ -160,9 +160,11 @@ struct NeighbourLists {
   std::vector<int> ghost_slots;         // the sorted positions of the ghosts, in order
   std::vector<double> sorted_x, sorted_y;  // m, positions in sorted order at the last rebuild
                                            // (the list's candidates, read eight at a time)
-  std::vector<int> row_scratch;         // the rows one by one, before they are interleaved
-  std::vector<int> row_begin;           // per fluid row in sorted order: its offset in
-                                        // row_scratch (fluid rows + 1)
+  // the rows one by one, before they are interleaved, built in two parts (the cells before and
+  // from rows_split_cell, the second on the helper thread when there is one): per part the
+  // entries, each row's offset in them (rows + 1) and its sorted position
+  std::array<std::vector<int>, 2> row_scratch, row_begin, row_position;
+  std::array<int, 2> part_rows{};
   int pad_index = 0;                    // the padding slot of the sorted arrays
   bool rebuild_needed = true;
   double max_displacement2 = 0.0;       // m^2, largest squared move since the last rebuild
