@@ -17,7 +17,7 @@
 // runs it prints the round trip of one cache line between two threads (median of five rounds
 // of 200 000 hand-offs): what a two-thread step pays at each of its hand-offs and for each
 // record the other thread wrote, which on this project's virtual machine moved between about
-// 100 and 400 ns from hour to hour.
+// 100 and 400 ns from hour to hour; and before the runs the core's clock (core_clock_ghz).
 
 #include <algorithm>
 #include <atomic>
@@ -77,6 +77,30 @@ Sample run_once(const std::string& slosh, const std::string& job_path, const std
   s.pairs_per_step = d.contains("pairs_per_step") ? d.at("pairs_per_step").get<double>() : 0.0;
   s.status = result.at("status").get<std::string>();
   return s;
+}
+
+// The core's clock, GHz: a chain of 2e8 dependent one-cycle integer additions (the loop's
+// counter runs beside it), timed; median of five. The pipes' floors of docs/performance.md are
+// in cycles, and this turns them into time on the machine of the run.
+double core_clock_ghz() {
+  constexpr long kAdds = 200000000;
+  std::vector<double> ghz;
+  for (int round = 0; round < 5; ++round) {
+    long x = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < kAdds; ++i) {
+#if defined(__x86_64__)
+      asm volatile("add $1, %0" : "+r"(x));
+#else
+      asm volatile("" : "+r"(x));
+      ++x;
+#endif
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    ghz.push_back(double(kAdds) / std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  std::sort(ghz.begin(), ghz.end());
+  return ghz[2];
 }
 
 // The round trip of one cache line between two threads, ns: one thread writes an odd number,
@@ -194,6 +218,7 @@ int main(int argc, char** argv) {
   for (const Build& b : builds) std::printf("# %-8s %s\n", b.name.c_str(), b.slosh.c_str());
   std::printf("# cache-line round trip between two threads, before: %.0f ns\n",
               cache_line_round_trip());
+  std::printf("# core clock: %.2f GHz (a chain of dependent additions)\n", core_clock_ghz());
   std::fflush(stdout);
   // build, threads, preset
   std::map<std::string, std::map<int, std::map<std::string, std::vector<Sample>>>> samples;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench_paper runs end to end (0.3 s of the record, the fast preset, one and two threads, this
 # build against itself as the baseline) and prints what docs/performance.md reads off it: the
-# cache-line round trips before and after, and one succeeded row per build and thread count
+# cache-line round trips before and after, the core clock, and one succeeded row per build and thread count
 # with finite figures. Timing itself is not tested.
 set -euo pipefail
 bench=$1
@@ -15,6 +15,8 @@ for when in before after; do
   echo "$out" | grep -Eq "^# cache-line round trip between two threads, $when: [0-9]+ ns$" ||
     { echo "FAIL: no round trip $when"; exit 1; }
 done
+echo "$out" | grep -Eq "^# core clock: [0-9]+\.[0-9]+ GHz \(a chain of dependent additions\)$" ||
+  { echo "FAIL: no core clock"; exit 1; }
 for build in this baseline; do
   for threads in 1 2; do
     row=$(echo "$out" | awk -v b="$build" -v t="$threads" '$1 == "fast" && $2 == b && $3 == t')
