@@ -13,8 +13,13 @@ iteration are the lanes of the loop's vectors times the groups it steps (16 in t
 loop, 8 otherwise), read off the loop's own vector-load count.
 
   scripts/pair_loop_floor.py JOB.json [--slosh build/cli/slosh]
+  scripts/pair_loop_floor.py --object build/core/CMakeFiles/slosh_core.dir/src/sph/pair_forces_avx512.cpp.o
 
-Needs perf (Debian: linux-perf) and a build in ./build.
+The first needs perf (Debian: linux-perf) and a build in ./build. The second needs objdump
+alone: it reads every instantiation of the pass in the object file (kernel, density diffusion,
+artificial viscosity, pass) and takes, without samples, the innermost loop with the most
+floating-point instructions, which is the one the first finds hot (the two-group loop on
+AVX-512); tests/bench/check_pair_loop_floor.py checks docs/performance.md against it.
 """
 import argparse
 import collections
@@ -62,11 +67,77 @@ def hottest_loop(ins):
     return best
 
 
+def widest_inner_loop(ins):
+    """The innermost loop (one holding no other) with the most floating-point instructions."""
+    addr = [i[1] for i in ins]
+    loops = []
+    for k, (_, a, op, arg) in enumerate(ins):
+        m = re.match(r"([0-9a-f]+)", arg)
+        if op.startswith("j") and m and int(m.group(1), 16) < a and int(m.group(1), 16) in addr:
+            loops.append((addr.index(int(m.group(1), 16)), k))
+    inner = [(s, e) for s, e in loops if not any(s <= s2 and e2 <= e and (s2, e2) != (s, e) for s2, e2 in loops)]
+    best = None
+    for s, e in inner:
+        body = ins[s: e + 1]
+        fp = sum(1 for _, _, op, arg in body if classify(op, arg))
+        if best is None or fp > best[0]:
+            best = (fp, body)
+    return best[1] if best else None
+
+
+def classify(op, arg):
+    if ARITH.match(op): return "arithmetic"
+    if DIVIDER.match(op): return "sqrt/div"
+    if COMPARE.match(op): return "compare"
+    if SHUFFLE.match(op) and "(" not in arg: return "shuffle"
+    return None
+
+
+def mix(body):
+    """(counts by kind, entries per iteration, floor in cycles per 8 entries)."""
+    c = collections.Counter(k for k in (classify(op, arg) for _, _, op, arg in body) if k)
+    entries = sum(1 for _, _, op, _ in body if op.startswith("movslq"))  # one index an entry
+    return c, entries, sum(c.values()) / 2.0 * 8.0 / entries
+
+
+def objdump_functions(path):
+    text = subprocess.run(["objdump", "-d", "--no-show-raw-insn", "-C", path], check=True,
+                          capture_output=True, text=True).stdout
+    out, cur = [], None
+    for line in text.splitlines():
+        m = re.match(r"([0-9a-f]+) <(.*)>:$", line)
+        if m:
+            cur = (m.group(2), [])
+            out.append(cur)
+            continue
+        m = re.match(r"\s+([0-9a-f]+):\s+(\S+)\s*(.*)$", line)
+        if m and cur is not None:
+            cur[1].append((0.0, int(m.group(1), 16), m.group(2), m.group(3)))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("job")
+    ap.add_argument("job", nargs="?")
     ap.add_argument("--slosh", default=os.path.join(os.path.dirname(__file__), "..", "build", "cli", "slosh"))
+    ap.add_argument("--object")
     args = ap.parse_args()
+    if args.object:
+        for name, ins in objdump_functions(args.object):
+            m = re.search(r"^double .*groups<slosh::core::(\w+), (true|false), (true|false), \(slosh::core::sph::Pass\)(\d)>\(", name)
+            if not m:
+                continue
+            body = widest_inner_loop(ins)
+            if not body:
+                continue
+            c, entries, cycles = mix(body)
+            print(f"{m.group(1)} diffusion={m.group(2)} artificial={m.group(3)} pass={m.group(4)}: "
+                  f"{sum(c.values())} floating-point instructions for {entries} entries, "
+                  f"{sum(c.values()) * 8 // entries} per 8 entries, {dict(sorted(c.items()))}, "
+                  f"at least {cycles:.1f} cycles per 8 entries")
+        return 0
+    if not args.job:
+        ap.error("a job, or --object")
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "perf.data")
         subprocess.run(["perf", "record", "-q", "-o", data, args.slosh, "run", args.job, "--json",

@@ -153,6 +153,13 @@ add_test(NAME slosh_violent_docs_current
 # docs/speed_faltinsen.csv, and the potential family's claims hold there
 add_test(NAME slosh_speed_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_speed_docs.py ${CMAKE_SOURCE_DIR})
+# the floating-point instructions per eight entries of docs/performance.md's table of the pipes'
+# floors are those of this build's AVX-512 pair loop (objdump; the counts are GCC's code)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME slosh_pair_loop_floor_docs
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_pair_loop_floor.py ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/core/CMakeFiles/slosh_core.dir/src/sph/pair_forces_avx512.cpp.o)
+endif()
 # the potential model against the converged SPH reference of case (i), docs/potential.md section 5
 # (about 6 s of CPU)
 add_test(NAME slosh_potential_violent

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "slosh/core/accelerogram.hpp"
@@ -290,6 +292,50 @@ TEST(NeighbourGroups, HoldEveryRowOnceWithExactlyItsNeighbours) {
         within += b != a && rx * rx + ry * ry < p.h * p.h;
       }
     EXPECT_EQ(pairs_within_support(p, s), within) << across;
+  }
+}
+
+// The list entries a pass runs over, which the pipes' floors of docs/performance.md count, on
+// the lattices of the three presets at rest: each row is padded to a multiple of four and a
+// group's two rows to the longer one, so a group whose rows have n0 and n1 neighbours within
+// h + skin holds 8 ceil(max(n0, n1) / 4) entries, n counted here by brute force.
+TEST(NeighbourGroups, ListEntriesOfThePresetLatticesAtRest) {
+  NumericsSpec paper;  // the defaults are the seed paper's
+  NumericsSpec fast, accurate;
+  fast.kernel = accurate.kernel = KernelType::kWendlandC2;
+  fast.particles_x = 30;
+  fast.beta = 3.0;
+  accurate.particles_x = 80;
+  accurate.beta = 4.0;
+  const std::pair<const char*, NumericsSpec> lattices[] = {
+      {"paper", paper}, {"fast", fast}, {"accurate", accurate}};
+  for (const auto& [name, numerics] : lattices) {
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, numerics);
+    SimState s = make_initial_state(p);
+    refresh_neighbours(p, s);
+    const NeighbourLists& nl = s.neighbours;
+    const int total = p.particles + s.ghosts.count;
+    const double reach2 = std::pow(p.h + nl.skin, 2);
+    auto neighbours = [&](int a) {
+      if (a == nl.pad_index) return 0;
+      int count = 0;
+      for (int b = 0; b < total; ++b) {
+        const double rx = nl.kin[4 * a] - nl.kin[4 * b], ry = nl.kin[4 * a + 1] - nl.kin[4 * b + 1];
+        count += b != a && rx * rx + ry * ry < reach2;
+      }
+      return count;
+    };
+    std::int64_t expected = 0;
+    for (int g = 0; g < nl.groups; ++g) {
+      const int longer = std::max(neighbours(nl.group_rows[2 * g]), neighbours(nl.group_rows[2 * g + 1]));
+      expected += 8 * ((longer + 3) / 4);
+    }
+    const int entries = nl.group_start[nl.groups];
+    EXPECT_EQ(entries, expected) << name;
+    std::printf("[ measured ] list entries a pass runs over at rest, %s: %d for %d particles"
+                " (%.1f a particle; %lld pairs within h)\n",
+                name, entries, p.particles, double(entries) / p.particles,
+                static_cast<long long>(pairs_within_support(p, s)));
   }
 }
 
