@@ -35,19 +35,28 @@ COMPARE = re.compile(r"^vcmp[a-z]*pd$")
 SHUFFLE = re.compile(r"^v(shuf|perm|unpck|insert|valign)")
 
 
-def functions(annotate):
-    """(name, [(percent, address, mnemonic, operands)]) per annotated function."""
+def functions(listing, header, instruction):
+    """(name, [(percent, address, mnemonic, operands)]) per function of a disassembly listing:
+    `header` matches a function's first line (its name in group 1), `instruction` an
+    instruction's line (percent, address, mnemonic and operands in the groups named so; a
+    listing without samples has no percent)."""
     out, cur = [], None
-    for line in annotate.splitlines():
-        m = re.match(r"\s+:\s+\d+\s+([0-9a-f]+) <(.*)>:$", line)
+    for line in listing.splitlines():
+        m = re.match(header, line)
         if m:
-            cur = (m.group(2), [])
+            cur = (m.group(1), [])
             out.append(cur)
             continue
-        m = re.match(r"\s+([0-9.]+)\s+:\s+([0-9a-f]+):\s+(\S+)\s*(.*)$", line)
+        m = re.match(instruction, line)
         if m and cur is not None:
-            cur[1].append((float(m.group(1)), int(m.group(2), 16), m.group(3), m.group(4)))
+            d = m.groupdict()
+            cur[1].append((float(d.get("percent") or 0.0), int(d["address"], 16), d["op"], d["args"]))
     return out
+
+
+ANNOTATE = (r"\s+:\s+\d+\s+[0-9a-f]+ <(.*)>:$",
+            r"\s+(?P<percent>[0-9.]+)\s+:\s+(?P<address>[0-9a-f]+):\s+(?P<op>\S+)\s*(?P<args>.*)$")
+OBJDUMP = (r"[0-9a-f]+ <(.*)>:$", r"\s+(?P<address>[0-9a-f]+):\s+(?P<op>\S+)\s*(?P<args>.*)$")
 
 
 def hottest_loop(ins):
@@ -100,22 +109,6 @@ def mix(body):
     return c, entries, sum(c.values()) / 2.0 * 8.0 / entries
 
 
-def objdump_functions(path):
-    text = subprocess.run(["objdump", "-d", "--no-show-raw-insn", "-C", path], check=True,
-                          capture_output=True, text=True).stdout
-    out, cur = [], None
-    for line in text.splitlines():
-        m = re.match(r"([0-9a-f]+) <(.*)>:$", line)
-        if m:
-            cur = (m.group(2), [])
-            out.append(cur)
-            continue
-        m = re.match(r"\s+([0-9a-f]+):\s+(\S+)\s*(.*)$", line)
-        if m and cur is not None:
-            cur[1].append((0.0, int(m.group(1), 16), m.group(2), m.group(3)))
-    return out
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("job", nargs="?")
@@ -123,7 +116,9 @@ def main():
     ap.add_argument("--object")
     args = ap.parse_args()
     if args.object:
-        for name, ins in objdump_functions(args.object):
+        listing = subprocess.run(["objdump", "-d", "--no-show-raw-insn", "-C", args.object],
+                                 check=True, capture_output=True, text=True).stdout
+        for name, ins in functions(listing, *OBJDUMP):
             m = re.search(r"^double .*groups<slosh::core::(\w+), (true|false), (true|false), \(slosh::core::sph::Pass\)(\d)>\(", name)
             if not m:
                 continue
@@ -146,29 +141,20 @@ def main():
         annotate = subprocess.run(["perf", "annotate", "-i", data, "--stdio"], check=True,
                                   capture_output=True, text=True).stdout
     total = 0.0
-    for name, ins in functions(annotate):
+    for name, ins in functions(annotate, *ANNOTATE):
         if "groups<" not in name:
             continue
         found = hottest_loop(ins)
         if not found:
             continue
         share, body = found
-        c = collections.Counter()
-        loads = 0
-        for _, _, op, arg in body:
-            if ARITH.match(op): c["arithmetic"] += 1
-            elif DIVIDER.match(op): c["sqrt/div"] += 1
-            elif COMPARE.match(op): c["compare"] += 1
-            elif SHUFFLE.match(op) and "(" not in arg: c["shuffle"] += 1
-            if op.startswith("movslq"): loads += 1
-        entries = loads  # one index load per entry (the records of an entry share it)
+        c, entries, cycles = mix(body)
         fp = sum(c.values())
-        cycles = fp / 2.0 * 8.0 / entries
         total += cycles
         pass_name = re.search(r"Pass\)(\d)", name)
         label = {"0": "fused", "1": "gradient", "2": "continuity", "3": "force"}.get(pass_name.group(1) if pass_name else "", "?")
         print(f"{label} pass: loop of {len(body)} instructions "
-              f"for {entries} entries ({share:.0f} % of the pass), {dict(c)}: "
+              f"for {entries} entries ({share:.0f} % of the pass), {dict(sorted(c.items()))}: "
               f"{fp} floating-point instructions, at least {cycles:.1f} cycles per 8 entries")
     print(f"all passes: at least {total:.1f} cycles per 8 entries of each pass")
 
