@@ -87,31 +87,29 @@ void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int 
   }
 }
 
-template <int F>
-void gather_chunk_fields(const SimParams& p, SimState& s, const GroundAccel* a_g, int c) {
-  const NeighbourLists& nl = s.neighbours;
-  gather_range<F>(p, s, chunk_slots(p, nl, c), nl.chunk_ghosts[c], nl.chunk_ghosts[c + 1], a_g);
-}
-
-template <int F>
-void gather_all_fields(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
-  gather_range<F>(p, s, {0, p.particles}, 0, s.ghosts.count, pressure_under);
+// gather_range<F> of the fields asked, F a constant of the call.
+void gather_range_of(RecordFields fields, const SimParams& p, SimState& s, SlotRange slots,
+                     int g0, int g1, const GroundAccel* pressure_under) {
+  switch (fields) {
+    case kRecordPositions:
+      return gather_range<kRecordPositions>(p, s, slots, g0, g1, pressure_under);
+    case kRecordVelocities:
+      return gather_range<kRecordVelocities>(p, s, slots, g0, g1, pressure_under);
+    case kRecordDensities:
+      return gather_range<kRecordDensities>(p, s, slots, g0, g1, pressure_under);
+    default: return gather_range<kRecordAll>(p, s, slots, g0, g1, pressure_under);
+  }
 }
 
 }  // namespace
 
 void gather(const SimParams& p, SimState& s, const GroundAccel* pressure_under) {
-  gather_all_fields<kRecordAll>(p, s, pressure_under);
+  gather_fields(p, s, kRecordAll, pressure_under);
 }
 
 void gather_fields(const SimParams& p, SimState& s, RecordFields fields,
                    const GroundAccel* pressure_under) {
-  switch (fields) {
-    case kRecordPositions: return gather_all_fields<kRecordPositions>(p, s, pressure_under);
-    case kRecordVelocities: return gather_all_fields<kRecordVelocities>(p, s, pressure_under);
-    case kRecordDensities: return gather_all_fields<kRecordDensities>(p, s, pressure_under);
-    default: return gather_all_fields<kRecordAll>(p, s, pressure_under);
-  }
+  gather_range_of(fields, p, s, {0, p.particles}, 0, s.ghosts.count, pressure_under);
 }
 
 namespace {
@@ -381,12 +379,9 @@ SlotRange chunk_slots(const SimParams& p, const NeighbourLists& nl, int c) {
 
 void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c,
                   RecordFields fields) {
-  switch (fields) {
-    case kRecordPositions: return gather_chunk_fields<kRecordPositions>(p, s, &a_g, c);
-    case kRecordVelocities: return gather_chunk_fields<kRecordVelocities>(p, s, &a_g, c);
-    case kRecordDensities: return gather_chunk_fields<kRecordDensities>(p, s, &a_g, c);
-    default: return gather_chunk_fields<kRecordAll>(p, s, &a_g, c);
-  }
+  const NeighbourLists& nl = s.neighbours;
+  gather_range_of(fields, p, s, chunk_slots(p, nl, c), nl.chunk_ghosts[c],
+                  nl.chunk_ghosts[c + 1], &a_g);
 }
 
 bool rebuild_if_needed(const SimParams& p, SimState& s) {

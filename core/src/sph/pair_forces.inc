@@ -271,7 +271,7 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
   };
   // the sums of row q (and the second) of group g to the rows' outputs: lanes 4r..4r+3 hold
   // row q + r
-  auto finish = [&J, mass, &wall_force](int g, int q, const Sums<V>& S) {
+  auto finish = [&](int g, int q, const Sums<V>& S) {
     const int* rows = J.rows + kGroupRows * g;
     for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
       const int a = rows[q + r], l0 = kLanes * r;
