@@ -59,32 +59,33 @@ ANNOTATE = (r"\s+:\s+\d+\s+[0-9a-f]+ <(.*)>:$",
 OBJDUMP = (r"[0-9a-f]+ <(.*)>:$", r"\s+(?P<address>[0-9a-f]+):\s+(?P<op>\S+)\s*(?P<args>.*)$")
 
 
-def hottest_loop(ins):
-    """The innermost loop holding half the function's samples or more: (share, body)."""
+def loops(ins):
+    """The loops of a function: (first, last) instruction indices of each backward jump."""
     addr = [i[1] for i in ins]
-    best = None
+    out = []
     for k, (_, a, op, arg) in enumerate(ins):
         m = re.match(r"([0-9a-f]+)", arg)
-        if not op.startswith("j") or not m:
-            continue
-        target = int(m.group(1), 16)
-        if target < a and target in addr:
-            body = ins[addr.index(target): k + 1]
-            share = sum(b[0] for b in body)
-            if share >= 50.0 and (best is None or len(body) < len(best[1])):
-                best = (share, body)
+        if op.startswith("j") and m and int(m.group(1), 16) < a and int(m.group(1), 16) in addr:
+            out.append((addr.index(int(m.group(1), 16)), k))
+    return out
+
+
+def hottest_loop(ins):
+    """The innermost loop holding half the function's samples or more: (share, body)."""
+    best = None
+    for first, last in loops(ins):
+        body = ins[first: last + 1]
+        share = sum(b[0] for b in body)
+        if share >= 50.0 and (best is None or len(body) < len(best[1])):
+            best = (share, body)
     return best
 
 
 def widest_inner_loop(ins):
     """The innermost loop (one holding no other) with the most floating-point instructions."""
-    addr = [i[1] for i in ins]
-    loops = []
-    for k, (_, a, op, arg) in enumerate(ins):
-        m = re.match(r"([0-9a-f]+)", arg)
-        if op.startswith("j") and m and int(m.group(1), 16) < a and int(m.group(1), 16) in addr:
-            loops.append((addr.index(int(m.group(1), 16)), k))
-    inner = [(s, e) for s, e in loops if not any(s <= s2 and e2 <= e and (s2, e2) != (s, e) for s2, e2 in loops)]
+    found = loops(ins)
+    inner = [(s, e) for s, e in found
+             if not any(s <= s2 and e2 <= e and (s2, e2) != (s, e) for s2, e2 in found)]
     best = None
     for s, e in inner:
         body = ins[s: e + 1]

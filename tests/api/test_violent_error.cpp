@@ -91,6 +91,9 @@ TEST(ViolentError, TheFastPresetsEnsembleIsTheChartsRow) {
     const double stated = std::stod(row.at(mean)), spread = std::stod(row.at(sd));
     EXPECT_NEAR(got, stated, k * spread) << mean << " (sd " << spread << ")";
   }
+  std::printf("[ measured ] fast on case (i): left and right peaks %.4f and %.4f m, max |base "
+              "shear| %.2f N/m (8-member means)\n",
+              e.probe_max[0].mean, e.probe_max[1].mean, e.force_max_abs.mean);
 }
 
 // Case (ii) of docs/convergence.md, roof impacts (1.5 sin(2 pi t) m/s^2, 10 s): the fast

@@ -160,9 +160,10 @@ struct NeighbourLists {
   std::vector<int> ghost_slots;         // the sorted positions of the ghosts, in order
   std::vector<double> sorted_x, sorted_y;  // m, positions in sorted order at the last rebuild
                                            // (the list's candidates, read eight at a time)
-  // the rows one by one, before they are interleaved, built in two parts (the cells before and
-  // from rows_split_cell, the second on the helper thread when there is one): per part the
-  // entries, each row's offset in them (rows + 1) and its sorted position
+  // the rows one by one, before they are interleaved, built in two parts of about half the
+  // fluid particles each (build_rows in neighbours.cpp; the second on the helper thread when
+  // there is one): per part the entries, each row's offset in them (rows + 1), each row's
+  // sorted position, and the row count
   std::array<std::vector<int>, 2> row_scratch, row_begin, row_position;
   std::array<int, 2> part_rows{};
   int pad_index = 0;                    // the padding slot of the sorted arrays
@@ -198,13 +199,13 @@ struct NeighbourLists {
   std::vector<double> move_scratch;
 };
 
-/// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
-/// step_density_deviation) and by the run's diagnostics.
 /// The liquid's momentum, kg m/s per metre of breadth.
 struct Momentum {
   double x = 0.0, y = 0.0;  // sum m u, sum m v
 };
 
+/// What the steps measured: read by the time-step rules (max_speed, max_acceleration,
+/// step_density_deviation) and by the run's diagnostics.
 struct StateDiagnostics {
   Momentum momentum;                     // kg m/s per m, the liquid's after the last step
                                          // (liquid_momentum), summed by each chunk's thread
