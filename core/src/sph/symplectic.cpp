@@ -8,6 +8,7 @@
 
 #include "slosh/core/integrator.hpp"
 #include "sph/internal.hpp"
+#include "sph/symplectic_update.hpp"
 #include "sph/walls.hpp"
 #include "sph/worker.hpp"
 
@@ -23,111 +24,6 @@ SymplecticRates& rates_of(const SimParams& p, SimState& s) {
   return r;
 }
 
-}  // namespace
-}  // namespace sph
-
-namespace sph {
-namespace {
-
-// The arrays and constants of one step's particle updates. Each update is one particle's, so
-// that the one-thread path (all slots in turn) and the chunks of the two-thread path (each its
-// own slots) do the same operations; what they reduce is reduced by rules that do not depend on
-// the order (maxima, and the smallest or largest slot).
-struct Kdk {
-  double *x, *y, *u, *v, *rho, *pres, *fu, *fv, *g0, *g1, *bounce_du;
-  std::uint8_t* bounced;
-  const double *xb, *yb;
-  double half, dt, L, H, br, e, inv_rho0;
-};
-
-// What the particle updates of a chunk (or of all particles) found.
-struct KdkReduced {
-  std::int64_t bounces = 0;
-  double disp2 = 0.0, speed2 = 0.0, accel2 = 0.0;
-  StepCheck check;
-};
-
-// The particle updates run over a range of slots, their reductions in locals that live in
-// registers: a reduction through the KdkReduced of the caller, whose address escapes, put a
-// store and a reload in every iteration's chain (a fifth of the step's own time on `fast`).
-
-// Half kick; bounce-back (seed eq. 15) on the half-step velocity. The change of u by the
-// reflection is kept per slot (0 without one) and summed in slot order afterwards.
-[[gnu::always_inline]] inline void half_kicks(const Kdk& K, SlotRange slots, KdkReduced& R) {
-  std::int64_t bounces = 0;
-  for (int i = slots.first; i < slots.last; ++i) {
-    double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i];
-    const double u_free = un;
-    const bool bounce = MirroredGhosts::bounce_back(K.br, K.e, K.L, K.H, K.x[i], K.y[i], un, vn);
-    K.bounce_du[i] = un - u_free;
-    bounces += bounce;
-    K.bounced[i] += static_cast<std::uint8_t>(bounce & (K.bounced[i] != 255));  // saturating
-    K.u[i] = un;
-    K.v[i] = vn;
-  }
-  R.bounces += bounces;
-}
-
-// Drift with the half-step velocity; the largest move since the last rebuild.
-[[gnu::always_inline]] inline void drifts(const Kdk& K, SlotRange slots, KdkReduced& R) {
-  double disp2 = R.disp2;
-  for (int i = slots.first; i < slots.last; ++i) {
-    K.x[i] += K.dt * K.u[i];
-    K.y[i] += K.dt * K.v[i];
-    const double mx = K.x[i] - K.xb[i], my = K.y[i] - K.yb[i];
-    disp2 = std::max(disp2, mx * mx + my * my);
-  }
-  R.disp2 = disp2;
-}
-
-// The density by the trapezoidal rule over the drift, and its pressure.
-[[gnu::always_inline]] inline void densities(const SimParams& p, const Kdk& K, SlotRange slots) {
-  for (int i = slots.first; i < slots.last; ++i) {
-    K.rho[i] += K.half * (K.g0[i] + K.g1[i]);
-    K.pres[i] = tait_pressure(p, K.rho[i]);
-  }
-}
-
-// Second half kick, and the end-of-step checks: the largest deviation at its smallest slot,
-// the largest non-finite slot, the smallest slot of a finite particle outside the tank.
-[[gnu::always_inline]] inline void second_kicks(const Kdk& K, SlotRange slots, KdkReduced& R) {
-  double speed2 = R.speed2, accel2 = R.accel2;
-  StepCheck c = R.check;
-  for (int i = slots.first; i < slots.last; ++i) {
-    const double un = K.u[i] + K.half * K.fu[i], vn = K.v[i] + K.half * K.fv[i], rn = K.rho[i];
-    K.u[i] = un;
-    K.v[i] = vn;
-    speed2 = std::max(speed2, un * un + vn * vn);
-    accel2 = std::max(accel2, K.fu[i] * K.fu[i] + K.fv[i] * K.fv[i]);
-    const double dev = std::abs(rn * K.inv_rho0 - 1.0);
-    if (dev > c.max_dev || (dev == c.max_dev && c.worst >= 0 && i < c.worst)) {
-      c.max_dev = dev;
-      c.worst = i;
-    }
-    const double xn = K.x[i], yn = K.y[i];
-    if (!std::isfinite(xn + yn + un + vn + rn)) c.bad = std::max(c.bad, i);
-    else if (!(xn >= 0.0 && xn <= K.L && yn >= 0.0 && yn <= K.H) && (c.outside < 0 || i < c.outside))
-      c.outside = i;
-  }
-  R.speed2 = speed2;
-  R.accel2 = accel2;
-  R.check = c;
-}
-
-void join(KdkReduced& into, const KdkReduced& r) {
-  into.bounces += r.bounces;
-  into.disp2 = std::max(into.disp2, r.disp2);
-  into.speed2 = std::max(into.speed2, r.speed2);
-  into.accel2 = std::max(into.accel2, r.accel2);
-  StepCheck& c = into.check;
-  const StepCheck& d = r.check;
-  if (d.max_dev > c.max_dev || (d.max_dev == c.max_dev && d.worst >= 0 && (c.worst < 0 || d.worst < c.worst))) {
-    c.max_dev = d.max_dev;
-    c.worst = d.worst;
-  }
-  c.bad = std::max(c.bad, d.bad);
-  if (d.outside >= 0 && (c.outside < 0 || d.outside < c.outside)) c.outside = d.outside;
-}
 
 // One chunk's share of a step on two threads, in two tasks split by the rebuild (the rebuild
 // needs every chunk's drift). Task 0: half kick, (barrier) the velocities of the chunk's
@@ -182,7 +78,7 @@ void run_sym_chunk(void* context) {
   const PairJob job = pair_job(p, s, cs.a_end);
   pair_groups(job, Pass::kGradient, g0, g1);
   copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), nullptr, nullptr, K.g1);
-  densities(p, K, chunk_slots(p, nl, c));
+  densities(K, chunk_slots(p, nl, c));
   barrier(*cs.arrived, 2);
   gather_chunk(p, s, cs.a_end, c, kRecordDensities);
   barrier(*cs.arrived, 3);
@@ -218,7 +114,8 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
                    fu, fv, g0, g1, s.diagnostics.bounce_du.data(), s.diagnostics.bounced.data(),
                    s.neighbours.x_build.data(), s.neighbours.y_build.data(),
                    0.5 * dt, dt, p.tank.length, p.tank.height, p.bounce_range,
-                   p.numerics.restitution, 1.0 / p.fluid.density};
+                   p.numerics.restitution, 1.0 / p.fluid.density, p.fluid.density, p.b_tait,
+                   p.numerics.gamma};
   KdkReduced R;
   if (PairWorker* const worker = s.worker.get()) {
     // two tasks on two threads, split by the rebuild (sph::run_sym_chunk)
@@ -264,7 +161,7 @@ StepStatus step_symplectic(const SimParams& p, SimState& s, double dt, GroundAcc
     // the imaginary axis).
     if (!sph::rebuild_if_needed(p, s)) sph::gather_fields(p, s, sph::kRecordPositions);
     sph::run_pass<sph::Pass::kGradient>(p, s, a_g_end, nullptr, nullptr, g1);
-    sph::densities(p, K, {0, n});
+    sph::densities(K, {0, n});
     // accelerations at x_n+1 with the new density (viscosity from the half-step velocity)
     sph::gather_fields(p, s, sph::kRecordDensities, &a_g_end);  // with p/rho^2
     sph::run_pass<sph::Pass::kForce>(p, s, a_g_end, fu, fv, nullptr);
