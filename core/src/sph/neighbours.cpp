@@ -216,6 +216,57 @@ void build_rows(void* context) {
   nl.part_rows[job.part] = rows;
 }
 
+// One chunk's share of the end of a rebuild (rebuild()).
+struct RebuildChunk {
+  const SimParams* p;
+  SimState* s;
+  int chunk;
+};
+
+// Interleaves the rows of the chunk's groups into the list at the groups' offsets: four
+// entries of the first row, four of the second, ...; the shorter row padded (each row's length
+// is a multiple of kLanes already: blocks of four are copied whole).
+void interleave_chunk(void* context) {
+  const RebuildChunk& job = *static_cast<const RebuildChunk*>(context);
+  NeighbourLists& nl = job.s->neighbours;
+  const int rows0 = nl.part_rows[0], rows = rows0 + nl.part_rows[1];
+  auto row_entries = [&nl, rows0](int r, int& length) -> const int* {
+    const int part = r < rows0 ? 0 : 1, q = r - part * rows0;
+    const int b = nl.row_begin[part][q];
+    length = nl.row_begin[part][q + 1] - b;
+    return nl.row_scratch[part].data() + b;
+  };
+  int* __restrict entries = nl.entries.data();
+  int padding[kLanes];
+  std::fill(padding, padding + kLanes, 4 * nl.pad_index);
+  for (int g = nl.chunk_start[job.chunk]; g < nl.chunk_start[job.chunk + 1]; ++g) {
+    int k = nl.group_start[g], l0 = 0, l1 = 0;
+    const int* first = row_entries(2 * g, l0);
+    const int* second = 2 * g + 1 < rows ? row_entries(2 * g + 1, l1) : padding;
+    for (int j = 0; j < std::max(l0, l1); j += kLanes) {
+      std::memcpy(entries + k, j < l0 ? first + j : padding, sizeof padding);
+      std::memcpy(entries + k + kLanes, j < l1 ? second + j : padding, sizeof padding);
+      k += kGroupLanes;
+    }
+  }
+}
+
+// The chunk's records (every field, of its slots and its ghosts) and its slots' positions at
+// the rebuild.
+void gather_built_chunk(void* context) {
+  const RebuildChunk& job = *static_cast<const RebuildChunk*>(context);
+  const SimParams& p = *job.p;
+  SimState& s = *job.s;
+  NeighbourLists& nl = s.neighbours;
+  const SlotRange slots = chunk_slots(p, nl, job.chunk);
+  gather_range_of(kRecordAll, p, s, slots, nl.chunk_ghosts[job.chunk],
+                  nl.chunk_ghosts[job.chunk + 1], nullptr);
+  for (int i = slots.first; i < slots.last; ++i) {
+    nl.x_build[i] = s.particles.x[i];
+    nl.y_build[i] = s.particles.y[i];
+  }
+}
+
 }  // namespace
 
 void rebuild(const SimParams& p, SimState& s) {
@@ -304,41 +355,28 @@ void rebuild(const SimParams& p, SimState& s) {
   const int rows0 = nl.part_rows[0], rows1 = nl.part_rows[1];
   const int rows = rows0 + rows1;
   const int padded_rows = rows + rows % kGroupRows;
-  auto row_entries = [&nl, rows0](int r, int& length) -> const int* {
+  auto row_length = [&nl, rows0](int r) {
     const int part = r < rows0 ? 0 : 1, q = r - part * rows0;
-    const int b = nl.row_begin[part][q];
-    length = nl.row_begin[part][q + 1] - b;
-    return nl.row_scratch[part].data() + b;
+    return nl.row_begin[part][q + 1] - nl.row_begin[part][q];
   };
   for (int r = 0; r < rows; ++r)
     nl.group_rows[r] = r < rows0 ? nl.row_position[0][r] : nl.row_position[1][r - rows0];
   if (padded_rows > rows) nl.group_rows[rows] = pad;
   nl.groups = padded_rows / kGroupRows;
-  const int count = nl.row_begin[0][rows0] + nl.row_begin[1][rows1];
-  // interleave: four entries of the first row, four of the second, ...; the shorter row padded
-  // (each row's length is a multiple of kLanes already: blocks of four are copied whole)
-  const std::size_t longest = static_cast<std::size_t>(count) * 2 + 64;  // both rows' maximum
+  // the groups' offsets: a group holds its longer row's length twice (the shorter padded)
+  int k = 0;
+  for (int g = 0; g < nl.groups; ++g) {
+    nl.group_start[g] = k;
+    const int l0 = row_length(2 * g), l1 = 2 * g + 1 < rows ? row_length(2 * g + 1) : 0;
+    k += kGroupRows * std::max(l0, l1);
+  }
+  nl.group_start[nl.groups] = k;
+  const std::size_t longest = static_cast<std::size_t>(k) + 64;
   if (nl.entries.size() < longest) {
     nl.entries.resize(longest);
     nl.kept_fac.resize(longest);
     nl.kept_w.resize(longest);
   }
-  int* __restrict entries = nl.entries.data();
-  int padding[kLanes];
-  std::fill(padding, padding + kLanes, 4 * pad);
-  int k = 0;
-  for (int g = 0; g < nl.groups; ++g) {
-    nl.group_start[g] = k;
-    int l0 = 0, l1 = 0;
-    const int* first = row_entries(2 * g, l0);
-    const int* second = 2 * g + 1 < rows ? row_entries(2 * g + 1, l1) : padding;
-    for (int j = 0; j < std::max(l0, l1); j += kLanes) {
-      std::memcpy(entries + k, j < l0 ? first + j : padding, sizeof padding);
-      std::memcpy(entries + k + kLanes, j < l1 ? second + j : padding, sizeof padding);
-      k += kGroupLanes;
-    }
-  }
-  nl.group_start[nl.groups] = k;
   // chunk boundaries at equal shares of the list entries
   nl.chunk_start[0] = 0;
   constexpr int chunks = NeighbourLists::kChunks;
@@ -360,11 +398,23 @@ void rebuild(const SimParams& p, SimState& s) {
         nl.ghost_slots.begin());
   }
   nl.chunk_ghosts[chunks] = ghosts.count;
-  move_to_row_order(p, s);
-  gather(p, s);
-  for (int i = 0; i < n; ++i) {
-    nl.x_build[i] = fluid.x[i];
-    nl.y_build[i] = fluid.y[i];
+  // Each chunk's groups interleaved, and later its records gathered, by the thread that runs
+  // the chunk's passes, so that its entries and records are in that core's cache (the moves
+  // between the cores' caches cost more than the copies); between them the particles move to
+  // the slots of their rows (move_to_row_order), on the calling thread.
+  RebuildChunk chunk_jobs[2] = {{&p, &s, 0}, {&p, &s, 1}};
+  if (PairWorker* const worker = s.worker.get()) {
+    worker->start(interleave_chunk, &chunk_jobs[1]);
+    interleave_chunk(&chunk_jobs[0]);
+    move_to_row_order(p, s);
+    worker->wait();
+    worker->start(gather_built_chunk, &chunk_jobs[1]);
+    gather_built_chunk(&chunk_jobs[0]);
+    worker->wait();
+  } else {
+    for (RebuildChunk& job : chunk_jobs) interleave_chunk(&job);
+    move_to_row_order(p, s);
+    for (RebuildChunk& job : chunk_jobs) gather_built_chunk(&job);
   }
   nl.max_displacement2 = 0.0;
   nl.rebuild_needed = false;
