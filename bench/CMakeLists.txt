@@ -4,6 +4,12 @@ target_compile_definitions(bench_paper PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slo
                            SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_dependencies(bench_paper slosh)
 slosh_warnings(bench_paper)
+# what the floating-point pipes take per cycle on AVX-512 (docs/performance.md, the pipes' floors)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_executable(bench_pipes bench_pipes.cpp)
+  target_link_libraries(bench_pipes PRIVATE slosh_core)  # (its loops are assembly: no -m flags)
+  slosh_warnings(bench_pipes)
+endif()
 
 # Validation and speed-against-accuracy benches (docs/accuracy.md). Data and record paths are
 # command-line arguments; their defaults are relative to the project, in ../shared beside it

@@ -4,13 +4,20 @@
 Runs a job under `perf record` with the built CLI, reads `perf annotate` of each pass of the
 pair loop (`groups<...>`), takes its hot inner loop (the innermost backward jump holding half
 the pass's samples or more) and counts its floating-point instructions: the
-arithmetic (add, sub, mul, max, min), the square roots and divisions, the compares and the
-shuffles (vshuff64x2, vpermt2pd, vperm*, vunpck*, vinsert*, valign*). On the AMD processor of
-this machine four floating-point pipes take 256 bits each per cycle, so an instruction on a zmm
-register holds a pipe two cycles: a loop of N such instructions needs at least N / 2 cycles,
-whatever else it does (loads, index arithmetic and branches run on other ports). The entries per
-iteration are the lanes of the loop's vectors times the groups it steps (16 in the two-group
-loop, 8 otherwise), read off the loop's own vector-load count.
+arithmetic (add, sub, mul, max, min), the square roots, the divisions, the compares and the
+shuffles (vshuff64x2, vpermt2pd, vperm*, vunpck*, vinsert*, valign* on registers). The floor of
+a loop is what its floating-point instructions need of the pipes at the least, whatever else it
+does (loads, index arithmetic and branches run on other ports), on this machine's AMD EPYC
+(Zen 5: AVX-512 on four 512-bit pipes), as bench/bench_pipes.cpp measures them (22 Dec 2026):
+vaddpd and vmulpd two a cycle each and 3.8 a cycle mixed, vpermt2pd two a cycle alone but only
+2.3 a cycle mixed with additions or multiplications, a square root 7.5 cycles and a division
+4.0 cycles of the divider (11.6 both). So a loop needs at least
+    max((2 shuffles + arithmetic + compares + square roots + divisions) / 4,
+        7.5 square roots + 4.0 divisions)
+cycles: four pipes, a shuffle taking two of their slots and every other instruction one (the
+measured mixes run 13-15 % slower than this bound), and the divider. The entries per iteration
+are the lanes of the loop's vectors times the groups it steps (16 in the two-group loop, 8
+otherwise), read off the loop's own index loads.
 
   scripts/pair_loop_floor.py JOB.json [--slosh build/cli/slosh]
   scripts/pair_loop_floor.py --object build/core/CMakeFiles/slosh_core.dir/src/sph/pair_forces_avx512.cpp.o
@@ -30,7 +37,10 @@ import sys
 import tempfile
 
 ARITH = re.compile(r"^v(add|sub|mul|max|min)pd$")
-DIVIDER = re.compile(r"^v(sqrt|div)pd$")
+SQRT = re.compile(r"^vsqrtpd$")
+DIV = re.compile(r"^vdivpd$")
+# bench_pipes on this machine (above): the divider's cycles for each, and a shuffle's pipe slots
+SQRT_CYCLES, DIV_CYCLES, SHUFFLE_SLOTS, PIPES = 7.5, 4.0, 2, 4
 COMPARE = re.compile(r"^vcmp[a-z]*pd$")
 SHUFFLE = re.compile(r"^v(shuf|perm|unpck|insert|valign)")
 
@@ -97,17 +107,24 @@ def widest_inner_loop(ins):
 
 def classify(op, arg):
     if ARITH.match(op): return "arithmetic"
-    if DIVIDER.match(op): return "sqrt/div"
+    if SQRT.match(op): return "sqrt"
+    if DIV.match(op): return "div"
     if COMPARE.match(op): return "compare"
     if SHUFFLE.match(op) and "(" not in arg: return "shuffle"
     return None
+
+
+def floor_cycles(c):
+    """The pipes' and the divider's floor of a loop of counts c, in cycles."""
+    slots = SHUFFLE_SLOTS * c["shuffle"] + c["arithmetic"] + c["compare"] + c["sqrt"] + c["div"]
+    return max(slots / PIPES, SQRT_CYCLES * c["sqrt"] + DIV_CYCLES * c["div"])
 
 
 def mix(body):
     """(counts by kind, entries per iteration, floor in cycles per 8 entries)."""
     c = collections.Counter(k for k in (classify(op, arg) for _, _, op, arg in body) if k)
     entries = sum(1 for _, _, op, _ in body if op.startswith("movslq"))  # one index an entry
-    return c, entries, sum(c.values()) / 2.0 * 8.0 / entries
+    return c, entries, floor_cycles(c) * 8.0 / entries
 
 
 def main():
@@ -130,7 +147,7 @@ def main():
             print(f"{m.group(1)} diffusion={m.group(2)} artificial={m.group(3)} pass={m.group(4)}: "
                   f"{sum(c.values())} floating-point instructions for {entries} entries, "
                   f"{sum(c.values()) * 8 // entries} per 8 entries, {dict(sorted(c.items()))}, "
-                  f"at least {cycles:.1f} cycles per 8 entries")
+                  f"at least {cycles:.2f} cycles per 8 entries")
         return 0
     if not args.job:
         ap.error("a job, or --object")
@@ -156,8 +173,8 @@ def main():
         label = {"0": "fused", "1": "gradient", "2": "continuity", "3": "force"}.get(pass_name.group(1) if pass_name else "", "?")
         print(f"{label} pass: loop of {len(body)} instructions "
               f"for {entries} entries ({share:.0f} % of the pass), {dict(sorted(c.items()))}: "
-              f"{fp} floating-point instructions, at least {cycles:.1f} cycles per 8 entries")
-    print(f"all passes: at least {total:.1f} cycles per 8 entries of each pass")
+              f"{fp} floating-point instructions, at least {cycles:.2f} cycles per 8 entries")
+    print(f"all passes: at least {total:.2f} cycles per 8 entries of each pass")
 
 
 if __name__ == "__main__":

@@ -161,6 +161,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQ
   add_test(NAME slosh_pair_loop_floor_docs
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_pair_loop_floor.py ${CMAKE_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/core/CMakeFiles/slosh_core.dir/src/sph/pair_forces_avx512.cpp.o)
+  # bench_pipes, which the floors' model rests on, runs and prints each of its figures
+  add_test(NAME slosh_bench_pipes_smoke
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_bench_pipes.py
+                   $<TARGET_FILE:bench_pipes> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(slosh_bench_pipes_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 # the potential model against the converged SPH reference of case (i), docs/potential.md section 5
 # (about 6 s of CPU)
