@@ -37,6 +37,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core_clock.hpp"
 #include "slosh/io/process.hpp"
 
 namespace {
@@ -79,29 +80,7 @@ Sample run_once(const std::string& slosh, const std::string& job_path, const std
   return s;
 }
 
-// The core's clock, GHz: a chain of 2e8 dependent one-cycle integer additions (the loop's
-// counter runs beside it), timed; median of five. The pipes' floors of docs/performance.md are
-// in cycles, and this turns them into time on the machine of the run.
-double core_clock_ghz() {
-  constexpr long kAdds = 200000000;
-  std::vector<double> ghz;
-  for (int round = 0; round < 5; ++round) {
-    long x = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long i = 0; i < kAdds; ++i) {
-#if defined(__x86_64__)
-      asm volatile("add $1, %0" : "+r"(x));
-#else
-      asm volatile("" : "+r"(x));
-      ++x;
-#endif
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    ghz.push_back(double(kAdds) / std::chrono::duration<double, std::nano>(t1 - t0).count());
-  }
-  std::sort(ghz.begin(), ghz.end());
-  return ghz[2];
-}
+using slosh::bench::core_clock_ghz;
 
 // The round trip of one cache line between two threads, ns: one thread writes an odd number,
 // the other answers with the next even one; median of five rounds of 200 000.

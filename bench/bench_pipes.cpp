@@ -15,23 +15,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "core_clock.hpp"
 #include "slosh/core/isa.hpp"
 
 namespace {
 
-double core_clock_ghz() {
-  constexpr long kAdds = 200000000;
-  std::vector<double> ghz;
-  for (int round = 0; round < 5; ++round) {
-    long x = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long i = 0; i < kAdds; ++i) asm volatile("add $1, %0" : "+r"(x));
-    const auto t1 = std::chrono::steady_clock::now();
-    ghz.push_back(double(kAdds) / std::chrono::duration<double, std::nano>(t1 - t0).count());
-  }
-  std::sort(ghz.begin(), ghz.end());
-  return ghz[2];
-}
+using slosh::bench::core_clock_ghz;
 
 // One instruction on each of the twelve chains; zmm12 holds the index vector of vpermt2pd,
 // zmm13 a factor just below one, zmm14 a tiny addend (no value overflows or turns subnormal).
