@@ -216,6 +216,15 @@ void build_rows(void* context) {
   nl.part_rows[job.part] = rows;
 }
 
+// Row r of the whole list (part 0's rows, then part 1's): its entries in the part's scratch,
+// and their count in length.
+const int* row_entries(const NeighbourLists& nl, int r, int& length) {
+  const int part = r < nl.part_rows[0] ? 0 : 1, q = r - part * nl.part_rows[0];
+  const int b = nl.row_begin[part][q];
+  length = nl.row_begin[part][q + 1] - b;
+  return nl.row_scratch[part].data() + b;
+}
+
 // One chunk's share of the end of a rebuild (rebuild()).
 struct RebuildChunk {
   const SimParams* p;
@@ -229,20 +238,14 @@ struct RebuildChunk {
 void interleave_chunk(void* context) {
   const RebuildChunk& job = *static_cast<const RebuildChunk*>(context);
   NeighbourLists& nl = job.s->neighbours;
-  const int rows0 = nl.part_rows[0], rows = rows0 + nl.part_rows[1];
-  auto row_entries = [&nl, rows0](int r, int& length) -> const int* {
-    const int part = r < rows0 ? 0 : 1, q = r - part * rows0;
-    const int b = nl.row_begin[part][q];
-    length = nl.row_begin[part][q + 1] - b;
-    return nl.row_scratch[part].data() + b;
-  };
+  const int rows = nl.part_rows[0] + nl.part_rows[1];
   int* __restrict entries = nl.entries.data();
   int padding[kLanes];
   std::fill(padding, padding + kLanes, 4 * nl.pad_index);
   for (int g = nl.chunk_start[job.chunk]; g < nl.chunk_start[job.chunk + 1]; ++g) {
     int k = nl.group_start[g], l0 = 0, l1 = 0;
-    const int* first = row_entries(2 * g, l0);
-    const int* second = 2 * g + 1 < rows ? row_entries(2 * g + 1, l1) : padding;
+    const int* first = row_entries(nl, 2 * g, l0);
+    const int* second = 2 * g + 1 < rows ? row_entries(nl, 2 * g + 1, l1) : padding;
     for (int j = 0; j < std::max(l0, l1); j += kLanes) {
       std::memcpy(entries + k, j < l0 ? first + j : padding, sizeof padding);
       std::memcpy(entries + k + kLanes, j < l1 ? second + j : padding, sizeof padding);
@@ -355,10 +358,6 @@ void rebuild(const SimParams& p, SimState& s) {
   const int rows0 = nl.part_rows[0], rows1 = nl.part_rows[1];
   const int rows = rows0 + rows1;
   const int padded_rows = rows + rows % kGroupRows;
-  auto row_length = [&nl, rows0](int r) {
-    const int part = r < rows0 ? 0 : 1, q = r - part * rows0;
-    return nl.row_begin[part][q + 1] - nl.row_begin[part][q];
-  };
   for (int r = 0; r < rows; ++r)
     nl.group_rows[r] = r < rows0 ? nl.row_position[0][r] : nl.row_position[1][r - rows0];
   if (padded_rows > rows) nl.group_rows[rows] = pad;
@@ -367,7 +366,9 @@ void rebuild(const SimParams& p, SimState& s) {
   int k = 0;
   for (int g = 0; g < nl.groups; ++g) {
     nl.group_start[g] = k;
-    const int l0 = row_length(2 * g), l1 = 2 * g + 1 < rows ? row_length(2 * g + 1) : 0;
+    int l0 = 0, l1 = 0;
+    row_entries(nl, 2 * g, l0);
+    if (2 * g + 1 < rows) row_entries(nl, 2 * g + 1, l1);
     k += kGroupRows * std::max(l0, l1);
   }
   nl.group_start[nl.groups] = k;
