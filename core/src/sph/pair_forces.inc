@@ -155,16 +155,18 @@ template <class V, bool kDiffusion>
 // of a group for vectors of eight. Gather only: each particle sums the contributions of all
 // its neighbours b, no scatter. Entries beyond h (the Verlet skin and the padding) and
 // coincident pairs (r < 1e-12 h, whose gradient has no direction) contribute exactly zero
-// through masks, without branches.
+// through masks, without branches. Returns the entries' terms of the sums the pass computes
+// (the others zero).
 template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
-[[gnu::always_inline]] inline void add_entries(const PairJob& J, const PairConstants& C,
-                                               const Kernel& kernel, const Own<V>& A,
-                                               const RowTerms<V>& T, int k, Sums<V>& acc) {
+[[gnu::always_inline]] inline Sums<V> entries(const PairJob& J, const PairConstants& C,
+                                              const Kernel& kernel, const Own<V>& A,
+                                              const RowTerms<V>& T, int k) {
   using Mask = typename Lanes<V>::Mask;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
   const V zero = {};
+  Sums<V> terms{};
   // the list holds offsets into the records of four: 4 b
   const Fields<V> kin = gather(static_cast<V*>(nullptr), J.kin, J.nb + k);  // x, y, u, v
   const Fields<V> mat = gather(static_cast<V*>(nullptr), J.mat, J.nb + k);  // rho, 1/rho,
@@ -205,7 +207,7 @@ template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
       dr += C.diffusion * ((mat.f0 - A.rho) - ry * (T.k_a + T.q_a * ry)) * (zero - w) * mat.f1 *
             fluid;
     }
-    acc.r += dr;
+    terms.r = dr;
   }
   if constexpr (kMomentum) {
     // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
@@ -218,10 +220,29 @@ template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
     }
     const V vis = T.visc_a * mat.f1 * w;
     const V fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
-    acc.x += fx;
-    acc.y += fy;
-    acc.wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
+    terms.x = fx;
+    terms.y = fy;
+    terms.wall = mat.f3 * fx;  // the walls' share: ghost-on-fluid
   }
+  return terms;
+}
+
+// The terms of entries k .. k + kGroupLanes - 1 added to acc, each sum's in the entries' order.
+template <class V, bool kDensity, bool kMomentum>
+[[gnu::always_inline]] inline void add(const Sums<V>& terms, Sums<V>& acc) {
+  if constexpr (kDensity) acc.r += terms.r;
+  if constexpr (kMomentum) {
+    acc.x += terms.x;
+    acc.y += terms.y;
+    acc.wall += terms.wall;
+  }
+}
+template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
+[[gnu::always_inline]] inline void add_entries(const PairJob& J, const PairConstants& C,
+                                               const Kernel& kernel, const Own<V>& A,
+                                               const RowTerms<V>& T, int k, Sums<V>& acc) {
+  add<V, kPass != Pass::kForce, kPass == Pass::kFused || kPass == Pass::kForce>(
+      entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, A, T, k), acc);
 }
 
 // The sums of the entries k0 + kGroupLanes j (j = 0, 1, ...) below k1.
@@ -271,8 +292,30 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
   };
   // the sums of row q (and the second) of group g to the rows' outputs: lanes 4r..4r+3 hold
   // row q + r
-  auto finish = [&](int g, int q, const Sums<V>& S) {
+  auto finish = [&](int g, int q, const Sums<V>& S) [[gnu::always_inline]] {
     const int* rows = J.rows + kGroupRows * g;
+#if defined(SLOSH_WIDE)
+    // both rows' four sums at once, each (s0 + s1) + (s2 + s3) of its row's lanes as
+    // row_sum() adds them, in two rounds of permutes and additions: lanes 0-3 of t hold row
+    // q's x, y, wall and density sums, lanes 4-7 the second row's
+    const v8 xy = __builtin_shufflevector(S.x, S.y, 0, 8, 2, 10, 4, 12, 6, 14) +
+                  __builtin_shufflevector(S.x, S.y, 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8 wr = __builtin_shufflevector(S.wall, S.r, 0, 8, 2, 10, 4, 12, 6, 14) +
+                  __builtin_shufflevector(S.wall, S.r, 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8 t = mass * (__builtin_shufflevector(xy, wr, 0, 1, 8, 9, 4, 5, 12, 13) +
+                         __builtin_shufflevector(xy, wr, 2, 3, 10, 11, 6, 7, 14, 15));
+    for (int r = 0; r < kGroupRows; ++r) {
+      const int a = rows[q + r], l0 = kLanes * r;
+      if constexpr (kMomentum) {
+        J.ax[a] = t[l0];
+        J.ay[a] = t[l0 + 1];
+        // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
+        // zero)
+        wall_force += mass * t[l0 + 2];
+      }
+      if constexpr (kDensity) J.ar[a] = t[l0 + 3];
+    }
+#else
     for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
       const int a = rows[q + r], l0 = kLanes * r;
       if constexpr (kMomentum) {
@@ -284,6 +327,7 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
       }
       if constexpr (kDensity) J.ar[a] = mass * row_sum(S.r, l0);
     }
+#endif
   };
   int g = g0;
 #if defined(SLOSH_WIDE)
