@@ -51,3 +51,9 @@ target_link_libraries(bench_potential PRIVATE slosh_bench_support slosh_api)
 target_compile_definitions(bench_potential PRIVATE SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
                            SLOSH_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 slosh_warnings(bench_potential)
+# The pair loop's passes alone on a fixed state, in cycles per block of eight list entries
+# (docs/performance.md); it reaches the engine's internal header of the pair loop.
+add_executable(bench_pass bench_pass.cpp)
+target_link_libraries(bench_pass PRIVATE slosh_api slosh_core)
+target_include_directories(bench_pass PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
+slosh_warnings(bench_pass)

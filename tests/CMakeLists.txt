@@ -168,6 +168,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQ
                    $<TARGET_FILE:bench_pipes> ${CMAKE_SOURCE_DIR})
   set_tests_properties(slosh_bench_pipes_smoke PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
+# bench_pass, the pair loop's passes alone on a fixed state, runs for every preset and prints
+# each pass's figures
+add_test(NAME slosh_bench_pass_smoke
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/check_bench_pass.py $<TARGET_FILE:bench_pass>)
+set_tests_properties(slosh_bench_pass_smoke PROPERTIES LABELS bench TIMEOUT 120)
 # the potential model against the converged SPH reference of case (i), docs/potential.md section 5
 # (about 6 s of CPU)
 add_test(NAME slosh_potential_violent
