@@ -1,13 +1,13 @@
 // bench_pipes: what the floating-point pipes of this machine's cores take per cycle on AVX-512
-// (zmm) registers: additions, multiplications, the records' shuffles (vpermt2pd), mixed in
-// pairs and all three, and the cycles a square root and a division hold the divider. The pipes'
+// (zmm) registers: additions, multiplications, the records' shuffles (vpermt2pd, vunpcklpd,
+// vshuff64x2, and vinsertf64x4 from memory), mixed with them, and the cycles a square root and a division hold the divider. The pipes'
 // floors of the pair loop (docs/performance.md, scripts/pair_loop_floor.py) rest on these.
 //
 //   bench_pipes
 //
 // Each figure times 12 independent chains (zmm0-zmm11, enough to cover each instruction's
 // latency) of the instruction or the mix, in assembly so that nothing else runs in the loop (no
-// memory operand, no spill), for 4e8 instructions, on the core clock measured as bench_paper
+// memory operand but vinsertf64x4's, no spill), for 4e8 instructions, on the core clock measured as bench_paper
 // does (a chain of dependent integer additions); median of three. Exits 77 where the machine
 // has no AVX-512.
 #include <algorithm>
@@ -30,6 +30,9 @@ using slosh::bench::core_clock_ghz;
 #define SLOSH_ADD(r) "vaddpd %%zmm14, %%zmm" #r ", %%zmm" #r "\n\t"
 #define SLOSH_MUL(r) "vmulpd %%zmm13, %%zmm" #r ", %%zmm" #r "\n\t"
 #define SLOSH_PERM(r) "vpermt2pd %%zmm13, %%zmm12, %%zmm" #r "\n\t"
+#define SLOSH_UNPCK(r) "vunpcklpd %%zmm13, %%zmm" #r ", %%zmm" #r "\n\t"
+#define SLOSH_SHUF(r) "vshuff64x2 $0x44, %%zmm13, %%zmm" #r ", %%zmm" #r "\n\t"
+#define SLOSH_INSERT_M(r) "vinsertf64x4 $1, %[rec], %%zmm" #r ", %%zmm" #r "\n\t"
 #define SLOSH_SQRT(r) "vsqrtpd %%zmm" #r ", %%zmm" #r "\n\t"
 #define SLOSH_DIV(r) "vdivpd %%zmm13, %%zmm" #r ", %%zmm" #r "\n\t"
 #define SLOSH_LOOP(BODY)                                                                       \
@@ -41,13 +44,15 @@ using slosh::bench::core_clock_ghz;
         "dec %[n]\n\t"                                                                       \
         "jnz 1b\n\t"                                                                         \
         : [n] "+r"(steps)                                                                    \
-        : [one] "m"(kOne), [tiny] "m"(kTiny)                                                 \
+        : [one] "m"(kOne), [tiny] "m"(kTiny), [rec] "m"(kRecord)                             \
         : "zmm0", "zmm1", "zmm2", "zmm3", "zmm4", "zmm5", "zmm6", "zmm7", "zmm8", "zmm9",    \
           "zmm10", "zmm11", "zmm12", "zmm13", "zmm14", "cc");                                \
   }
 #define SLOSH_SET(r) "vmovapd %%zmm13, %%zmm" #r "\n\t"
 
 constexpr double kOne = 0.9999999, kTiny = 1e-300;
+// the record that vinsertf64x4 inserts from memory, as the pair loop's gathers do
+alignas(32) constexpr double kRecord[4] = {0.5, 0.25, 0.125, 0.0625};
 
 // Instructions a nanosecond of a loop that runs `per_step` instructions a step, median of three.
 template <class Loop>
@@ -91,14 +96,27 @@ int main() {
       {"vpermt2pd + vaddpd + vmulpd",
        per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_PERM) SLOSH_ON_12(SLOSH_ADD) SLOSH_ON_12(SLOSH_MUL)),
               36, n / 3) / ghz},
+      {"vunpcklpd", per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_UNPCK)), 12, n) / ghz},
+      {"vunpcklpd + vaddpd + vmulpd",
+       per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_UNPCK) SLOSH_ON_12(SLOSH_ADD) SLOSH_ON_12(SLOSH_MUL)),
+              36, n / 3) / ghz},
+      {"vshuff64x2", per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_SHUF)), 12, n) / ghz},
+      {"vshuff64x2 + vaddpd + vmulpd",
+       per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_SHUF) SLOSH_ON_12(SLOSH_ADD) SLOSH_ON_12(SLOSH_MUL)),
+              36, n / 3) / ghz},
+      {"vinsertf64x4 (memory)", per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_INSERT_M)), 12, n) / ghz},
+      {"vinsertf64x4 (memory) + vaddpd + vmulpd",
+       per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_INSERT_M) SLOSH_ON_12(SLOSH_ADD)
+                             SLOSH_ON_12(SLOSH_MUL)),
+              36, n / 3) / ghz},
   };
-  for (const Row& r : rows) std::printf("%-30s %.2f a cycle\n", r.name, r.per_cycle);
+  for (const Row& r : rows) std::printf("%-40s %.2f a cycle\n", r.name, r.per_cycle);
   const double sqrt_cycles = ghz / per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_SQRT)), 12, n / 16);
   const double div_cycles = ghz / per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_DIV)), 12, n / 16);
   const double pair_cycles =
       2.0 * ghz / per_ns(SLOSH_LOOP(SLOSH_ON_12(SLOSH_SQRT) SLOSH_ON_12(SLOSH_DIV)), 24, n / 32);
-  std::printf("%-30s %.1f cycles each\n", "vsqrtpd", sqrt_cycles);
-  std::printf("%-30s %.1f cycles each\n", "vdivpd", div_cycles);
-  std::printf("%-30s %.1f cycles a pair\n", "vsqrtpd + vdivpd", pair_cycles);
+  std::printf("%-40s %.1f cycles each\n", "vsqrtpd", sqrt_cycles);
+  std::printf("%-40s %.1f cycles each\n", "vdivpd", div_cycles);
+  std::printf("%-40s %.1f cycles a pair\n", "vsqrtpd + vdivpd", pair_cycles);
   return 0;
 }

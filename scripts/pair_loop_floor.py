@@ -5,12 +5,15 @@ Runs a job under `perf record` with the built CLI, reads `perf annotate` of each
 pair loop (`groups<...>`), takes its hot inner loop (the innermost backward jump holding half
 the pass's samples or more) and counts its floating-point instructions: the
 arithmetic (add, sub, mul, max, min), the square roots, the divisions, the compares and the
-shuffles (vshuff64x2, vpermt2pd, vperm*, vunpck*, vinsert*, valign* on registers). The floor of
+shuffles (vshuff64x2, vpermt2pd, vperm*, vunpck*, vinsert*, valign*, with a memory operand or
+not: vinsertf64x4 from memory takes a shuffle's slots beside arithmetic, bench_pipes). The floor of
 a loop is what its floating-point instructions need of the pipes at the least, whatever else it
 does (loads, index arithmetic and branches run on other ports), on this machine's AMD EPYC
 (Zen 5: AVX-512 on four 512-bit pipes), as bench/bench_pipes.cpp measures them (22 Dec 2026):
 vaddpd and vmulpd two a cycle each and 3.8 a cycle mixed, vpermt2pd two a cycle alone but only
-2.3 a cycle mixed with additions or multiplications, a square root 7.5 cycles and a division
+2.3 a cycle mixed with additions or multiplications, vunpcklpd four a cycle alone but, a third of
+a mix with additions and multiplications, 3.1 a cycle (as vshuff64x2's 2.6 and vinsertf64x4 from
+memory's 2.8, about two slots each), a square root 7.5 cycles and a division
 4.0 cycles of the divider (11.6 both). So a loop needs at least
     max((2 shuffles + arithmetic + compares + square roots + divisions) / 4,
         7.5 square roots + 4.0 divisions)
@@ -110,7 +113,7 @@ def classify(op, arg):
     if SQRT.match(op): return "sqrt"
     if DIV.match(op): return "div"
     if COMPARE.match(op): return "compare"
-    if SHUFFLE.match(op) and "(" not in arg: return "shuffle"
+    if SHUFFLE.match(op): return "shuffle"
     return None
 
 

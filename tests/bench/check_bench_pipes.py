@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """bench_pipes runs and prints every figure the pipes' floors rest on (docs/performance.md,
-scripts/pair_loop_floor.py): the throughputs a cycle of vaddpd, vmulpd and vpermt2pd alone and
-mixed, and the divider's cycles of a square root and a division, each within what any x86-64
-core can do (a zmm instruction at most 8 a cycle and at least 1 every 4 cycles, the divider
+scripts/pair_loop_floor.py): the throughputs a cycle of vaddpd, vmulpd and the shuffles
+(vpermt2pd, vunpcklpd, vshuff64x2, vinsertf64x4 from memory) alone and mixed, and the
+divider's cycles of a square root and a division, each within what any x86-64 core can do (a zmm instruction at most 8 a cycle and at least 1 every 4 cycles, the divider
 between 1 and 64 cycles: bounds of the hardware, not of this machine's figures, which a test
 does not assert); it prints them beside the constants scripts/pair_loop_floor.py took from the
 bench on the machine of docs/performance.md. Exit 77 (skipped) where the machine has no
@@ -15,7 +15,9 @@ import subprocess
 import sys
 
 ROWS = ["vaddpd", "vmulpd", "vpermt2pd", "vaddpd + vmulpd", "vpermt2pd + vaddpd",
-        "vpermt2pd + vmulpd", "vpermt2pd + vaddpd + vmulpd"]
+        "vpermt2pd + vmulpd", "vpermt2pd + vaddpd + vmulpd", "vunpcklpd",
+        "vunpcklpd + vaddpd + vmulpd", "vshuff64x2", "vshuff64x2 + vaddpd + vmulpd",
+        "vinsertf64x4 (memory)", "vinsertf64x4 (memory) + vaddpd + vmulpd"]
 
 
 def main():

@@ -233,8 +233,8 @@ struct RebuildChunk {
 };
 
 // Interleaves the rows of the chunk's groups into the list at the groups' offsets: four
-// entries of the first row, four of the second, ...; the shorter row padded (each row's length
-// is a multiple of kLanes already: blocks of four are copied whole).
+// entries of the first row, four of the second, ..., each four in the slots of kSlotOfEntry;
+// the shorter row padded (each row's length is a multiple of kLanes already).
 void interleave_chunk(void* context) {
   const RebuildChunk& job = *static_cast<const RebuildChunk*>(context);
   NeighbourLists& nl = job.s->neighbours;
@@ -247,8 +247,12 @@ void interleave_chunk(void* context) {
     const int* first = row_entries(nl, 2 * g, l0);
     const int* second = 2 * g + 1 < rows ? row_entries(nl, 2 * g + 1, l1) : padding;
     for (int j = 0; j < std::max(l0, l1); j += kLanes) {
-      std::memcpy(entries + k, j < l0 ? first + j : padding, sizeof padding);
-      std::memcpy(entries + k + kLanes, j < l1 ? second + j : padding, sizeof padding);
+      const int* a = j < l0 ? first + j : padding;
+      const int* b = j < l1 ? second + j : padding;
+      for (int l = 0; l < kLanes; ++l) {
+        entries[k + kSlotOfEntry[l]] = a[l];
+        entries[k + kLanes + kSlotOfEntry[l]] = b[l];
+      }
       k += kGroupLanes;
     }
   }

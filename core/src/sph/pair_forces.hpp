@@ -23,13 +23,19 @@ inline constexpr int kLanes = 4;
 /// lanes of a vector of kGroupLanes doubles (one AVX-512 register, two AVX2, four SSE2).
 inline constexpr int kGroupRows = 2;
 inline constexpr int kGroupLanes = kGroupRows * kLanes;
+/// Where each of a row's four entries of a block sits in the list: entry l at slot
+/// kSlotOfEntry[l] of its four (the middle two swapped). That is the order in which the
+/// AVX-512 gather's in-lane unpacks deliver the records (pair_forces.inc), so that it needs no
+/// permute to put them back; the other paths read the slots in this order too, so every lane
+/// holds the same entry on every instruction set.
+inline constexpr int kSlotOfEntry[kLanes] = {0, 2, 1, 3};
 
 /// The inputs and outputs of the pair loop, in the sorted order of the neighbour structure.
 /// The list is gather only: the row of fluid particle a holds every neighbour b of a (the
 /// pair's sums go to a alone). Rows come in groups of two consecutive fluid rows (the second
 /// may be the padding slot, whose outputs nobody reads); group g holds entries start[g] ..
 /// start[g + 1], interleaved by kLanes: entries 8j..8j+3 of the group are entries 4j..4j+3 of
-/// its first row, 8j+4..8j+7 those of its second. The shorter row and a row's last entries are
+/// its first row, 8j+4..8j+7 those of its second (each four in the order of kSlotOfEntry). The shorter row and a row's last entries are
 /// padded with the index of a particle far outside every support, which adds exactly zero, so
 /// each row's sums are those of its own entries in their order whatever its partner. Each group
 /// writes only its rows' outputs, so groups may run on any thread.

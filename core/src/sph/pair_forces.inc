@@ -57,16 +57,17 @@ template <class V>
   return v8{*first, *first, *first, *first, *second, *second, *second, *second};
 }
 
-// The four values of four or eight particles in records of four (kin or mat), at offsets b[l]
-// (4 times the particle's index), transposed into four vectors of one field each, lane l
-// holding particle b[l].
+// The four values of four or eight particles in records of four (kin or mat), at the offsets
+// of a block of the list (4 times the particle's index; each four in the slots of
+// kSlotOfEntry), transposed into four vectors of one field each, lane l holding the block's
+// entry l.
 template <class V>
 struct Fields {
   V f0, f1, f2, f3;
 };
 [[gnu::always_inline]] inline Fields<v4> gather(v4*, const double* rec, const int* b) {
-  const v4 r0 = load<v4>(rec + b[0]), r1 = load<v4>(rec + b[1]), r2 = load<v4>(rec + b[2]),
-           r3 = load<v4>(rec + b[3]);
+  const v4 r0 = load<v4>(rec + b[kSlotOfEntry[0]]), r1 = load<v4>(rec + b[kSlotOfEntry[1]]),
+           r2 = load<v4>(rec + b[kSlotOfEntry[2]]), r3 = load<v4>(rec + b[kSlotOfEntry[3]]);
   const v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);  // f0 f0 f2 f2 of b0 b1 b0 b1
   const v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);  // f1 f1 f3 f3
   const v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);
@@ -85,20 +86,28 @@ struct Fields {
   return concat(load<v4>(lo), load<v4>(hi));
 #endif
 }
-// Two records per register, then two rounds of two-input permutes across all eight lanes.
+// Two records per register (slots 0 and 1, 2 and 3, ...), then one round of in-lane unpacks
+// (vunpcklpd, vunpckhpd) and one of 128-bit lane selects (vshuff64x2). These leave slot
+// s_l of each four in lane l, s = (0, 2, 1, 3): entry l, as the list is stored
+// (kSlotOfEntry). On the paper case's fused pass 5 % faster than two rounds of full
+// permutes (vpermt2pd and vshuff64x2) of the slots in their order (bench_pass).
+static_assert(kSlotOfEntry[0] == 0 && kSlotOfEntry[1] == 2 && kSlotOfEntry[2] == 1 &&
+              kSlotOfEntry[3] == 3);
 [[gnu::always_inline]] inline Fields<v8> gather(v8*, const double* rec, const int* b) {
-  const v8 z01 = two_records(rec + b[0], rec + b[1]);
+  const v8 z01 = two_records(rec + b[0], rec + b[1]);  // f0 f1 f2 f3 of slot 0, of slot 1
   const v8 z23 = two_records(rec + b[2], rec + b[3]);
   const v8 z45 = two_records(rec + b[4], rec + b[5]);
   const v8 z67 = two_records(rec + b[6], rec + b[7]);
-  const v8 t0 = __builtin_shufflevector(z01, z23, 0, 4, 8, 12, 2, 6, 10, 14);  // f0 x4, f2 x4
-  const v8 t1 = __builtin_shufflevector(z01, z23, 1, 5, 9, 13, 3, 7, 11, 15);  // f1 x4, f3 x4
-  const v8 t2 = __builtin_shufflevector(z45, z67, 0, 4, 8, 12, 2, 6, 10, 14);
-  const v8 t3 = __builtin_shufflevector(z45, z67, 1, 5, 9, 13, 3, 7, 11, 15);
-  return {__builtin_shufflevector(t0, t2, 0, 1, 2, 3, 8, 9, 10, 11),
-          __builtin_shufflevector(t1, t3, 0, 1, 2, 3, 8, 9, 10, 11),
-          __builtin_shufflevector(t0, t2, 4, 5, 6, 7, 12, 13, 14, 15),
-          __builtin_shufflevector(t1, t3, 4, 5, 6, 7, 12, 13, 14, 15)};
+  // by pairs of lanes: f0 of slots 0 2, f2 of 0 2, f0 of 1 3, f2 of 1 3 (t1: f1 and f3)
+  const v8 t0 = __builtin_shufflevector(z01, z23, 0, 8, 2, 10, 4, 12, 6, 14);
+  const v8 t1 = __builtin_shufflevector(z01, z23, 1, 9, 3, 11, 5, 13, 7, 15);
+  const v8 t2 = __builtin_shufflevector(z45, z67, 0, 8, 2, 10, 4, 12, 6, 14);
+  const v8 t3 = __builtin_shufflevector(z45, z67, 1, 9, 3, 11, 5, 13, 7, 15);
+  // one field of slots 0 2 1 3 4 6 5 7: entries 0 1 2 3 4 5 6 7
+  return {__builtin_shufflevector(t0, t2, 0, 1, 4, 5, 8, 9, 12, 13),
+          __builtin_shufflevector(t1, t3, 0, 1, 4, 5, 8, 9, 12, 13),
+          __builtin_shufflevector(t0, t2, 2, 3, 6, 7, 10, 11, 14, 15),
+          __builtin_shufflevector(t1, t3, 2, 3, 6, 7, 10, 11, 14, 15)};
 }
 template <class V>
 [[gnu::always_inline]] inline V vsqrt(V a) {
