@@ -5,20 +5,21 @@ Runs a job under `perf record` with the built CLI, reads `perf annotate` of each
 pair loop (`groups<...>`), takes its hot inner loop (the innermost backward jump holding half
 the pass's samples or more) and counts its floating-point instructions: the
 arithmetic (add, sub, mul, max, min), the square roots, the divisions, the compares and the
-shuffles (vshuff64x2, vpermt2pd, vperm*, vunpck*, vinsert*, valign*, with a memory operand or
-not: vinsertf64x4 from memory takes a shuffle's slots beside arithmetic, bench_pipes). The floor of
+shuffles (vshuff64x2, vpermt2pd, vperm*, vinsert*, valign*, with a memory operand or not:
+vinsertf64x4 from memory takes a shuffle's slots beside arithmetic, bench_pipes) and the in-lane
+unpacks (vunpck*). The floor of
 a loop is what its floating-point instructions need of the pipes at the least, whatever else it
 does (loads, index arithmetic and branches run on other ports), on this machine's AMD EPYC
 (Zen 5: AVX-512 on four 512-bit pipes), as bench/bench_pipes.cpp measures them (22 Dec 2026):
 vaddpd and vmulpd two a cycle each and 3.8 a cycle mixed, vpermt2pd two a cycle alone but only
 2.3 a cycle mixed with additions or multiplications, vunpcklpd four a cycle alone but, a third of
-a mix with additions and multiplications, 3.1 a cycle (as vshuff64x2's 2.6 and vinsertf64x4 from
-memory's 2.8, about two slots each), a square root 7.5 cycles and a division
-4.0 cycles of the divider (11.6 both). So a loop needs at least
-    max((2 shuffles + arithmetic + compares + square roots + divisions) / 4,
+a mix with additions and multiplications, 3.1 a cycle (vshuff64x2 2.6, vinsertf64x4 from
+memory 2.8), a square root 7.5 cycles and a division 4.0 cycles of the divider (11.6 both). So
+a loop needs at least
+    max((2 shuffles + unpacks + arithmetic + compares + square roots + divisions) / 4,
         7.5 square roots + 4.0 divisions)
 cycles: four pipes, a shuffle taking two of their slots and every other instruction one (the
-measured mixes run 13-15 % slower than this bound), and the divider. The entries per iteration
+measured mixes run 3-15 % slower than this bound), and the divider. The entries per iteration
 are the lanes of the loop's vectors times the groups it steps (16 in the two-group loop, 8
 otherwise), read off the loop's own index loads.
 
@@ -44,8 +45,12 @@ SQRT = re.compile(r"^vsqrtpd$")
 DIV = re.compile(r"^vdivpd$")
 # bench_pipes on this machine (above): the divider's cycles for each, and a shuffle's pipe slots
 SQRT_CYCLES, DIV_CYCLES, SHUFFLE_SLOTS, PIPES = 7.5, 4.0, 2, 4
+# an in-lane unpack's slots: one, as alone it runs four a cycle (a third of a mix with additions
+# and multiplications it takes 1.9, so one keeps the floor below what the mix runs at)
+UNPACK_SLOTS = 1
 COMPARE = re.compile(r"^vcmp[a-z]*pd$")
-SHUFFLE = re.compile(r"^v(shuf|perm|unpck|insert|valign)")
+UNPACK = re.compile(r"^vunpck")
+SHUFFLE = re.compile(r"^v(shuf|perm|insert|valign)")
 
 
 def functions(listing, header, instruction):
@@ -113,13 +118,15 @@ def classify(op, arg):
     if SQRT.match(op): return "sqrt"
     if DIV.match(op): return "div"
     if COMPARE.match(op): return "compare"
+    if UNPACK.match(op): return "unpack"
     if SHUFFLE.match(op): return "shuffle"
     return None
 
 
 def floor_cycles(c):
     """The pipes' and the divider's floor of a loop of counts c, in cycles."""
-    slots = SHUFFLE_SLOTS * c["shuffle"] + c["arithmetic"] + c["compare"] + c["sqrt"] + c["div"]
+    slots = (SHUFFLE_SLOTS * c["shuffle"] + UNPACK_SLOTS * c["unpack"] + c["arithmetic"] +
+             c["compare"] + c["sqrt"] + c["div"])
     return max(slots / PIPES, SQRT_CYCLES * c["sqrt"] + DIV_CYCLES * c["div"])
 
 
