@@ -13,6 +13,7 @@ add_library(slosh_core
   src/sph/ab4_update.cpp
   src/sph/symplectic.cpp
   src/sph/symplectic_update.cpp
+  src/sph/records.cpp
   src/free_surface.cpp
   src/wall_loads.cpp
   src/wall_profile.cpp
@@ -51,6 +52,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-fno-math-errno;-Wno-psabi;-O2;-funroll-loops")
   target_sources(slosh_core PRIVATE src/sph/ab4_update_avx2.cpp src/sph/ab4_update_avx512.cpp)
   target_sources(slosh_core PRIVATE src/sph/symplectic_update_avx2.cpp src/sph/symplectic_update_avx512.cpp)
+  target_sources(slosh_core PRIVATE src/sph/records_avx512.cpp)
   target_sources(slosh_core PRIVATE src/wall_profile_avx2.cpp src/wall_profile_avx512.cpp)
   set_source_files_properties(src/wall_profile_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>")
@@ -58,7 +60,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mprefer-vector-width=512;-ffp-contract=off;-fno-math-errno;-ftree-vectorize;$<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>")
   set_source_files_properties(src/sph/ab4_update_avx2.cpp src/sph/symplectic_update_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
-  set_source_files_properties(src/sph/ab4_update_avx512.cpp src/sph/symplectic_update_avx512.cpp PROPERTIES
+  set_source_files_properties(src/sph/ab4_update_avx512.cpp src/sph/symplectic_update_avx512.cpp
+                              src/sph/records_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off;-Wno-psabi")
   target_compile_definitions(slosh_core PRIVATE SLOSH_HAVE_AVX2=1 SLOSH_HAVE_AVX512=1)
 endif()

@@ -6,6 +6,7 @@
 
 #include "slosh/core/accelerogram.hpp"
 #include "sph/internal.hpp"
+#include "sph/records.hpp"
 #include "sph/walls.hpp"
 #include "sph/worker.hpp"
 
@@ -23,8 +24,8 @@ namespace {
 // the fields F (RecordFields) of them, positions, velocities, and densities with their
 // reciprocals; with pressure_under and the densities, p/rho^2 too, the ghosts' under the body
 // force of that ground acceleration (the values MirroredGhosts::gather_pressure() writes). The
-// reciprocals and p/rho^2 of the slots are computed once per particle first, on vectors; the
-// records then take no branch on the kind.
+// slots' reciprocals, p/rho^2 and records come first (write_slot_records, records.hpp), then
+// the ghosts', which read the slots' reciprocals when the range is every slot.
 template <int F>
 void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int g1,
                   const GroundAccel* pressure_under) {
@@ -42,28 +43,14 @@ void gather_range(const SimParams& p, SimState& s, SlotRange slots, int g0, int 
   const double* __restrict pres = fluid.p.data();
   const bool every_slot = slots.first == 0 && slots.last == n;
   const bool with_pressure = kDensities && pressure_under;
-  if constexpr (kDensities) {
-    for (int k = slots.first; k < slots.last; ++k) inv[k] = 1.0 / rho[k];
-    if (with_pressure)
-      for (int k = slots.first; k < slots.last; ++k) prr[k] = pres[k] / (rho[k] * rho[k]);
-  }
-  for (int r = slots.first; r < slots.last; ++r) {  // slot r's record (Particles)
-    double* q = kin + 4 * nl.group_rows[r];
-    double* m = mat + 4 * nl.group_rows[r];
-    if constexpr (kPositions) {
-      q[0] = fluid.x[r];
-      q[1] = fluid.y[r];
-    }
-    if constexpr (kVelocities) {
-      q[2] = fluid.u[r];
-      q[3] = fluid.v[r];
-    }
-    if constexpr (kDensities) {
-      m[0] = rho[r];
-      m[1] = inv[r];
-      if (with_pressure) m[2] = prr[r];
-    }
-  }
+  SlotRecords w{fluid.x.data(), fluid.y.data(), fluid.u.data(),  fluid.v.data(),
+                rho,            pres,           nl.group_rows.data(), inv,
+                prr,            kin,            mat};
+  w.positions = kPositions;
+  w.velocities = kVelocities;
+  w.densities = kDensities;
+  w.pressure = with_pressure;
+  write_slot_records(w, slots.first, slots.last);  // slot r's record (Particles)
   const double fx = with_pressure ? -pressure_under->x : 0.0;  // m/s^2, the tank frame's
   const double fy = with_pressure ? -(kGravity + pressure_under->y) : 0.0;  // body force
   for (int j = g0; j < g1; ++j) {
