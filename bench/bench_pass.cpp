@@ -111,7 +111,11 @@ int main(int argc, char** argv) {
   const core::GroundAccel a_g{0.5 * std::sin(2.0 * pi * s.time), 0.0};
   core::refresh_neighbours(p, s);
   core::sph::gather(p, s, &a_g);
-  const core::sph::PairJob job = core::sph::pair_job(p, s, a_g);
+  core::sph::PairJob job = core::sph::pair_job(p, s, a_g);
+  std::vector<double> ax(p.particles), ay(p.particles), ar(p.particles);
+  job.ax = ax.data();
+  job.ay = ay.data();
+  job.ar = ar.data();
   const core::NeighbourLists& nl = s.neighbours;
   const int groups = nl.chunk_start[core::NeighbourLists::kChunks];
   const long entries = nl.group_start[groups];

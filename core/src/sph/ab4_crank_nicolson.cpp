@@ -69,11 +69,13 @@ void run_chunk(void* context) {
   cs.gathered->fetch_add(1, std::memory_order_acq_rel);
   while (cs.gathered->load(std::memory_order_acquire) < NeighbourLists::kChunks)
     cpu_relax();
-  const PairJob job = pair_job(p, s, cs.a_g);
-  cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
   ParticleRates& now = cs.h->slot[cs.h->head];
+  PairJob job = pair_job(p, s, cs.a_g);
+  job.ax = now.du.data();
+  job.ay = now.dv.data();
+  job.ar = now.drho.data();
+  cs.wall = pair_groups(job, Pass::kFused, nl.chunk_start[cs.chunk], nl.chunk_start[cs.chunk + 1]);
   const SlotRange own = chunk_slots(p, nl, cs.chunk);
-  copy_rates(nl, cs.a_g, own, now.du.data(), now.dv.data(), now.drho.data());
   ab4_slots(*cs.U, own.first, own.last, cs.reduced);
   cs.velocity = velocity_sums(s, own);
 }

@@ -69,23 +69,15 @@ Momentum momentum_of(const SimParams& p, const VelocitySums* chunks);
 void gather_chunk(const SimParams& p, SimState& s, GroundAccel a_g, int c,
                   RecordFields fields = kRecordAll);
 
-// The pair loop's inputs and outputs for the state's neighbour structure under ground
-// acceleration a_g.
+// The pair loop's inputs for the state's neighbour structure under ground acceleration a_g
+// (the body force among them); the caller points its outputs at the arrays the pass writes.
 PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g);
 
-// The pair sums of the rows of slots [slots.first, slots.last) into those slots (row r's
-// particle is in slot r, Particles): the accelerations with the body force per unit mass in the
-// tank frame (inertial -a_g.x along x, -(g + a_g.y) along y) into du and dv, the density rate
-// into drho; a null pointer skips its field.
-void copy_rates(const NeighbourLists& nl, GroundAccel a_g, SlotRange slots, double* du,
-                double* dv, double* drho);
-
 // Runs one pass of the pair loop over both chunks (chunk 1 on the helper thread when there is
-// one) and copies its sums from the rows into the particles' slots (row r's particle is in slot
-// r, Particles): the accelerations, with the body
-// force per unit mass in the tank frame (inertial -a_g.x along x, -(g + a_g.y) along y), into
-// du_out/dv_out and the wall force into state.wall_force when the pass has forces, the density
-// rate into drho_out when it has one. A pass with forces reads p/rho^2 from the records, which
+// one), its sums written straight into the particles' slots (row r's particle is in slot r,
+// Particles): the accelerations, with the body force per unit mass in the tank frame (inertial
+// -a_g.x along x, -(g + a_g.y) along y), into du_out/dv_out and the wall force into
+// state.wall_force when the pass has forces, the density rate into drho_out when it has one. A pass with forces reads p/rho^2 from the records, which
 // the caller has gathered under a_g (gather() or update_neighbours() with it, or
 // MirroredGhosts::gather_pressure()).
 template <Pass kPass>

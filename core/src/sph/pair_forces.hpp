@@ -48,9 +48,16 @@ struct PairJob {
   const int* nb;          // neighbour offsets into kin and mat: 4 times the index
   double* kept_fac;       // per entry: (dW/dr)/r, 0 beyond h (kGradient writes, others read)
   double* kept_w;         // per entry: (dW/dr) r / (r^2 + eta^2)
-  double* ax;             // m/s^2, per row: pair acceleration (kFused, kForce)
-  double* ay;             // m/s^2
-  double* ar;             // kg/m^3/s, per row: density rate (kFused, kGradient, kContinuity)
+  // the outputs, per row r of the rows [0, fluid_rows) (group g's are 2g and 2g + 1; row r's
+  // particle is in slot r, Particles, so these are the integrator's arrays; the padding row,
+  // r = fluid_rows, writes nothing): the pair acceleration plus the body force (kFused, kForce) and
+  // the density rate (kFused, kGradient, kContinuity)
+  double* ax = nullptr;   // m/s^2
+  double* ay = nullptr;   // m/s^2
+  double* ar = nullptr;   // kg/m^3/s
+  double body_x = 0.0;    // m/s^2, the tank frame's body force added to ax: -a_g.x
+  double body_y = 0.0;    // m/s^2, added to ay: -(g + a_g.y)
+  int fluid_rows = 0;     // the fluid particles
   KernelType kernel = KernelType::kSpiky;
   double h = 0.0;           // m, support radius
   double mass = 0.0;        // kg/m, particle mass

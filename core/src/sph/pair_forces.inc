@@ -310,42 +310,48 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
                   row_value(tag, m_first, m_second),         row_value(tag, m_first + 1, m_second + 1),
                   row_value(tag, m_first + 2, m_second + 2)};
   };
-  // the sums of row q (and the second) of group g to the rows' outputs: lanes 4r..4r+3 hold
-  // row q + r
-  auto finish = [&](int g, int q, const Sums<V>& S) [[gnu::always_inline]] {
-    const int* rows = J.rows + kGroupRows * g;
+  // the sums of row q (and the second) of group g to the rows' outputs, rows 2g + q (and
+  // 2g + 1): lanes 4r..4r+3 hold row q + r
+  auto finish = [&](int g, [[maybe_unused]] int q, const Sums<V>& S) [[gnu::always_inline]] {
 #if defined(SLOSH_WIDE)
     // both rows' four sums at once, each (s0 + s1) + (s2 + s3) of its row's lanes as
-    // row_sum() adds them, in two rounds of permutes and additions: lanes 0-3 of t hold row
-    // q's x, y, wall and density sums, lanes 4-7 the second row's
+    // row_sum() adds them, in two rounds of permutes and additions: lanes 0-3 of t hold the
+    // first row's x, y, wall and density sums, lanes 4-7 the second row's
     const v8 xy = __builtin_shufflevector(S.x, S.y, 0, 8, 2, 10, 4, 12, 6, 14) +
                   __builtin_shufflevector(S.x, S.y, 1, 9, 3, 11, 5, 13, 7, 15);
     const v8 wr = __builtin_shufflevector(S.wall, S.r, 0, 8, 2, 10, 4, 12, 6, 14) +
                   __builtin_shufflevector(S.wall, S.r, 1, 9, 3, 11, 5, 13, 7, 15);
     const v8 t = mass * (__builtin_shufflevector(xy, wr, 0, 1, 8, 9, 4, 5, 12, 13) +
                          __builtin_shufflevector(xy, wr, 2, 3, 10, 11, 6, 7, 14, 15));
-    for (int r = 0; r < kGroupRows; ++r) {
-      const int a = rows[q + r], l0 = kLanes * r;
-      if constexpr (kMomentum) {
-        J.ax[a] = t[l0];
-        J.ay[a] = t[l0 + 1];
-        // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
-        // zero)
-        wall_force += mass * t[l0 + 2];
-      }
-      if constexpr (kDensity) J.ar[a] = t[l0 + 3];
+    typedef double v2 __attribute__((vector_size(16)));
+    const int r0 = kGroupRows * g;
+    const bool both = r0 + 1 < J.fluid_rows;  // else the second is the padding row
+    auto put = [&](double* out, v2 value) [[gnu::always_inline]] {
+      if (both) std::memcpy(out + r0, &value, sizeof value);
+      else out[r0] = value[0];
+    };
+    if constexpr (kMomentum) {
+      put(J.ax, __builtin_shufflevector(t, t, 0, 4) + J.body_x);
+      put(J.ay, __builtin_shufflevector(t, t, 1, 5) + J.body_y);
+      // m_a times the acceleration from ghosts, row by row (the padding row adds zero)
+      wall_force += mass * t[2];
+      wall_force += mass * t[6];
     }
+    if constexpr (kDensity) put(J.ar, __builtin_shufflevector(t, t, 3, 7));
 #else
     for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
-      const int a = rows[q + r], l0 = kLanes * r;
+      const int row = kGroupRows * g + q + r, l0 = kLanes * r;
       if constexpr (kMomentum) {
-        J.ax[a] = mass * row_sum(S.x, l0);
-        J.ay[a] = mass * row_sum(S.y, l0);
-        // m_a times the acceleration from ghosts, row by row (the padding slot's row adds
-        // zero)
+        const double ax = mass * row_sum(S.x, l0), ay = mass * row_sum(S.y, l0);
+        // m_a times the acceleration from ghosts, row by row (the padding row adds zero)
         wall_force += mass * (mass * row_sum(S.wall, l0));
+        if (row < J.fluid_rows) {
+          J.ax[row] = ax + J.body_x;
+          J.ay[row] = ay + J.body_y;
+        }
       }
-      if constexpr (kDensity) J.ar[a] = mass * row_sum(S.r, l0);
+      if constexpr (kDensity)
+        if (row < J.fluid_rows) J.ar[row] = mass * row_sum(S.r, l0);
     }
 #endif
   };

@@ -11,10 +11,12 @@ namespace sph {
 
 PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g) {
   NeighbourLists& nl = s.neighbours;
-  PairJob job{nl.kin.data(),        nl.mat.data(),      nl.group_start.data(),
-              nl.group_rows.data(), nl.entries.data(),  nl.kept_fac.data(),
-              nl.kept_w.data(),     nl.sax.data(),      nl.say.data(),
-              nl.sdrho.data()};
+  PairJob job{nl.kin.data(),        nl.mat.data(),     nl.group_start.data(),
+              nl.group_rows.data(), nl.entries.data(), nl.kept_fac.data(),
+              nl.kept_w.data()};
+  job.body_x = -a_g.x;
+  job.body_y = -(kGravity + a_g.y);
+  job.fluid_rows = p.particles;
   job.kernel = p.numerics.kernel;
   job.h = p.h;
   job.mass = p.mass;
@@ -35,10 +37,12 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
               double* drho_out) {
   static_assert(NeighbourLists::kChunks == 2);
   NeighbourLists& nl = s.neighbours;
-  const int n = p.particles;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
-  const sph::PairJob job = pair_job(p, s, a_g);
+  sph::PairJob job = pair_job(p, s, a_g);
+  job.ax = kMomentum ? du_out : nullptr;
+  job.ay = kMomentum ? dv_out : nullptr;
+  job.ar = kDensity ? drho_out : nullptr;
   // the groups in two fixed chunks (split at the rebuild), the second on the helper thread when
   // there is one; each group writes only its own rows' sums, and the two wall forces are added in
   // chunk order, so the result does not depend on the number of threads
@@ -58,23 +62,7 @@ void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, 
   else run_chunk1(&chunk1);
   if constexpr (kPass == Pass::kGradient) nl.kept_valid = true;
   if constexpr (kMomentum) s.diagnostics.wall_force = wall0 + chunk1.wall;
-  copy_rates(nl, a_g, {0, n}, kMomentum ? du_out : nullptr, kMomentum ? dv_out : nullptr,
-             kDensity ? drho_out : nullptr);
 }
-
-void copy_rates(const NeighbourLists& nl, GroundAccel a_g, SlotRange slots, double* du,
-                double* dv, double* drho) {
-  const double fx = -a_g.x, fy = -(kGravity + a_g.y);  // m/s^2, the tank frame's body force
-  if (du && dv)
-    for (int r = slots.first; r < slots.last; ++r) {
-      const int a = nl.group_rows[r];
-      du[r] = nl.sax[a] + fx;
-      dv[r] = nl.say[a] + fy;
-    }
-  if (drho)
-    for (int r = slots.first; r < slots.last; ++r) drho[r] = nl.sdrho[nl.group_rows[r]];
-}
-
 
 template void run_pass<Pass::kFused>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);
 template void run_pass<Pass::kGradient>(const SimParams&, SimState&, GroundAccel, double*, double*, double*);

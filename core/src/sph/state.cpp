@@ -110,7 +110,6 @@ SimState make_initial_state(const SimParams& p, std::uint64_t perturbation_seed)
   nl.pad_index = total;
   nl.kin.assign(4 * (total + 1), 0.0);
   nl.mat.assign(4 * (total + 1), 0.0);
-  for (auto* f : {&nl.sax, &nl.say, &nl.sdrho}) f->assign(total + 1, 0.0);
   nl.kin[4 * total] = nl.kin[4 * total + 1] = 1e10;  // m
   nl.mat[4 * total] = p.fluid.density;
   nl.mat[4 * total + 1] = 1.0 / p.fluid.density;

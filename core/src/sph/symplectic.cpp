@@ -68,22 +68,24 @@ void run_sym_chunk(void* context) {
     barrier(*cs.arrived, 1);
     gather_chunk(p, s, cs.a_start, c, kRecordVelocities);
     barrier(*cs.arrived, 2);
-    pair_groups(pair_job(p, s, cs.a_start), Pass::kContinuity, g0, g1);
-    copy_rates(nl, cs.a_start, chunk_slots(p, nl, c), nullptr, nullptr, K.g0);
+    PairJob continuity = pair_job(p, s, cs.a_start);
+    continuity.ar = K.g0;
+    pair_groups(continuity, Pass::kContinuity, g0, g1);
     drifts(K, chunk_slots(p, nl, c), cs.reduced);
     return;
   }
   if (!cs.rebuilt) gather_chunk(p, s, cs.a_end, c, kRecordPositions);
   barrier(*cs.arrived, 1);
-  const PairJob job = pair_job(p, s, cs.a_end);
+  PairJob job = pair_job(p, s, cs.a_end);
+  job.ar = K.g1;
   pair_groups(job, Pass::kGradient, g0, g1);
-  copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), nullptr, nullptr, K.g1);
   densities(K, chunk_slots(p, nl, c));
   barrier(*cs.arrived, 2);
   gather_chunk(p, s, cs.a_end, c, kRecordDensities);
   barrier(*cs.arrived, 3);
+  job.ax = K.fu;
+  job.ay = K.fv;
   cs.wall = pair_groups(job, Pass::kForce, g0, g1);
-  copy_rates(nl, cs.a_end, chunk_slots(p, nl, c), K.fu, K.fv, nullptr);
   second_kicks(K, chunk_slots(p, nl, c), cs.reduced);
   cs.velocity = velocity_sums(s, chunk_slots(p, nl, c));
 }

@@ -188,7 +188,6 @@ struct NeighbourLists {
   std::array<int, kChunks + 1> chunk_start{};
   std::array<int, kChunks + 1> chunk_ghosts{};  // the chunks' shares of ghost_slots: a ghost
                                                 // belongs to the chunk of its sorted position
-  std::vector<double> sax, say, sdrho;  // m/s^2, kg/m^3/s: pair sums per row, sorted order
   std::vector<double> inv_rho, p_rho2;  // per fluid particle: 1/rho and p/rho^2, scratch of
                                         // the gathers
   // the move of the particles into row order at a rebuild: slot_of_id (the slot of each
