@@ -234,12 +234,15 @@ void interleave_chunk(void* context) {
     const int* first = row_entries(nl, 2 * g, l0);
     const int* second = 2 * g + 1 < rows ? row_entries(nl, 2 * g + 1, l1) : padding;
     for (int j = 0; j < std::max(l0, l1); j += kLanes) {
-      const int* a = j < l0 ? first + j : padding;
-      const int* b = j < l1 ? second + j : padding;
-      for (int l = 0; l < kLanes; ++l) {
-        entries[k + kSlotOfEntry[l]] = a[l];
-        entries[k + kLanes + kSlotOfEntry[l]] = b[l];
-      }
+      typedef int i4 __attribute__((vector_size(16)));
+      i4 a, b;
+      std::memcpy(&a, j < l0 ? first + j : padding, sizeof a);
+      std::memcpy(&b, j < l1 ? second + j : padding, sizeof b);
+      static_assert(kSlotOfEntry[1] == 2 && kSlotOfEntry[2] == 1);  // the middle two swapped
+      a = __builtin_shufflevector(a, a, 0, 2, 1, 3);
+      b = __builtin_shufflevector(b, b, 0, 2, 1, 3);
+      std::memcpy(entries + k, &a, sizeof a);
+      std::memcpy(entries + k + kLanes, &b, sizeof b);
       k += kGroupLanes;
     }
   }
