@@ -66,73 +66,81 @@ class PairForces : public ::testing::TestWithParam<Case> {};
 TEST_P(PairForces, MatchTheDirectSum) {
   const Case c = GetParam();
   if (!isa_supported(c.isa)) GTEST_SKIP() << to_string(c.isa) << " is not supported here";
-  const Isa before = current_isa();
-  set_isa(c.isa);
-  NumericsSpec n;
-  n.kernel = c.kernel;
-  n.particles_x = 40;
-  n.beta = c.kernel == KernelType::kSpiky ? 2.0 : 3.0;
-  n.artificial_viscosity = c.artificial_viscosity;
-  n.density_diffusion = c.density_diffusion;
-  n.diffusion_form = c.form;
-  const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
-  SimState s = jittered_state(p, 2024u);  // the paper tank at 40 across
-  const double a_g = 0.7;
-  refresh_neighbours(p, s);
-  ParticleRates rates;
-  compute_rates(p, s, a_g, rates);
-  set_isa(before);
+  // 40 across (an even count) and 45 (odd: the last group's second row is the padding row,
+  // whose sums go nowhere; under AddressSanitizer a write past the rates would fail)
+  for (int across : {40, 45}) {
+    SCOPED_TRACE(testing::Message() << across << " across");
+    const Isa before = current_isa();
+    set_isa(c.isa);
+    NumericsSpec n;
+    n.kernel = c.kernel;
+    n.particles_x = across;
+    n.beta = c.kernel == KernelType::kSpiky ? 2.0 : 3.0;
+    n.artificial_viscosity = c.artificial_viscosity;
+    n.density_diffusion = c.density_diffusion;
+    n.diffusion_form = c.form;
+    const SimParams p = derive_params(TankSpec{}, FluidSpec{}, n);
+    SimState s = jittered_state(p, 2024u);  // the paper tank
+    const double a_g = 0.7;
+    refresh_neighbours(p, s);
+    ParticleRates rates;
+    compute_rates(p, s, a_g, rates);
+    set_isa(before);
 
-  const std::vector<Point> all = particles_and_images(p, s);
-  const SpikyKernel spiky(p.h);
-  const WendlandC2Kernel wendland(p.h);
-  const double h = p.h, eta2 = 0.01 * h * h, m = p.mass, mu = p.fluid.viscosity;
-  double err_a = 0.0, scale_a = 0.0, err_r = 0.0, scale_r = 0.0, wall = 0.0;
-  const Particles& f = s.particles;
-  for (int i = 0; i < p.particles; ++i) {
-    const Point a{f.x[i], f.y[i], f.u[i], f.v[i], f.rho[i], f.p[i], false};
-    double ax = 0.0, ay = 0.0, ar = 0.0;
-    for (const Point& b : all) {
-      const double rx = a.x - b.x, ry = a.y - b.y, r = std::hypot(rx, ry);
-      if (r >= h || r < 1e-12 * h) continue;
-      const double dwdr = c.kernel == KernelType::kSpiky ? spiky.dwdr(r) : wendland.dwdr(r);
-      const double gx = dwdr / r * rx, gy = dwdr / r * ry;
-      const double du = a.u - b.u, dv = a.v - b.v;
-      double dr = m * (du * gx + dv * gy);                            // eq. 9
-      if (c.form == DiffusionForm::kMolteniColagrossi) {
-        dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * (b.rho - a.rho) *
-              (-dwdr * r / (r * r + eta2));                           // Molteni & Colagrossi
-      } else if (!b.ghost) {
-        // Fourtakas et al. (2019): fluid pairs, less the hydrostatic density difference
-        // rho_b^H - rho_a^H = k ry + q ry^2 about a: k = rho0 rho_a g / (gamma (p_a + B)),
-        // q = (1 - gamma) k^2 / (2 rho_a)
-        const double k = p.fluid.density * a.rho * kGravity / (n.gamma * (a.p + p.b_tait));
-        const double q = 0.5 * (1.0 - n.gamma) * k * k / a.rho;
-        const double hydro = k * (a.y - b.y) + q * (a.y - b.y) * (a.y - b.y);
-        dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * ((b.rho - a.rho) - hydro) *
-              (-dwdr * r / (r * r + eta2));
+    const std::vector<Point> all = particles_and_images(p, s);
+    const SpikyKernel spiky(p.h);
+    const WendlandC2Kernel wendland(p.h);
+    const double h = p.h, eta2 = 0.01 * h * h, m = p.mass, mu = p.fluid.viscosity;
+    double err_a = 0.0, scale_a = 0.0, err_r = 0.0, scale_r = 0.0, wall = 0.0;
+    const Particles& f = s.particles;
+    for (int i = 0; i < p.particles; ++i) {
+      const Point a{f.x[i], f.y[i], f.u[i], f.v[i], f.rho[i], f.p[i], false};
+      double ax = 0.0, ay = 0.0, ar = 0.0;
+      for (const Point& b : all) {
+        const double rx = a.x - b.x, ry = a.y - b.y, r = std::hypot(rx, ry);
+        if (r >= h || r < 1e-12 * h) continue;
+        const double dwdr = c.kernel == KernelType::kSpiky ? spiky.dwdr(r) : wendland.dwdr(r);
+        const double gx = dwdr / r * rx, gy = dwdr / r * ry;
+        const double du = a.u - b.u, dv = a.v - b.v;
+        double dr = m * (du * gx + dv * gy);                            // eq. 9
+        if (c.form == DiffusionForm::kMolteniColagrossi) {
+          dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * (b.rho - a.rho) *
+                (-dwdr * r / (r * r + eta2));                           // Molteni & Colagrossi
+        } else if (!b.ghost) {
+          // Fourtakas et al. (2019): fluid pairs, less the hydrostatic density difference
+          // rho_b^H - rho_a^H = k ry + q ry^2 about a: k = rho0 rho_a g / (gamma (p_a + B)),
+          // q = (1 - gamma) k^2 / (2 rho_a)
+          const double k = p.fluid.density * a.rho * kGravity / (n.gamma * (a.p + p.b_tait));
+          const double q = 0.5 * (1.0 - n.gamma) * k * k / a.rho;
+          const double hydro = k * (a.y - b.y) + q * (a.y - b.y) * (a.y - b.y);
+          dr += 2.0 * n.density_diffusion * h * p.c0 * m / b.rho * ((b.rho - a.rho) - hydro) *
+                (-dwdr * r / (r * r + eta2));
+        }
+        double pp = m * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));  // eq. 10
+        const double ur = du * rx + dv * ry;
+        if (ur < 0.0)
+          pp -= n.artificial_viscosity * h * p.c0 * m * ur / (0.5 * (a.rho + b.rho) * (r * r + eta2));
+        const double vis = 2.0 * mu * m / (a.rho * b.rho) * dwdr * r / (r * r + eta2);  // eq. 12
+        const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
+        ax += fx;
+        ay += fy;
+        ar += dr;
+        scale_a = std::max(scale_a, std::abs(pp * gx));
+        scale_r = std::max(scale_r, std::abs(dr));
+        if (b.ghost) wall += m * fx;
       }
-      double pp = m * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));  // eq. 10
-      const double ur = du * rx + dv * ry;
-      if (ur < 0.0)
-        pp -= n.artificial_viscosity * h * p.c0 * m * ur / (0.5 * (a.rho + b.rho) * (r * r + eta2));
-      const double vis = 2.0 * mu * m / (a.rho * b.rho) * dwdr * r / (r * r + eta2);  // eq. 12
-      const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
-      ax += fx;
-      ay += fy;
-      ar += dr;
-      scale_a = std::max(scale_a, std::abs(pp * gx));
-      scale_r = std::max(scale_r, std::abs(dr));
-      if (b.ghost) wall += m * fx;
+      err_a = std::max({err_a, std::abs(rates.du[i] - (ax - a_g)),
+                        std::abs(rates.dv[i] - (ay - kGravity))});
+      err_r = std::max(err_r, std::abs(rates.drho[i] - ar));
     }
-    err_a = std::max({err_a, std::abs(rates.du[i] - (ax - a_g)),
-                      std::abs(rates.dv[i] - (ay - kGravity))});
-    err_r = std::max(err_r, std::abs(rates.drho[i] - ar));
+    EXPECT_LT(err_a, 1e-11 * scale_a);
+    EXPECT_LT(err_r, 1e-11 * scale_r);
+    EXPECT_NEAR(s.diagnostics.wall_force, wall, 1e-11 * std::abs(wall) + 1e-11 * m * scale_a);
+    EXPECT_GT(std::abs(wall), 0.0);
+    if (across == 45) {
+      EXPECT_EQ(p.particles % 2, 1) << p.particles;
+    }
   }
-  EXPECT_LT(err_a, 1e-11 * scale_a);
-  EXPECT_LT(err_r, 1e-11 * scale_r);
-  EXPECT_NEAR(s.diagnostics.wall_force, wall, 1e-11 * std::abs(wall) + 1e-11 * m * scale_a);
-  EXPECT_GT(std::abs(wall), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(

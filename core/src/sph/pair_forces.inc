@@ -296,6 +296,12 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
 #endif
   const PairConstants C = pair_constants(J);
   const double mass = J.mass;
+  // (copied, as the stores into the outputs could otherwise alias them)
+  const double body_x = J.body_x, body_y = J.body_y;
+  const int fluid_rows = J.fluid_rows;
+  double* const out_x = J.ax;
+  double* const out_y = J.ay;
+  double* const out_r = J.ar;
   double wall_force = 0.0;
   // row q's values (and, for vectors of eight, the group's second row's) of group g
   auto own = [&J](int g, int q) {
@@ -325,19 +331,20 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
                          __builtin_shufflevector(xy, wr, 2, 3, 10, 11, 6, 7, 14, 15));
     typedef double v2 __attribute__((vector_size(16)));
     const int r0 = kGroupRows * g;
-    const bool both = r0 + 1 < J.fluid_rows;  // else the second is the padding row
+    // both rows, or the first alone when the second is the padding row, by a masked store (a
+    // branch here made the fused pass 6 % slower, bench_pass)
+    const __mmask8 rows = r0 + 1 < fluid_rows ? 0x3 : 0x1;
     auto put = [&](double* out, v2 value) [[gnu::always_inline]] {
-      if (both) std::memcpy(out + r0, &value, sizeof value);
-      else out[r0] = value[0];
+      _mm_mask_storeu_pd(out + r0, rows, __m128d(value));
     };
     if constexpr (kMomentum) {
-      put(J.ax, __builtin_shufflevector(t, t, 0, 4) + J.body_x);
-      put(J.ay, __builtin_shufflevector(t, t, 1, 5) + J.body_y);
+      put(out_x, __builtin_shufflevector(t, t, 0, 4) + body_x);
+      put(out_y, __builtin_shufflevector(t, t, 1, 5) + body_y);
       // m_a times the acceleration from ghosts, row by row (the padding row adds zero)
       wall_force += mass * t[2];
       wall_force += mass * t[6];
     }
-    if constexpr (kDensity) put(J.ar, __builtin_shufflevector(t, t, 3, 7));
+    if constexpr (kDensity) put(out_r, __builtin_shufflevector(t, t, 3, 7));
 #else
     for (int r = 0; r < Lanes<V>::kCount / kLanes; ++r) {
       const int row = kGroupRows * g + q + r, l0 = kLanes * r;
@@ -345,13 +352,13 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
         const double ax = mass * row_sum(S.x, l0), ay = mass * row_sum(S.y, l0);
         // m_a times the acceleration from ghosts, row by row (the padding row adds zero)
         wall_force += mass * (mass * row_sum(S.wall, l0));
-        if (row < J.fluid_rows) {
-          J.ax[row] = ax + J.body_x;
-          J.ay[row] = ay + J.body_y;
+        if (row < fluid_rows) {
+          out_x[row] = ax + body_x;
+          out_y[row] = ay + body_y;
         }
       }
       if constexpr (kDensity)
-        if (row < J.fluid_rows) J.ar[row] = mass * row_sum(S.r, l0);
+        if (row < fluid_rows) out_r[row] = mass * row_sum(S.r, l0);
     }
 #endif
   };
