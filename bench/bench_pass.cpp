@@ -5,10 +5,10 @@
 // 0.5 sin(2 pi t) m/s^2 for --warm seconds (after the preset's settling, on the portable
 // path), so that the list is that of a sloshing liquid; then each pass of the preset's
 // integrator (AB4: the fused pass; symplectic: gradient, continuity, force) runs --calls times
-// over every group of the list on the calling thread, --repeat times, interleaved pass by pass. The median per call is printed
-// as time, as cycles per block at the core clock (core_clock.hpp), and as kernel evaluations
-// per second. The list and the records do not change between calls, so two builds, or two
-// variants of the loop, are compared on the same inputs.
+// over every group of the list on the calling thread, --repeat times, interleaved pass by pass. The
+// median per call is printed as time, as cycles per block at the core clock (core_clock.hpp), and
+// as kernel evaluations per second. The list and the records do not change between calls, so two
+// builds, or two variants of the loop, are compared on the same inputs.
 
 #include <algorithm>
 #include <chrono>
@@ -59,20 +59,28 @@ Options parse(int argc, char** argv) {
     }
     const double x = std::strtod(v, &end);
     if (end == v || *end != '\0') usage((a + ": not a number: " + v).c_str());
-    if (a == "--warm" && x >= 0.0) o.warm = x;
-    else if (a == "--calls" && x >= 1.0) o.calls = int(x);
-    else if (a == "--repeat" && x >= 1.0) o.repeat = int(x);
-    else usage((a + ": unknown option or out of range").c_str());
+    if (a == "--warm" && x >= 0.0)
+      o.warm = x;
+    else if (a == "--calls" && x >= 1.0)
+      o.calls = int(x);
+    else if (a == "--repeat" && x >= 1.0)
+      o.repeat = int(x);
+    else
+      usage((a + ": unknown option or out of range").c_str());
   }
   return o;
 }
 
 const char* name(core::sph::Pass pass) {
   switch (pass) {
-    case core::sph::Pass::kFused: return "fused";
-    case core::sph::Pass::kGradient: return "gradient";
-    case core::sph::Pass::kContinuity: return "continuity";
-    case core::sph::Pass::kForce: return "force";
+    case core::sph::Pass::kFused:
+      return "fused";
+    case core::sph::Pass::kGradient:
+      return "gradient";
+    case core::sph::Pass::kContinuity:
+      return "continuity";
+    case core::sph::Pass::kForce:
+      return "force";
   }
   return "?";
 }
@@ -127,9 +135,9 @@ int main(int argc, char** argv) {
   for (int part = 0; part < 2; ++part)
     for (int r = 0; r < nl.part_rows[part]; ++r) {
       const int b0 = nl.row_begin[part][r], b1 = nl.row_begin[part][r + 1];
-      within_reach += std::count_if(nl.row_scratch[part].begin() + b0,
-                                    nl.row_scratch[part].begin() + b1,
-                                    [&nl](int e) { return e != 4 * nl.pad_index; });
+      within_reach +=
+          std::count_if(nl.row_scratch[part].begin() + b0, nl.row_scratch[part].begin() + b1,
+                        [&nl](int e) { return e != 4 * nl.pad_index; });
       row_padded += b1 - b0;  // (a row is padded to whole lanes as it is built)
     }
 
@@ -160,16 +168,18 @@ int main(int argc, char** argv) {
     return v[v.size() / 2];
   };
   const double ghz = median(clocks);
-  std::printf("preset %s, %d particles, %s, %d groups, %ld list entries (%.0f blocks of %d), "
-              "%lld pairs within h, core clock %.2f GHz (median)\n",
-              o.preset.c_str(), p.particles, core::to_string(core::current_isa()), groups,
-              entries, blocks, core::sph::kGroupLanes, static_cast<long long>(pairs), ghz);
-  std::printf("entries: %.1f %% pairs within h, %.1f %% more within h + skin, %.1f %% padding "
-              "of rows to %d lanes, %.1f %% of the shorter row of a group to the longer\n",
-              100.0 * double(pairs) / double(entries),
-              100.0 * double(within_reach - pairs) / double(entries),
-              100.0 * double(row_padded - within_reach) / double(entries), core::sph::kLanes,
-              100.0 * double(entries - row_padded) / double(entries));
+  std::printf(
+      "preset %s, %d particles, %s, %d groups, %ld list entries (%.0f blocks of %d), "
+      "%lld pairs within h, core clock %.2f GHz (median)\n",
+      o.preset.c_str(), p.particles, core::to_string(core::current_isa()), groups, entries, blocks,
+      core::sph::kGroupLanes, static_cast<long long>(pairs), ghz);
+  std::printf(
+      "entries: %.1f %% pairs within h, %.1f %% more within h + skin, %.1f %% padding "
+      "of rows to %d lanes, %.1f %% of the shorter row of a group to the longer\n",
+      100.0 * double(pairs) / double(entries),
+      100.0 * double(within_reach - pairs) / double(entries),
+      100.0 * double(row_padded - within_reach) / double(entries), core::sph::kLanes,
+      100.0 * double(entries - row_padded) / double(entries));
   std::printf("%-11s %12s %18s %22s\n", "pass", "us per pass", "cycles per block",
               "kernel evaluations/s");
   for (std::size_t k = 0; k < passes.size(); ++k) {

@@ -1,14 +1,15 @@
 // bench_pipes: what the floating-point pipes of this machine's cores take per cycle on AVX-512
 // (zmm) registers: additions, multiplications, the records' shuffles (vpermt2pd, vunpcklpd,
-// vshuff64x2, and vinsertf64x4 from memory), mixed with them, and the cycles a square root and a division hold the divider. The pipes'
-// floors of the pair loop (docs/performance.md, scripts/pair_loop_floor.py) rest on these.
+// vshuff64x2, and vinsertf64x4 from memory), mixed with them, and the cycles a square root and
+// a division hold the divider. The pipes' floors of the pair loop (docs/performance.md,
+// scripts/pair_loop_floor.py) rest on these.
 //
 //   bench_pipes
 //
 // Each figure times 12 independent chains (zmm0-zmm11, enough to cover each instruction's
 // latency) of the instruction or the mix, in assembly so that nothing else runs in the loop (no
-// memory operand but vinsertf64x4's, no spill), for 4e8 instructions, on the core clock measured as bench_paper
-// does (a chain of dependent integer additions); median of three. Exits 77 where the machine
+// memory operand but vinsertf64x4's, no spill), for 4e8 instructions, on the core clock
+// measured as bench_paper does (a chain of dependent integer additions); median of three. Exits 77 where the machine
 // has no AVX-512.
 #include <algorithm>
 #include <chrono>

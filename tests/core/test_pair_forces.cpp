@@ -119,7 +119,8 @@ TEST_P(PairForces, MatchTheDirectSum) {
         double pp = m * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));  // eq. 10
         const double ur = du * rx + dv * ry;
         if (ur < 0.0)
-          pp -= n.artificial_viscosity * h * p.c0 * m * ur / (0.5 * (a.rho + b.rho) * (r * r + eta2));
+          pp -= n.artificial_viscosity * h * p.c0 * m * ur /
+                (0.5 * (a.rho + b.rho) * (r * r + eta2));
         const double vis = 2.0 * mu * m / (a.rho * b.rho) * dwdr * r / (r * r + eta2);  // eq. 12
         const double fx = -pp * gx + vis * du, fy = -pp * gy + vis * dv;
         ax += fx;

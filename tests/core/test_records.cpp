@@ -14,7 +14,7 @@ namespace slosh::core {
 namespace {
 
 constexpr int kSlots = 45, kPositions = 70;  // records beyond the slots' (ghosts, padding)
-constexpr double kUntouched = -7.25;          // what the outputs hold before a write
+constexpr double kUntouched = -7.25;         // what the outputs hold before a write
 
 struct Scene {
   std::vector<double> x, y, u, v, rho, p, inv, prr, kin, mat;
@@ -43,9 +43,9 @@ Scene scene() {
 }
 
 sph::SlotRecords of(Scene& s, int fields, bool pressure) {
-  sph::SlotRecords w{s.x.data(),   s.y.data(),   s.u.data(),   s.v.data(),  s.rho.data(),
-                     s.p.data(),   s.position.data(), s.inv.data(), s.prr.data(), s.kin.data(),
-                     s.mat.data()};
+  sph::SlotRecords w{s.x.data(),   s.y.data(),   s.u.data(),        s.v.data(),
+                     s.rho.data(), s.p.data(),   s.position.data(), s.inv.data(),
+                     s.prr.data(), s.kin.data(), s.mat.data()};
   w.positions = fields & 1;
   w.velocities = fields & 2;
   w.densities = fields & 4;

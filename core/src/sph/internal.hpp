@@ -77,9 +77,9 @@ PairJob pair_job(const SimParams& p, SimState& s, GroundAccel a_g);
 // one), its sums written straight into the particles' slots (row r's particle is in slot r,
 // Particles): the accelerations, with the body force per unit mass in the tank frame (inertial
 // -a_g.x along x, -(g + a_g.y) along y), into du_out/dv_out and the wall force into
-// state.wall_force when the pass has forces, the density rate into drho_out when it has one. A pass with forces reads p/rho^2 from the records, which
-// the caller has gathered under a_g (gather() or update_neighbours() with it, or
-// MirroredGhosts::gather_pressure()).
+// state.wall_force when the pass has forces, the density rate into drho_out when it has one.
+// A pass with forces reads p/rho^2 from the records, which the caller has gathered under a_g
+// (gather() or update_neighbours() with it, or MirroredGhosts::gather_pressure()).
 template <Pass kPass>
 void run_pass(const SimParams& p, SimState& s, GroundAccel a_g, double* du_out, double* dv_out,
               double* drho_out);

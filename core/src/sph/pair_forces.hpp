@@ -35,9 +35,10 @@ inline constexpr int kSlotOfEntry[kLanes] = {0, 2, 1, 3};
 /// pair's sums go to a alone). Rows come in groups of two consecutive fluid rows (the second
 /// may be the padding slot, whose outputs nobody reads); group g holds entries start[g] ..
 /// start[g + 1], interleaved by kLanes: entries 8j..8j+3 of the group are entries 4j..4j+3 of
-/// its first row, 8j+4..8j+7 those of its second (each four in the order of kSlotOfEntry). The shorter row and a row's last entries are
-/// padded with the index of a particle far outside every support, which adds exactly zero, so
-/// each row's sums are those of its own entries in their order whatever its partner. Each group
+/// its first row, 8j+4..8j+7 those of its second (each four in the order of kSlotOfEntry).
+/// The shorter row and a row's last entries are padded with the index of a particle far
+/// outside every support, which adds exactly zero, so each row's sums are those of its own
+/// entries in their order whatever its partner. Each group
 /// writes only its rows' outputs, so groups may run on any thread.
 struct PairJob {
   const double* kin;      // per particle x, y (m), u, v (m/s)

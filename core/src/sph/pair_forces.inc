@@ -318,7 +318,8 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
   };
   // the sums of row q (and the second) of group g to the rows' outputs, rows 2g + q (and
   // 2g + 1): lanes 4r..4r+3 hold row q + r
-  auto finish = [&](int g, [[maybe_unused]] int q, const Sums<V>& S) [[gnu::always_inline]] {
+  auto finish = [&](int g, [[maybe_unused]] int q,
+                    const Sums<V>& S) __attribute__((always_inline)) {
 #if defined(SLOSH_WIDE)
     // both rows' four sums at once, each (s0 + s1) + (s2 + s3) of its row's lanes as
     // row_sum() adds them, in two rounds of permutes and additions: lanes 0-3 of t hold the
@@ -334,7 +335,7 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
     // both rows, or the first alone when the second is the padding row, by a masked store (a
     // branch here made the fused pass 6 % slower, bench_pass)
     const __mmask8 rows = r0 + 1 < fluid_rows ? 0x3 : 0x1;
-    auto put = [&](double* out, v2 value) [[gnu::always_inline]] {
+    auto put = [&](double* out, v2 value) __attribute__((always_inline)) {
       _mm_mask_storeu_pd(out + r0, rows, __m128d(value));
     };
     if constexpr (kMomentum) {
