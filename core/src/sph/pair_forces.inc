@@ -332,8 +332,9 @@ double groups(const PairJob& J, const Kernel& kernel, int g0, int g1) {
                          __builtin_shufflevector(xy, wr, 2, 3, 10, 11, 6, 7, 14, 15));
     typedef double v2 __attribute__((vector_size(16)));
     const int r0 = kGroupRows * g;
-    // both rows, or the first alone when the second is the padding row, by a masked store (a
-    // branch here made the fused pass 6 % slower, bench_pass)
+    // both rows, or the first alone when the second is the padding row, by a masked store
+    // (with a branch here instead GCC compiled the finish as a function of its own, and the
+    // fused pass took 6 % longer, bench_pass)
     const __mmask8 rows = r0 + 1 < fluid_rows ? 0x3 : 0x1;
     auto put = [&](double* out, v2 value) __attribute__((always_inline)) {
       _mm_mask_storeu_pd(out + r0, rows, __m128d(value));
