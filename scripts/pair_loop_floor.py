@@ -19,9 +19,9 @@ a loop needs at least
     max((2 shuffles + unpacks + arithmetic + compares + square roots + divisions) / 4,
         7.5 square roots + 4.0 divisions)
 cycles: four pipes, a shuffle taking two of their slots and every other instruction one (the
-measured mixes run 3-15 % slower than this bound), and the divider. The entries per iteration
-are the lanes of the loop's vectors times the groups it steps (16 in the two-group loop, 8
-otherwise), read off the loop's own index loads.
+measured mixes run 6-30 % slower than this bound, the unpacks' the most), and the divider. The
+entries per iteration are the lanes of the loop's vectors times the groups it steps (16 in the
+two-group loop, 8 otherwise), read off the loop's own index loads.
 
   scripts/pair_loop_floor.py JOB.json [--slosh build/cli/slosh]
   scripts/pair_loop_floor.py --object build/core/CMakeFiles/slosh_core.dir/src/sph/pair_forces_avx512.cpp.o
