@@ -77,7 +77,9 @@ struct Fields {
 }
 // The records at lo and hi in one register of eight. With AVX-512 the second is inserted
 // straight from memory (vinsertf64x4 with a memory operand: 7 % faster on the paper case's fused
-// pass than a load and a register insert, bench_pass); the same values.
+// pass than a load and a register insert, bench_pass); the same values. (The masked insert
+// keeping every lane is the plain one: GCC 12's _mm512_insertf64x4 reads an undefined
+// register, which -Werror=maybe-uninitialized rejects.)
 [[gnu::always_inline]] inline v8 two_records(const double* lo, const double* hi) {
 #if defined(SLOSH_WIDE)
   const __m512d low = _mm512_castpd256_pd512(_mm256_loadu_pd(lo));
@@ -175,18 +177,16 @@ template <class V, bool kDiffusion>
 // of a group for vectors of eight. Gather only: each particle sums the contributions of all
 // its neighbours b, no scatter. Entries beyond h (the Verlet skin and the padding) and
 // coincident pairs (r < 1e-12 h, whose gradient has no direction) contribute exactly zero
-// through masks, without branches. Returns the entries' terms of the sums the pass computes
-// (the others zero).
+// through masks, without branches.
 template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
-[[gnu::always_inline]] inline Sums<V> entries(const PairJob& J, const PairConstants& C,
-                                              const Kernel& kernel, const Own<V>& A,
-                                              const RowTerms<V>& T, int k) {
+[[gnu::always_inline]] inline void add_entries(const PairJob& J, const PairConstants& C,
+                                               const Kernel& kernel, const Own<V>& A,
+                                               const RowTerms<V>& T, int k, Sums<V>& acc) {
   using Mask = typename Lanes<V>::Mask;
   constexpr bool kDensity = kPass != Pass::kForce;
   constexpr bool kMomentum = kPass == Pass::kFused || kPass == Pass::kForce;
   constexpr bool kKept = kPass == Pass::kContinuity || kPass == Pass::kForce;
   const V zero = {};
-  Sums<V> terms{};
   // the list holds offsets into the records of four: 4 b
   const Fields<V> kin = gather(static_cast<V*>(nullptr), J.kin, J.nb + k);  // x, y, u, v
   const Fields<V> mat = gather(static_cast<V*>(nullptr), J.mat, J.nb + k);  // rho, 1/rho,
@@ -227,7 +227,7 @@ template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
       dr += C.diffusion * ((mat.f0 - A.rho) - ry * (T.k_a + T.q_a * ry)) * (zero - w) * mat.f1 *
             fluid;
     }
-    terms.r = dr;
+    acc.r += dr;
   }
   if constexpr (kMomentum) {
     // pressure, seed eq. 10, and Morris viscosity, seed eq. 12
@@ -240,29 +240,10 @@ template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
     }
     const V vis = T.visc_a * mat.f1 * w;
     const V fx = vis * du - pp * gx, fy = vis * dv - pp * gy;
-    terms.x = fx;
-    terms.y = fy;
-    terms.wall = mat.f3 * fx;  // the walls' share: ghost-on-fluid
+    acc.x += fx;
+    acc.y += fy;
+    acc.wall += mat.f3 * fx;  // the walls' share: ghost-on-fluid
   }
-  return terms;
-}
-
-// The terms of entries k .. k + kGroupLanes - 1 added to acc, each sum's in the entries' order.
-template <class V, bool kDensity, bool kMomentum>
-[[gnu::always_inline]] inline void add(const Sums<V>& terms, Sums<V>& acc) {
-  if constexpr (kDensity) acc.r += terms.r;
-  if constexpr (kMomentum) {
-    acc.x += terms.x;
-    acc.y += terms.y;
-    acc.wall += terms.wall;
-  }
-}
-template <class V, class Kernel, bool kDiffusion, bool kArtificial, Pass kPass>
-[[gnu::always_inline]] inline void add_entries(const PairJob& J, const PairConstants& C,
-                                               const Kernel& kernel, const Own<V>& A,
-                                               const RowTerms<V>& T, int k, Sums<V>& acc) {
-  add<V, kPass != Pass::kForce, kPass == Pass::kFused || kPass == Pass::kForce>(
-      entries<V, Kernel, kDiffusion, kArtificial, kPass>(J, C, kernel, A, T, k), acc);
 }
 
 // The sums of the entries k0 + kGroupLanes j (j = 0, 1, ...) below k1.
